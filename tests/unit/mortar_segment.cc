@@ -594,3 +594,54 @@ TEST(MortarSegment, BilinearFace)
   // direction in the plane of a flat face: no solution
   EXPECT_FALSE(square().project_along(v3(0.5, 0.5, 1.0), v3(1, 0, 0), xi2, s));
 }
+
+// Invariance: a rigid motion of both faces and a renumbering of the master that flips its
+// orientation change neither the overlap area nor the mortar matrix.
+TEST(MortarSegment, RigidMotionAndMasterNumbering)
+{
+  const Face s = warped_slave(), m = tilted_master();
+  // rotation about the axis (1, 2, 2)/3 by 50 degrees, translation (0.4, -1.2, 2.5)
+  const V3     k = v3(1. / 3., 2. / 3., 2. / 3.);
+  const double t = 50. * M_PI / 180.;
+  const auto   motion = [&](const V3 &x) {
+    return std::cos(t) * x + std::sin(t) * cross_product_3d(k, x) +
+           (1. - std::cos(t)) * (k * x) * k + v3(0.4, -1.2, 2.5);
+  };
+  Face s2 = s, m2 = m, m3 = m;
+  for (unsigned int a = 0; a < 4; ++a)
+    {
+      s2.x[a] = motion(s.x[a]);
+      m2.x[a] = motion(m.x[a]);
+    }
+  // m3: vertices 1 and 2 swapped (opposite orientation, xi_m3 = (xi_1, xi_0))
+  std::swap(m3.x[1], m3.x[2]);
+
+  const auto mortar = [](const std::vector<MortarPoint<double>> &pts, const bool swap_m) {
+    FullMatrix<double> M(4, 4);
+    for (const auto &p : pts)
+      {
+        const V2   xm = swap_m ? v2(p.master_xi[1], p.master_xi[0]) : p.master_xi;
+        const auto Ns = Face::shape_values(p.slave_xi), Nm = Face::shape_values(xm);
+        for (unsigned int a = 0; a < 4; ++a)
+          for (unsigned int b = 0; b < 4; ++b)
+            M(a, b) += p.weight * Ns[a] * Nm[b];
+      }
+    return M;
+  };
+  const auto p1 = segment_integration_points(s, m, 6), p2 = segment_integration_points(s2, m2, 6),
+             p3 = segment_integration_points(s, m3, 6);
+  const FullMatrix<double> M1 = mortar(p1, false), M2 = mortar(p2, false), M3 = mortar(p3, true);
+  double e2 = 0, e3 = 0;
+  for (unsigned int a = 0; a < 4; ++a)
+    for (unsigned int b = 0; b < 4; ++b)
+      {
+        e2 = std::max(e2, std::abs(M1(a, b) - M2(a, b)));
+        e3 = std::max(e3, std::abs(M1(a, b) - M3(a, b)));
+      }
+  std::cout << "  max |M - M(rigid motion)| = " << e2 << ", max |M - M(renumbered master)| = " << e3
+            << std::endl;
+  EXPECT_NEAR(sum_weights(p1), sum_weights(p2), 1e-14);
+  EXPECT_NEAR(sum_weights(p1), sum_weights(p3), 1e-14);
+  EXPECT_LT(e2, 1e-14);
+  EXPECT_LT(e3, 1e-14);
+}
