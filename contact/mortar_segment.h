@@ -33,7 +33,8 @@
  *  5. The clip polygon (convex) is triangulated from its vertex centroid c: triangles
  *     (c, v_i, v_{i+1}); on each one the triangle rule of the requested degree is placed
  *     (degree 0/1: centroid; 2: 3 points; 3, 4: 6 points; 5, 6: 12 points (Dunavant);
- *     > 6: collapsed (Duffy) tensor-product Gauss rule, exact for the degree).
+ *     7..30: collapsed (Duffy) tensor-product Gauss rule, exact for the degree; larger
+ *     degrees throw).
  *     weight = rule weight (sum 1) x signed triangle area (positive for the CCW polygon).
  *  6. Every integration point X = x0 + q1 e1 + q2 e2 is projected back along n0 onto the
  *     slave and the master face (BilinearFace::project_along), which gives slave_xi and
@@ -280,8 +281,8 @@ namespace evar
 
       /** Point of the face that projects onto p along direction d (solve point(xi) + s d = p
           by Newton for (xi, s)); returns false if it did not converge; xi may lie outside
-          [0,1]^2. Starts at xi = (1/2, 1/2), s = 0; converged when |dxi| < 1e-13 and
-          |ds| < 1e-13 (|d| + face size); then one more Newton step is taken (for the
+          [0,1]^2. Starts at xi = (1/2, 1/2), s = 0; converged when |dxi|_inf < 1e-13 and
+          |ds| < 1e-13 (1 + face size / |d|_inf); then one more Newton step is taken (for the
           derivatives when Number is an AD type). */
       bool
       project_along(const Tensor<1, 3, Number> &p,
