@@ -456,9 +456,27 @@ namespace
   }
 } // namespace
 
+namespace
+{
+  /** Master rotated by 30 degrees about the slave centre, tilted and warped, flipped:
+      the clip polygon is an octagon of edge-edge intersections. */
+  Face
+  octagon_master()
+  {
+    Face m = rotated_square(M_PI / 6., 0.52, 0.49, 0.08, true);
+    m.x[0][2] += 0.03;
+    m.x[1][2] -= 0.02;
+    m.x[3][2] += 0.05;
+    m.x[2][0] += 0.02;
+    return m;
+  }
+} // namespace
+
 TEST(MortarSegment, ADAgainstFiniteDifferences)
 {
-  const Face            s = warped_slave(), m = tilted_master();
+  for (const bool octagon : {false, true})
+  {
+  const Face            s = warped_slave(), m = octagon ? octagon_master() : tilted_master();
   std::array<double, 24> X;
   for (unsigned int a = 0; a < 4; ++a)
     for (unsigned int d = 0; d < 3; ++d)
@@ -466,10 +484,16 @@ TEST(MortarSegment, ADAgainstFiniteDifferences)
         X[3 * a + d]      = s.x[a][d];
         X[12 + 3 * a + d] = m.x[a][d];
       }
-  // generic: the clip polygon has vertices of both faces and intersections
+  // generic: the clip polygon has vertices of both faces and intersections (first case), or
+  // 8 intersections (second case); with the 6-point rule, 6 points per fan triangle
   {
     const auto pts = segment_integration_points(s, m, 4);
-    ASSERT_GT(pts.size(), 0u);
+    std::cout << "  " << (octagon ? "octagon" : "tilted") << " master: clip polygon with "
+              << pts.size() / 6 << " vertices" << std::endl;
+    if (octagon)
+      EXPECT_EQ(pts.size(), 8u * 6u);
+    else
+      EXPECT_GE(pts.size(), 4u * 6u);
   }
   for (const unsigned int degree : {2u, 4u})
     {
@@ -501,6 +525,7 @@ TEST(MortarSegment, ADAgainstFiniteDifferences)
                 << ", max |AD - FD| = " << max_abs << ", max relative " << max_rel
                 << std::endl;
     }
+  }
 }
 
 // 6. Partition of unity: four non-matching, non-planar master faces tiling a region that
