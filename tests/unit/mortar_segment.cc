@@ -475,57 +475,57 @@ namespace
 TEST(MortarSegment, ADAgainstFiniteDifferences)
 {
   for (const bool octagon : {false, true})
-  {
-  const Face            s = warped_slave(), m = octagon ? octagon_master() : tilted_master();
-  std::array<double, 24> X;
-  for (unsigned int a = 0; a < 4; ++a)
-    for (unsigned int d = 0; d < 3; ++d)
-      {
-        X[3 * a + d]      = s.x[a][d];
-        X[12 + 3 * a + d] = m.x[a][d];
-      }
-  // generic: the clip polygon has vertices of both faces and intersections (first case), or
-  // 8 intersections (second case); with the 6-point rule, 6 points per fan triangle
-  {
-    const auto pts = segment_integration_points(s, m, 4);
-    std::cout << "  " << (octagon ? "octagon" : "tilted") << " master: clip polygon with "
-              << pts.size() / 6 << " vertices" << std::endl;
-    if (octagon)
-      EXPECT_EQ(pts.size(), 8u * 6u);
-    else
-      EXPECT_GE(pts.size(), 4u * 6u);
-  }
-  for (const unsigned int degree : {2u, 4u})
     {
-      std::array<AD, 24> Xad;
-      for (unsigned int i = 0; i < 24; ++i)
-        Xad[i] = AD(24, i, X[i]);
-      const AD J = functional(Xad, degree);
-      EXPECT_NEAR(J.val(), functional(X, degree), 1e-14);
-
-      const double h = 1e-6;
-      double       gmax = 0;
-      for (unsigned int i = 0; i < 24; ++i)
-        gmax = std::max(gmax, std::abs(J.dx(i)));
-      double max_abs = 0, max_rel = 0;
-      for (unsigned int i = 0; i < 24; ++i)
+      const Face            s = warped_slave(), m = octagon ? octagon_master() : tilted_master();
+      std::array<double, 24> X;
+      for (unsigned int a = 0; a < 4; ++a)
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            X[3 * a + d]      = s.x[a][d];
+            X[12 + 3 * a + d] = m.x[a][d];
+          }
+      // generic: the clip polygon has vertices of both faces and intersections (first case), or
+      // 8 intersections (second case); with the 6-point rule, 6 points per fan triangle
+      {
+        const auto pts = segment_integration_points(s, m, 4);
+        std::cout << "  " << (octagon ? "octagon" : "tilted") << " master: clip polygon with "
+                  << pts.size() / 6 << " vertices" << std::endl;
+        if (octagon)
+          EXPECT_EQ(pts.size(), 8u * 6u);
+        else
+          EXPECT_GE(pts.size(), 4u * 6u);
+      }
+      for (const unsigned int degree : {2u, 4u})
         {
-          auto Xp = X, Xm = X;
-          Xp[i] += h;
-          Xm[i] -= h;
-          const double fd  = (functional(Xp, degree) - functional(Xm, degree)) / (2 * h);
-          const double ad  = J.dx(i);
-          const double dif = std::abs(fd - ad);
-          max_abs          = std::max(max_abs, dif);
-          max_rel          = std::max(max_rel, dif / std::max(std::abs(ad), 1e-3 * gmax));
-          EXPECT_LE(dif, 1e-6 * std::max(std::abs(ad), 1e-2 * gmax))
-            << "coordinate " << i << " AD " << ad << " FD " << fd;
+          std::array<AD, 24> Xad;
+          for (unsigned int i = 0; i < 24; ++i)
+            Xad[i] = AD(24, i, X[i]);
+          const AD J = functional(Xad, degree);
+          EXPECT_NEAR(J.val(), functional(X, degree), 1e-14);
+
+          const double h = 1e-6;
+          double       gmax = 0;
+          for (unsigned int i = 0; i < 24; ++i)
+            gmax = std::max(gmax, std::abs(J.dx(i)));
+          double max_abs = 0, max_rel = 0;
+          for (unsigned int i = 0; i < 24; ++i)
+            {
+              auto Xp = X, Xm = X;
+              Xp[i] += h;
+              Xm[i] -= h;
+              const double fd  = (functional(Xp, degree) - functional(Xm, degree)) / (2 * h);
+              const double ad  = J.dx(i);
+              const double dif = std::abs(fd - ad);
+              max_abs          = std::max(max_abs, dif);
+              max_rel          = std::max(max_rel, dif / std::max(std::abs(ad), 1e-3 * gmax));
+              EXPECT_LE(dif, 1e-6 * std::max(std::abs(ad), 1e-2 * gmax))
+                << "coordinate " << i << " AD " << ad << " FD " << fd;
+            }
+          std::cout << "  degree " << degree << ": J = " << J.val() << ", max |dJ| = " << gmax
+                    << ", max |AD - FD| = " << max_abs << ", max relative " << max_rel
+                    << std::endl;
         }
-      std::cout << "  degree " << degree << ": J = " << J.val() << ", max |dJ| = " << gmax
-                << ", max |AD - FD| = " << max_abs << ", max relative " << max_rel
-                << std::endl;
     }
-  }
 }
 
 // 6. Partition of unity: four non-matching, non-planar master faces tiling a region that
