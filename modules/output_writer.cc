@@ -92,6 +92,17 @@ namespace evar
     const char *fibre_names[3] = {"fibre_1_x", "fibre_1_y", "fibre_1_z"};
     for (unsigned int d = 0; d < 3; ++d)
       data_out.add_data_vector(fibre[d], fibre_names[d], DataOut<3>::type_cell_data);
+    std::vector<typename Coupling<3>::OutputField> coupling_fields;
+    for (const auto &c : system.couplings)
+      c->output_fields(system, coupling_fields);
+    for (const auto &f : coupling_fields)
+      {
+        std::vector<DataComponentInterpretation::DataComponentInterpretation> kind(
+          3, f.component_names[0] == f.component_names[1] ?
+               DataComponentInterpretation::component_is_part_of_vector :
+               DataComponentInterpretation::component_is_scalar);
+        data_out.add_data_vector(f.values, f.component_names, DataOut<3>::type_dof_data, kind);
+      }
     data_out.build_patches(system.reference_mapping(), system.fe.degree);
 
     const std::string pvtu = data_out.write_vtu_with_pvtu_record(

@@ -5,6 +5,7 @@
 #include <modules/material_field_provider.h>
 #include <modules/parameter_tools.h>
 #include <modules/simulation.h>
+#include <modules/coupling_factory.h>
 
 #include <cmath>
 #include <filesystem>
@@ -25,6 +26,9 @@ namespace evar
                         "Names of the boundary loads; each has a subsection 'Load <name>'.");
       prm.declare_entry("Stages", "load", Patterns::List(Patterns::Anything()),
                         "Names of the stages, run in this order; each has a subsection 'Stage <name>'.");
+      prm.declare_entry("Couplings", "", Patterns::List(Patterns::Anything()),
+                        "Names of the couplings between bodies (mortar tying, contact); each has a "
+                        "subsection 'Coupling <name>'.");
     }
 
     void
@@ -72,9 +76,16 @@ namespace evar
       body_names  = get_names(lists, "Bodies");
       load_names  = get_names(lists, "Loads");
       stage_names = get_names(lists, "Stages");
+      coupling_names = get_names(lists, "Couplings");
     }
     AssertThrow(!body_names.empty(), ExcMessage("'Bodies' is empty: name at least one body."));
     declare_parameters(prm, body_names, load_names, stage_names);
+    for (const auto &name : coupling_names)
+      {
+        prm.enter_subsection("Coupling " + name);
+        CouplingFactory<3>::declare_parameters(prm);
+        prm.leave_subsection();
+      }
     parse_text_or_file(prm, source, is_text, false);
 
     output_directory = prm.get("Output directory");
@@ -257,6 +268,13 @@ namespace evar
         prm.leave_subsection();
         solid->add_body(std::move(b));
       }
+    for (const auto &name : coupling_names)
+      {
+        prm.enter_subsection("Coupling " + name);
+        solid->couplings.push_back(CouplingFactory<3>::create(prm));
+        solid->couplings.back()->name = name;
+        prm.leave_subsection();
+      }
     solid->setup();
     for (const auto &name : body_names)
       {
@@ -407,6 +425,13 @@ namespace evar
     r.max_displacement = solid->max_displacement();
     records.push_back(r);
     write_history_row(r);
+    solid->commit_couplings();
+    for (const auto &c : solid->couplings)
+      {
+        const std::string line = c->report(*solid);
+        if (!line.empty())
+          pcout << "    " << c->name << ": " << line << std::endl;
+      }
     for (const auto &obs : step_observers)
       obs(r);
   }
@@ -447,7 +472,10 @@ namespace evar
             current_time = t_new;
             converged_step(r); // before the fold: history shows the step's max |u|
             if (stage.type == "prestress")
-              s.fold_prestress(stage.prestressed_bodies);
+              {
+                s.fold_prestress(stage.prestressed_bodies);
+                s.commit_couplings(); // the fold moved the prestressed bodies back
+              }
             write_fields(current_time, current_time >= stage.end_time - eps);
             cutbacks = 0;
             dt       = std::min(dt_nominal, 2. * dt);

@@ -145,7 +145,7 @@ namespace evar
     MPI_Comm                        mpi_communicator;
     ConditionalOStream              pcout;
     ParameterHandler                prm;
-    std::vector<std::string>        body_names, load_names, stage_names;
+    std::vector<std::string>        body_names, load_names, stage_names, coupling_names;
     std::vector<StageParameters>    stage_list;
     std::unique_ptr<SolidSystem<3>> solid;
     MeshGenerator                   mesh;

@@ -60,32 +60,53 @@ namespace evar
     solution.reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
     reference_shift.reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
     prestress_displacement.reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
-    system_rhs.reinit(locally_owned_dofs, mpi_communicator);
-    residual.reinit(locally_owned_dofs, mpi_communicator);
-
     mapping = std::make_unique<MappingQEulerian<dim, TrilinosWrappers::MPI::Vector>>(
       fe.degree, dof_handler, reference_shift);
 
     for (auto &b : bodies)
       b.second.kernel->initialize(*mapping, fe, quadrature);
 
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        quadrature_point_states.initialize(cell, quadrature.size());
+
+    build_node_table();
+    // Couplings' prepare() may need the node table and the mapping.
+    for (const auto &c : couplings)
+      c->prepare(*this, AffineConstraints<double>());
+    rebuild_pattern();
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::rebuild_pattern()
+  {
+    coupled_dofs = locally_relevant_dofs;
+    for (const auto &c : couplings)
+      c->add_coupled_dofs(*this, coupled_dofs);
+    coupled_dofs.compress();
+
     // The pattern does not depend on which dofs are constrained (deployment
-    // releases constraints step by step); rows of other ranks are writable
-    // for couplings across partitions.
-    TrilinosWrappers::SparsityPattern sp(locally_owned_dofs, locally_owned_dofs,
-                                         locally_relevant_dofs, mpi_communicator);
+    // releases constraints step by step); rows of other ranks' dofs that
+    // this rank touches are writable (couplings across partitions).
+    TrilinosWrappers::SparsityPattern sp(locally_owned_dofs, locally_owned_dofs, coupled_dofs,
+                                         mpi_communicator);
     DoFTools::make_sparsity_pattern(dof_handler, sp, AffineConstraints<double>(), true,
                                     Utilities::MPI::this_mpi_process(mpi_communicator));
     for (const auto &c : couplings)
       c->add_sparsity_entries(*this, sp);
     sp.compress();
     system_matrix.reinit(sp);
+    system_rhs.reinit(locally_owned_dofs, coupled_dofs, mpi_communicator, true);
+    residual.reinit(locally_owned_dofs, coupled_dofs, mpi_communicator, true);
+  }
 
-    for (const auto &cell : triangulation.active_cell_iterators())
-      if (cell->is_locally_owned())
-        quadrature_point_states.initialize(cell, quadrature.size());
-
-    build_node_table();
+  template <int dim>
+  void
+  SolidSystem<dim>::commit_couplings()
+  {
+    for (const auto &c : couplings)
+      c->commit_step(*this);
   }
 
   template <int dim>
@@ -177,6 +198,12 @@ namespace evar
   {
     if (assemble_matrix)
       system_matrix = 0.;
+    bool pattern_changed = false;
+    for (const auto &c : couplings)
+      pattern_changed = c->prepare(*this, constraints) || pattern_changed;
+    if (Utilities::MPI::logical_or(pattern_changed, mpi_communicator))
+      rebuild_pattern();
+
     system_rhs = 0.;
     residual   = 0.;
 
@@ -251,8 +278,9 @@ namespace evar
         }
 
     for (const auto &c : couplings)
-      c->assemble(*this, constraints, zero_constraints, assemble_matrix ? &system_matrix : nullptr,
-                  system_rhs, residual);
+      if (!c->assemble(*this, constraints, zero_constraints, assemble_matrix ? &system_matrix : nullptr,
+                       system_rhs, residual))
+        ok = false;
 
     if (assemble_matrix)
       system_matrix.compress(VectorOperation::add);

@@ -62,8 +62,20 @@ namespace evar
 
   /**
    * Something that adds to the residual and tangent beyond cells and
-   * boundary loads (mortar tying, contact): announces its matrix entries,
-   * then assembles. ARCHITECTURE "assembled from contributions".
+   * boundary loads (mortar tying, contact). ARCHITECTURE "assembled from
+   * contributions". Per assembly the system calls, collectively:
+   *  1. prepare(): search and exchange of the geometry the coupling needs
+   *     at the current state; returns true if its matrix entries or its
+   *     off-rank dofs changed since the last call (the system then rebuilds
+   *     the sparsity pattern and the writable vectors),
+   *  2. add_coupled_dofs() / add_sparsity_entries() if the pattern is rebuilt,
+   *  3. assemble().
+   * A coupling may write rows and read values of dofs that are not locally
+   * relevant (master faces owned by other ranks): it announces them in
+   * add_coupled_dofs(); the system's matrix rows and rhs/residual vectors
+   * are writable there. Rows of constrained dofs must not be written
+   * (the coupling knows remote dofs' constraints from their owners).
+   * After each converged step commit_step() updates history (friction).
    */
   template <int dim>
   class SolidSystem;
@@ -73,15 +85,58 @@ namespace evar
   {
   public:
     virtual ~Coupling() = default;
+    virtual bool
+    prepare(const SolidSystem<dim> &system, const AffineConstraints<double> &constraints)
+    {
+      (void)system;
+      (void)constraints;
+      return false;
+    }
+    virtual void
+    add_coupled_dofs(const SolidSystem<dim> &system, IndexSet &dofs) const
+    {
+      (void)system;
+      (void)dofs;
+    }
     virtual void
     add_sparsity_entries(const SolidSystem<dim> &system, TrilinosWrappers::SparsityPattern &sp) const = 0;
-    virtual void
+    /** Returns false if the current iterate is unusable (the step is cut back). */
+    virtual bool
     assemble(const SolidSystem<dim> &          system,
              const AffineConstraints<double> & constraints,
              const AffineConstraints<double> & zero_constraints,
              TrilinosWrappers::SparseMatrix *  matrix,
              TrilinosWrappers::MPI::Vector &   rhs,
              TrilinosWrappers::MPI::Vector &   residual) = 0;
+    /** After a converged step (history variables). Collective. */
+    virtual void
+    commit_step(const SolidSystem<dim> &system)
+    {
+      (void)system;
+    }
+    /** One line for the screen after a converged step (may be empty). Collective. */
+    virtual std::string
+    report(const SolidSystem<dim> &system) const
+    {
+      (void)system;
+      return "";
+    }
+    /**
+     * Fields to write with the solution, in the dof layout of the system
+     * (three components per node): a name per component and ghosted values.
+     */
+    struct OutputField
+    {
+      std::vector<std::string>      component_names; // equal names = one vector-valued field
+      TrilinosWrappers::MPI::Vector values;
+    };
+    virtual void
+    output_fields(const SolidSystem<dim> &system, std::vector<OutputField> &fields) const
+    {
+      (void)system;
+      (void)fields;
+    }
+    std::string name;
   };
 
   /**
@@ -145,6 +200,18 @@ namespace evar
       const types::material_id                                                  body,
       const std::function<Point<dim>(const Node<dim> &, const Point<dim> &)> &new_reference);
 
+    /**
+     * Rebuild the sparsity pattern, matrix and writable rhs/residual vectors
+     * from the cells and every coupling's entries and dofs (setup() and
+     * assemble() call it; call it after adding couplings to a set-up system).
+     */
+    void
+    rebuild_pattern();
+
+    /** Every coupling's commit_step() (after a converged step). */
+    void
+    commit_couplings();
+
     /** Set u from an owned (non-ghosted) vector and update ghosts. */
     void
     set_solution(const TrilinosWrappers::MPI::Vector &owned_u);
@@ -180,6 +247,8 @@ namespace evar
     QGauss<dim>                               quadrature;
     QGauss<dim - 1>                           face_quadrature;
     IndexSet                                  locally_owned_dofs, locally_relevant_dofs;
+    /** locally_relevant_dofs and every dof a coupling reads or writes. */
+    IndexSet                                  coupled_dofs;
 
     std::vector<Node<dim>> nodes; // locally relevant nodes
 
@@ -192,8 +261,8 @@ namespace evar
      */
     TrilinosWrappers::MPI::Vector  prestress_displacement;
     TrilinosWrappers::SparseMatrix system_matrix;
-    TrilinosWrappers::MPI::Vector  system_rhs; // -R (constraints applied)
-    TrilinosWrappers::MPI::Vector  residual;   // R, constrained rows zero
+    TrilinosWrappers::MPI::Vector  system_rhs; // -R (constraints applied); writable at coupled_dofs
+    TrilinosWrappers::MPI::Vector  residual;   // R, constrained rows zero; writable at coupled_dofs
 
     CellDataStorage<typename Triangulation<dim>::cell_iterator, QuadraturePointState<dim>>
       quadrature_point_states;

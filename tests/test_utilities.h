@@ -67,11 +67,14 @@ namespace evar::test_tools
     return best;
   }
 
-  /** Node displacements keyed by rounded mesh position (rank-independent). */
-  inline std::map<std::tuple<long, long, long>, Tensor<1, 3>>
+  /**
+   * Node displacements keyed by body and rounded mesh position
+   * (rank-independent; bodies may have nodes at the same position).
+   */
+  inline std::map<std::tuple<long, long, long, int>, Tensor<1, 3>>
   displacement_by_position(const SolidSystem<3> &s, const double resolution = 1e-9)
   {
-    std::map<std::tuple<long, long, long>, Tensor<1, 3>> out;
+    std::map<std::tuple<long, long, long, int>, Tensor<1, 3>> out;
     for (const auto &n : s.nodes)
       if (n.owned)
         {
@@ -80,7 +83,7 @@ namespace evar::test_tools
             u[d] = s.solution[n.dofs[d]];
           out[{std::lround(n.mesh_position[0] / resolution),
                std::lround(n.mesh_position[1] / resolution),
-               std::lround(n.mesh_position[2] / resolution)}] = u;
+               std::lround(n.mesh_position[2] / resolution), static_cast<int>(n.body)}] = u;
         }
     return out;
   }

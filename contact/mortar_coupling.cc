@@ -1,0 +1,802 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/numerics/rtree.h>
+
+#include <Sacado.hpp>
+#include <contact/mortar_coupling.h>
+#include <contact/mortar_segment.h>
+#include <modules/coupling_factory.h>
+#include <modules/parameter_tools.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <iostream>
+
+namespace evar
+{
+  namespace contact
+  {
+    namespace
+    {
+      using AD = Sacado::Fad::DFad<double>;
+
+      template <typename Number>
+      double
+      value(const Number &v)
+      {
+        return Sacado::ScalarValue<Number>::eval(v);
+      }
+
+      /** Young's modulus of the small-strain limit of a body's law. */
+      double
+      youngs_modulus(const MaterialLaw<3> &law, const MaterialPointFields<3> &fields)
+      {
+        const double G = law.reference_shear_modulus(fields);
+        const double K = law.reference_bulk_modulus(fields);
+        return 9. * K * G / (3. * K + G);
+      }
+
+      bool
+      boxes_meet(const BoundingBox<3> &a, const BoundingBox<3> &b)
+      {
+        for (unsigned int d = 0; d < 3; ++d)
+          if (a.get_boundary_points().second[d] < b.get_boundary_points().first[d] ||
+              b.get_boundary_points().second[d] < a.get_boundary_points().first[d])
+            return false;
+        return true;
+      }
+
+      template <typename Number>
+      BilinearFace<Number>
+      bilinear(const std::array<Point<3>, 4> &x)
+      {
+        BilinearFace<Number> f;
+        for (unsigned int v = 0; v < 4; ++v)
+          for (unsigned int d = 0; d < 3; ++d)
+            f.x[v][d] = x[v][d];
+        return f;
+      }
+
+      /** Slave and master face with their 24 current coordinates as AD variables. */
+      void
+      ad_faces(const SurfaceFace &s, const SurfaceFace &m, BilinearFace<AD> &fs, BilinearFace<AD> &fm)
+      {
+        for (unsigned int v = 0; v < 4; ++v)
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              fs.x[v][d] = AD(24, 3 * v + d, s.x[v][d]);
+              fm.x[v][d] = AD(24, 12 + 3 * v + d, m.x[v][d]);
+            }
+      }
+
+      std::array<double, 4>
+      shape(const Tensor<1, 2> &xi)
+      {
+        return {{(1 - xi[0]) * (1 - xi[1]), xi[0] * (1 - xi[1]), (1 - xi[0]) * xi[1], xi[0] * xi[1]}};
+      }
+    } // namespace
+
+    std::array<types::global_dof_index, 4>
+    SurfaceFace::key() const
+    {
+      std::array<types::global_dof_index, 4> k{{dofs[0], dofs[3], dofs[6], dofs[9]}};
+      std::sort(k.begin(), k.end());
+      return k;
+    }
+
+    BoundingBox<3>
+    SurfaceFace::search_box() const
+    {
+      Point<3> lo = x[0], hi = x[0];
+      for (const auto &p : x)
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            lo[d] = std::min(lo[d], p[d]);
+            hi[d] = std::max(hi[d], p[d]);
+          }
+      double diameter = 0.;
+      for (unsigned int a = 0; a < 4; ++a)
+        for (unsigned int b = a + 1; b < 4; ++b)
+          diameter = std::max(diameter, x[a].distance(x[b]));
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          lo[d] -= 0.5 * diameter;
+          hi[d] += 0.5 * diameter;
+        }
+      return BoundingBox<3>(std::make_pair(lo, hi));
+    }
+
+    void
+    SurfaceFace::pack(std::vector<double> &b) const
+    {
+      for (const auto i : dofs)
+        b.push_back(static_cast<double>(i));
+      for (const auto *set : {&X, &x, &x_old})
+        for (const auto &p : *set)
+          for (unsigned int d = 0; d < 3; ++d)
+            b.push_back(p[d]);
+      for (const bool c : constrained)
+        b.push_back(c ? 1. : 0.);
+      b.push_back(body);
+      b.push_back(boundary);
+      b.push_back(youngs_modulus);
+      b.push_back(size);
+    }
+
+    void
+    SurfaceFace::unpack(const double *b)
+    {
+      for (auto &i : dofs)
+        i = static_cast<types::global_dof_index>(*b++);
+      for (auto *set : {&X, &x, &x_old})
+        for (auto &p : *set)
+          for (unsigned int d = 0; d < 3; ++d)
+            p[d] = *b++;
+      for (unsigned int i = 0; i < 12; ++i)
+        constrained[i] = (*b++ != 0.);
+      body           = static_cast<types::material_id>(*b++);
+      boundary       = static_cast<types::boundary_id>(*b++);
+      youngs_modulus = *b++;
+      size           = *b++;
+    }
+
+    namespace
+    {
+      /**
+       * The face of a cell as a SurfaceFace at the system's current state,
+       * vertices ordered so that (t0 x t1) points out of the cell.
+       */
+      SurfaceFace
+      make_face(const SolidSystem<3> &                              system,
+                const typename DoFHandler<3>::active_cell_iterator &cell,
+                const unsigned int                                  f,
+                const AffineConstraints<double> &                   constraints,
+                const TrilinosWrappers::MPI::Vector &               committed_offset)
+      {
+        SurfaceFace sf;
+        const auto  face = cell->face(f);
+        for (unsigned int v = 0; v < 4; ++v)
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              const auto dof          = face->vertex_dof_index(v, d);
+              sf.dofs[3 * v + d]      = dof;
+              sf.X[v][d]              = face->vertex(v)[d] + system.reference_shift[dof];
+              sf.x[v][d]              = sf.X[v][d] + system.solution[dof];
+              sf.x_old[v][d]          = committed_offset.size() > 0 ?
+                                          face->vertex(v)[d] + committed_offset[dof] :
+                                          sf.x[v][d];
+              sf.constrained[3 * v + d] = constraints.is_constrained(dof);
+            }
+        Point<3> cell_centre;
+        for (const unsigned int v : cell->vertex_indices())
+          {
+            Point<3> X = cell->vertex(v);
+            for (unsigned int d = 0; d < 3; ++d)
+              X[d] += system.reference_shift[cell->vertex_dof_index(v, d)];
+            cell_centre += X / 8.;
+          }
+        const Point<3>     face_centre = 0.25 * (sf.X[0] + sf.X[1] + sf.X[2] + sf.X[3]);
+        const Tensor<1, 3> t0          = 0.5 * ((sf.X[1] - sf.X[0]) + (sf.X[3] - sf.X[2]));
+        const Tensor<1, 3> t1          = 0.5 * ((sf.X[2] - sf.X[0]) + (sf.X[3] - sf.X[1]));
+        const Tensor<1, 3> n           = cross_product_3d(t0, t1);
+        if (n * (face_centre - cell_centre) < 0.)
+          {
+            std::swap(sf.X[1], sf.X[2]);
+            std::swap(sf.x[1], sf.x[2]);
+            std::swap(sf.x_old[1], sf.x_old[2]);
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                std::swap(sf.dofs[3 + d], sf.dofs[6 + d]);
+                std::swap(sf.constrained[3 + d], sf.constrained[6 + d]);
+              }
+          }
+        sf.body     = cell->material_id();
+        sf.boundary = face->boundary_id();
+        sf.size     = std::sqrt(n.norm());
+        const auto states = system.quadrature_point_states.get_data(cell);
+        sf.youngs_modulus = youngs_modulus(*system.body(cell->material_id()).law, states[0]->fields);
+        return sf;
+      }
+
+      /** Add a pair's local residual and tangent, skipping constrained rows. */
+      void
+      distribute(const std::array<types::global_dof_index, 24> &dofs,
+                 const std::array<bool, 24> &                   constrained,
+                 const std::array<double, 24> &                 R,
+                 const FullMatrix<double> *                     K,
+                 TrilinosWrappers::SparseMatrix *               matrix,
+                 TrilinosWrappers::MPI::Vector &                rhs,
+                 TrilinosWrappers::MPI::Vector &                residual)
+      {
+        std::vector<types::global_dof_index> rows;
+        std::vector<double>                  r, minus_r;
+        std::vector<types::global_dof_index> cols(dofs.begin(), dofs.end());
+        for (unsigned int i = 0; i < 24; ++i)
+          if (!constrained[i])
+            {
+              rows.push_back(dofs[i]);
+              r.push_back(R[i]);
+              minus_r.push_back(-R[i]);
+              if (matrix && K)
+                {
+                  std::vector<double> row(24);
+                  for (unsigned int j = 0; j < 24; ++j)
+                    row[j] = (*K)(i, j);
+                  matrix->add(dofs[i], 24, cols.data(), row.data(), true, false);
+                }
+            }
+        if (!rows.empty())
+          {
+            rhs.add(rows, minus_r);
+            residual.add(rows, r);
+          }
+      }
+    } // namespace
+
+    void
+    MortarCoupling::declare_parameters(ParameterHandler &prm)
+    {
+      prm.declare_entry("Type", "contact", Patterns::Selection("tying|contact"),
+                        "tying: slave and master current positions tied (METHOD (E3)); contact: "
+                        "frictional mortar contact, slave against master (METHOD (E4), (E5)).");
+      prm.declare_entry("Slave boundary ids", "", Patterns::List(Patterns::Integer(0)),
+                        "Boundary ids of the slave surface (e.g. graft luminal 10 for tying, graft "
+                        "outer 11 and 101-105 for contact).");
+      prm.declare_entry("Master boundary ids", "", Patterns::List(Patterns::Integer(0)),
+                        "Boundary ids of the master surface (e.g. stent exterior 20, vessel lumen 1).");
+      prm.declare_entry("Penalty factor", "100", Patterns::Double(0.),
+                        "Penalty eps = factor x E_min / h, E_min the smaller small-strain Young's "
+                        "modulus of the two bodies, h the slave face size (sqrt of its area). "
+                        "Dimensionless; the penetration is about p h / (factor E_min).");
+      prm.declare_entry("Penalty", "0", Patterns::Double(0.),
+                        "If > 0: the normal (and tying) penalty in MPa/mm, instead of the scaled one.");
+      prm.declare_entry("Friction coefficient", "0", Patterns::Double(0.),
+                        "Coulomb coefficient mu (METHOD (E5): 0.4); 0: frictionless.");
+      prm.declare_entry("Tangential penalty ratio", "1", Patterns::Double(0.),
+                        "eps_t / eps_n of the tangential (stick) penalty.");
+      prm.declare_entry("Segment quadrature degree", "4", Patterns::Selection("2|4|6"),
+                        "Polynomial degree integrated exactly on each mortar segment triangle.");
+    }
+
+    void
+    MortarCoupling::parse_parameters(ParameterHandler &prm)
+    {
+      type = prm.get("Type") == "tying" ? Type::tying : Type::contact;
+      slave_boundaries.clear();
+      master_boundaries.clear();
+      for (const auto &s : Utilities::split_string_list(prm.get("Slave boundary ids")))
+        slave_boundaries.insert(std::stoi(s));
+      for (const auto &s : Utilities::split_string_list(prm.get("Master boundary ids")))
+        master_boundaries.insert(std::stoi(s));
+      AssertThrow(!slave_boundaries.empty() && !master_boundaries.empty(),
+                  ExcMessage("Coupling: 'Slave boundary ids' and 'Master boundary ids' must not be empty."));
+      for (const auto id : slave_boundaries)
+        AssertThrow(master_boundaries.count(id) == 0,
+                    ExcMessage("Coupling: boundary id " + std::to_string(id) +
+                               " is both slave and master."));
+      penalty_factor       = prm.get_double("Penalty factor");
+      penalty              = prm.get_double("Penalty");
+      friction_coefficient = prm.get_double("Friction coefficient");
+      tangential_ratio     = prm.get_double("Tangential penalty ratio");
+      segment_degree       = prm.get_integer("Segment quadrature degree");
+    }
+
+    double
+    MortarCoupling::pair_penalty(const SurfaceFace &slave, const SurfaceFace &master) const
+    {
+      if (penalty > 0.)
+        return penalty;
+      return penalty_factor * std::min(slave.youngs_modulus, master.youngs_modulus) / slave.size;
+    }
+
+    void
+    MortarCoupling::update_slave_faces(const SolidSystem<3> &system, const AffineConstraints<double> &constraints)
+    {
+      if (!initialized)
+        {
+          AssertThrow(system.fe.degree == 1,
+                      ExcMessage("Mortar coupling '" + name +
+                                 "': only Finite element degree = 1 (Q1 faces) is implemented."));
+          slave_cells.clear();
+          for (const auto &cell : system.dof_handler.active_cell_iterators())
+            if (cell->is_locally_owned())
+              for (const auto f : cell->face_indices())
+                if (cell->face(f)->at_boundary() && slave_boundaries.count(cell->face(f)->boundary_id()))
+                  slave_cells.emplace_back(cell, f);
+        }
+      slave_faces.resize(slave_cells.size());
+      slave_history.assign(slave_cells.size(), std::array<Tensor<1, 3>, 4>());
+      for (unsigned int i = 0; i < slave_cells.size(); ++i)
+        {
+          slave_faces[i] = make_face(system, slave_cells[i].first, slave_cells[i].second, constraints,
+                                     committed_offset);
+          if (history.size() > 0)
+            for (unsigned int v = 0; v < 4; ++v)
+              for (unsigned int d = 0; d < 3; ++d)
+                slave_history[i][v][d] = history[slave_faces[i].dofs[3 * v + d]];
+        }
+    }
+
+    void
+    MortarCoupling::exchange_master_faces(const SolidSystem<3> &system, const AffineConstraints<double> &constraints)
+    {
+      const MPI_Comm     comm   = system.mpi_communicator;
+      const unsigned int myrank = Utilities::MPI::this_mpi_process(comm);
+
+      // One bounding box per rank around its slave faces' search boxes.
+      std::array<double, 7> box{{0., 0., 0., 0., 0., 0., 0.}};
+      for (unsigned int i = 0; i < slave_faces.size(); ++i)
+        {
+          const auto b = slave_faces[i].search_box().get_boundary_points();
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              box[1 + d] = (i == 0) ? b.first[d] : std::min(box[1 + d], b.first[d]);
+              box[4 + d] = (i == 0) ? b.second[d] : std::max(box[4 + d], b.second[d]);
+            }
+          box[0] = 1.;
+        }
+      const std::vector<std::array<double, 7>> boxes = Utilities::MPI::all_gather(comm, box);
+
+      std::map<unsigned int, std::vector<double>> send;
+      std::vector<SurfaceFace>                    own;
+      for (const auto &cell : system.dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary() && master_boundaries.count(cell->face(f)->boundary_id()))
+              {
+                const SurfaceFace    face = make_face(system, cell, f, constraints, committed_offset);
+                const BoundingBox<3> fb   = face.search_box();
+                for (unsigned int q = 0; q < boxes.size(); ++q)
+                  if (boxes[q][0] > 0. &&
+                      boxes_meet(fb, BoundingBox<3>(std::make_pair(
+                                       Point<3>(boxes[q][1], boxes[q][2], boxes[q][3]),
+                                       Point<3>(boxes[q][4], boxes[q][5], boxes[q][6])))))
+                    {
+                      if (q == myrank)
+                        own.push_back(face);
+                      else
+                        face.pack(send[q]);
+                    }
+              }
+      const auto received = Utilities::MPI::some_to_some(comm, send);
+
+      master_faces = std::move(own);
+      for (const auto &r : received)
+        for (std::size_t k = 0; k + SurfaceFace::n_doubles <= r.second.size(); k += SurfaceFace::n_doubles)
+          {
+            master_faces.emplace_back();
+            master_faces.back().unpack(r.second.data() + k);
+          }
+      master_index.clear();
+      for (unsigned int i = 0; i < master_faces.size(); ++i)
+        master_index[master_faces[i].key()] = i;
+    }
+
+    bool
+    MortarCoupling::prepare(const SolidSystem<3> &system, const AffineConstraints<double> &constraints)
+    {
+      if (!initialized)
+        {
+          TrilinosWrappers::MPI::Vector offset(system.locally_owned_dofs, system.mpi_communicator);
+          offset = system.reference_shift;
+          TrilinosWrappers::MPI::Vector u(system.locally_owned_dofs, system.mpi_communicator);
+          u = system.solution;
+          offset += u;
+          committed_offset.reinit(system.locally_owned_dofs, system.locally_relevant_dofs,
+                                  system.mpi_communicator);
+          committed_offset = offset;
+        }
+      update_slave_faces(system, constraints);
+      exchange_master_faces(system, constraints);
+
+      if (type == Type::tying)
+        {
+          if (!initialized)
+            setup_tying();
+          initialized = true;
+          // Pairs are fixed; they change only if a master face is missing.
+          const bool changed = pairs != previous_pairs;
+          previous_pairs     = pairs;
+          return changed;
+        }
+      initialized = true;
+
+      // R-tree of the master faces' search boxes, queried by each slave face.
+      std::vector<std::pair<BoundingBox<3>, unsigned int>> leaves;
+      for (unsigned int i = 0; i < master_faces.size(); ++i)
+        leaves.emplace_back(master_faces[i].search_box(), i);
+      const auto tree = pack_rtree(leaves);
+      pairs.clear();
+      for (unsigned int s = 0; s < slave_faces.size(); ++s)
+        {
+          std::vector<std::pair<BoundingBox<3>, unsigned int>> hits;
+          tree.query(boost::geometry::index::intersects(slave_faces[s].search_box()),
+                     std::back_inserter(hits));
+          for (const auto &h : hits)
+            if (master_faces[h.second].body != slave_faces[s].body)
+              pairs.emplace(s, master_faces[h.second].key());
+        }
+      // Keep the pattern as long as it covers the current pairs.
+      bool changed = false;
+      for (const auto &p : pairs)
+        if (previous_pairs.count(p) == 0)
+          {
+            changed = true;
+            break;
+          }
+      if (changed)
+        previous_pairs = pairs;
+      return changed;
+    }
+
+    void
+    MortarCoupling::setup_tying()
+    {
+      tying_points.clear();
+      pairs.clear();
+      std::vector<std::pair<BoundingBox<3>, unsigned int>> leaves;
+      for (unsigned int i = 0; i < master_faces.size(); ++i)
+        leaves.emplace_back(master_faces[i].search_box(), i);
+      const auto tree = pack_rtree(leaves);
+      for (unsigned int s = 0; s < slave_faces.size(); ++s)
+        {
+          std::vector<std::pair<BoundingBox<3>, unsigned int>> hits;
+          tree.query(boost::geometry::index::intersects(slave_faces[s].search_box()),
+                     std::back_inserter(hits));
+          const auto fs = bilinear<double>(slave_faces[s].x);
+          for (const auto &h : hits)
+            {
+              const SurfaceFace &m = master_faces[h.second];
+              if (m.body == slave_faces[s].body)
+                continue;
+              const auto fm  = bilinear<double>(m.x);
+              const auto pts = segment_integration_points(fs, fm, segment_degree);
+              for (const auto &p : pts)
+                {
+                  TyingPoint t;
+                  t.slave_face = s;
+                  t.master_key = m.key();
+                  t.slave_xi   = p.slave_xi;
+                  t.master_xi  = p.master_xi;
+                  t.weight     = p.weight;
+                  t.offset     = fs.point(p.slave_xi) - fm.point(p.master_xi);
+                  // Only surfaces in contact are tied: points whose offset is
+                  // more than a tenth of the face size apart are not.
+                  if (t.offset.norm() <= 0.1 * std::min(slave_faces[s].size, m.size))
+                    tying_points.push_back(t);
+                }
+              if (!tying_points.empty() && tying_points.back().slave_face == s &&
+                  tying_points.back().master_key == m.key())
+                pairs.emplace(s, m.key());
+            }
+        }
+    }
+
+    void
+    MortarCoupling::add_coupled_dofs(const SolidSystem<3> &, IndexSet &dofs) const
+    {
+      // The pattern is rebuilt from the current pairs.
+      previous_pairs = pairs;
+      std::vector<types::global_dof_index> d;
+      for (const auto &p : pairs)
+        {
+          const auto &m = master_faces[master_index.at(p.second)];
+          d.insert(d.end(), m.dofs.begin(), m.dofs.end());
+        }
+      std::sort(d.begin(), d.end());
+      d.erase(std::unique(d.begin(), d.end()), d.end());
+      dofs.add_indices(d.begin(), d.end());
+    }
+
+    void
+    MortarCoupling::add_sparsity_entries(const SolidSystem<3> &, TrilinosWrappers::SparsityPattern &sp) const
+    {
+      for (const auto &p : pairs)
+        {
+          const auto &s = slave_faces[p.first];
+          const auto &m = master_faces[master_index.at(p.second)];
+          std::vector<types::global_dof_index> d(s.dofs.begin(), s.dofs.end());
+          d.insert(d.end(), m.dofs.begin(), m.dofs.end());
+          std::sort(d.begin(), d.end());
+          for (const auto row : d)
+            sp.add_entries(row, d.begin(), d.end(), true);
+        }
+    }
+
+    bool
+    MortarCoupling::assemble(const SolidSystem<3> &,
+                             const AffineConstraints<double> &,
+                             const AffineConstraints<double> &,
+                             TrilinosWrappers::SparseMatrix *matrix,
+                             TrilinosWrappers::MPI::Vector & rhs,
+                             TrilinosWrappers::MPI::Vector & residual)
+    {
+      contact_points.clear();
+      std::array<types::global_dof_index, 24> dofs;
+      std::array<bool, 24>                    constrained;
+      std::array<double, 24>                  R;
+      FullMatrix<double>                      K(24, 24);
+      const auto                              gather = [&](const SurfaceFace &s, const SurfaceFace &m) {
+        for (unsigned int i = 0; i < 12; ++i)
+          {
+            dofs[i]             = s.dofs[i];
+            dofs[12 + i]        = m.dofs[i];
+            constrained[i]      = s.constrained[i];
+            constrained[12 + i] = m.constrained[i];
+          }
+      };
+
+      if (type == Type::tying)
+        {
+          // Tying points are stored pair by pair.
+          std::size_t k = 0;
+          while (k < tying_points.size())
+            {
+              const TyingPoint & first = tying_points[k];
+              const SurfaceFace &s     = slave_faces[first.slave_face];
+              const auto         it    = master_index.find(first.master_key);
+              AssertThrow(it != master_index.end(),
+                          ExcMessage("Mortar tying '" + name +
+                                     "': a tied master face is no longer near its slave face "
+                                     "(the tied surfaces separated by more than a face size)."));
+              const SurfaceFace &m   = master_faces[it->second];
+              const double       eps = pair_penalty(s, m);
+              gather(s, m);
+              R.fill(0.);
+              K = 0.;
+              for (; k < tying_points.size() && tying_points[k].slave_face == first.slave_face &&
+                     tying_points[k].master_key == first.master_key;
+                   ++k)
+                {
+                  const TyingPoint &t  = tying_points[k];
+                  const auto        Ns = shape(t.slave_xi), Nm = shape(t.master_xi);
+                  std::array<double, 8> N;
+                  for (unsigned int a = 0; a < 4; ++a)
+                    {
+                      N[a]     = Ns[a];
+                      N[4 + a] = -Nm[a];
+                    }
+                  Tensor<1, 3> jump = -t.offset;
+                  for (unsigned int a = 0; a < 4; ++a)
+                    jump += Ns[a] * s.x[a] - Nm[a] * m.x[a];
+                  for (unsigned int a = 0; a < 8; ++a)
+                    for (unsigned int d = 0; d < 3; ++d)
+                      {
+                        R[3 * a + d] += eps * t.weight * N[a] * jump[d];
+                        for (unsigned int b = 0; b < 8; ++b)
+                          K(3 * a + d, 3 * b + d) += eps * t.weight * N[a] * N[b];
+                      }
+                }
+              distribute(dofs, constrained, R, &K, matrix, rhs, residual);
+            }
+          return true;
+        }
+
+      for (const auto &p : pairs)
+        {
+          const SurfaceFace &s  = slave_faces[p.first];
+          const SurfaceFace &m  = master_faces[master_index.at(p.second)];
+          const auto         fs = bilinear<double>(s.x), fm = bilinear<double>(m.x);
+          // Only faces that face each other can touch.
+          const Tensor<1, 2> centre({0.5, 0.5});
+          if (fs.unit_normal(centre) * fm.unit_normal(centre) >= 0.)
+            continue;
+          std::vector<MortarPoint<double>> pts;
+          try
+            {
+              pts = segment_integration_points(fs, fm, segment_degree);
+            }
+          catch (const std::exception &e)
+            {
+              std::ostringstream msg;
+              msg << "Mortar contact '" << name << "': no mortar segments for the slave face with "
+                  << "vertices " << s.x[0] << "; " << s.x[1] << "; " << s.x[2] << "; " << s.x[3]
+                  << " and the master face " << m.x[0] << "; " << m.x[1] << "; " << m.x[2] << "; "
+                  << m.x[3] << " (badly distorted faces in this Newton iterate?): " << e.what();
+              // Not collective: report, and let the system cut the step back.
+              std::cerr << msg.str() << std::endl;
+              return false;
+            }
+          // Active: g <= a round-off tolerance, so that closed surfaces
+          // (g = 0 to round-off) carry stiffness from the first iteration.
+          const double tol      = 1e-10 * s.size;
+          bool         touching = false;
+          for (const auto &q : pts)
+            if ((fm.point(q.master_xi) - fs.point(q.slave_xi)) * fs.unit_normal(q.slave_xi) <= tol)
+              touching = true;
+          if (!touching)
+            continue;
+
+          PairLaw law;
+          law.eps_n            = pair_penalty(s, m);
+          law.eps_t            = tangential_ratio * law.eps_n;
+          law.mu               = friction_coefficient;
+          law.active_tolerance = tol;
+          law.segment_degree   = segment_degree;
+          BilinearFace<AD> as, am;
+          ad_faces(s, m, as, am);
+          std::array<AD, 24> r;
+          const std::size_t  first_point = contact_points.size();
+          contact_pair_residual(as, am, s.x_old, m.x_old, slave_history[p.first], law, r, &contact_points);
+          for (std::size_t k = first_point; k < contact_points.size(); ++k)
+            {
+              contact_points[k].boundary   = s.boundary;
+              contact_points[k].slave_face = p.first;
+            }
+          gather(s, m);
+          for (unsigned int i = 0; i < 24; ++i)
+            {
+              R[i] = r[i].val();
+              for (unsigned int j = 0; j < 24; ++j)
+                K(i, j) = r[i].size() > 0 ? r[i].dx(j) : 0.;
+            }
+          distribute(dofs, constrained, R, &K, matrix, rhs, residual);
+        }
+      return true;
+    }
+
+    void
+    MortarCoupling::commit_step(const SolidSystem<3> &system)
+    {
+      const MPI_Comm comm = system.mpi_communicator;
+      {
+        TrilinosWrappers::MPI::Vector offset(system.locally_owned_dofs, comm), u(system.locally_owned_dofs, comm);
+        offset = system.reference_shift;
+        u      = system.solution;
+        offset += u;
+        committed_offset = offset;
+      }
+      if (type != Type::contact || friction_coefficient == 0.)
+        return;
+      // Lumped L2 projection of the tangential traction to the slave nodes.
+      TrilinosWrappers::MPI::Vector h(system.locally_owned_dofs, comm);
+      TrilinosWrappers::MPI::Vector num, den;
+      num.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm, true);
+      den.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm, true);
+      for (const auto &cp : contact_points)
+        {
+          const auto &face = slave_faces[cp.slave_face];
+          const auto  N    = shape(cp.slave_xi);
+          for (unsigned int a = 0; a < 4; ++a)
+            {
+              for (unsigned int d = 0; d < 3; ++d)
+                num[face.dofs[3 * a + d]] += cp.weight * N[a] * cp.tangential[d];
+              den[face.dofs[3 * a]] += cp.weight * N[a];
+            }
+        }
+      num.compress(VectorOperation::add);
+      den.compress(VectorOperation::add);
+      for (const auto &node : system.nodes)
+        if (node.owned && den[node.dofs[0]] > 0.)
+          for (unsigned int d = 0; d < 3; ++d)
+            h[node.dofs[d]] = num[node.dofs[d]] / den[node.dofs[0]];
+      h.compress(VectorOperation::insert);
+      history.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm);
+      history = h;
+    }
+
+    void
+    MortarCoupling::nodal_fields(const SolidSystem<3> &          system,
+                                 TrilinosWrappers::MPI::Vector &traction,
+                                 TrilinosWrappers::MPI::Vector &state) const
+    {
+      const MPI_Comm                comm = system.mpi_communicator;
+      TrilinosWrappers::MPI::Vector num_t, num_s, den;
+      num_t.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm, true);
+      num_s.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm, true);
+      den.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm, true);
+      for (const auto &cp : contact_points)
+        {
+          const auto &face = slave_faces[cp.slave_face];
+          const auto  N    = shape(cp.slave_xi);
+          for (unsigned int a = 0; a < 4; ++a)
+            {
+              const double w = cp.weight * N[a];
+              for (unsigned int d = 0; d < 3; ++d)
+                num_t[face.dofs[3 * a + d]] += w * (-cp.pressure * cp.normal[d] + cp.tangential[d]);
+              num_s[face.dofs[3 * a]] += w * cp.gap;
+              num_s[face.dofs[3 * a + 1]] += w * cp.pressure;
+              num_s[face.dofs[3 * a + 2]] += w * (cp.slip ? 1. : 0.);
+              den[face.dofs[3 * a]] += w;
+            }
+        }
+      num_t.compress(VectorOperation::add);
+      num_s.compress(VectorOperation::add);
+      den.compress(VectorOperation::add);
+      TrilinosWrappers::MPI::Vector t(system.locally_owned_dofs, comm), s(system.locally_owned_dofs, comm);
+      for (const auto &node : system.nodes)
+        if (node.owned && den[node.dofs[0]] > 0.)
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              t[node.dofs[d]] = num_t[node.dofs[d]] / den[node.dofs[0]];
+              s[node.dofs[d]] = num_s[node.dofs[d]] / den[node.dofs[0]];
+            }
+      t.compress(VectorOperation::insert);
+      s.compress(VectorOperation::insert);
+      traction.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm);
+      state.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm);
+      traction = t;
+      state    = s;
+    }
+
+    void
+    MortarCoupling::output_fields(const SolidSystem<3> &system, std::vector<OutputField> &fields) const
+    {
+      if (type != Type::contact)
+        return;
+      OutputField traction, state;
+      nodal_fields(system, traction.values, state.values);
+      std::string name = this->name.empty() ? "contact" : this->name;
+      std::replace(name.begin(), name.end(), ' ', '_');
+      traction.component_names = std::vector<std::string>(3, name + "_traction");
+      state.component_names    = {name + "_gap", name + "_pressure", name + "_slip"};
+      fields.push_back(std::move(traction));
+      fields.push_back(std::move(state));
+    }
+
+    double
+    MortarCoupling::normal_force(const std::set<types::boundary_id> &ids, const MPI_Comm comm) const
+    {
+      double f = 0.;
+      for (const auto &cp : contact_points)
+        if (ids.empty() || ids.count(cp.boundary))
+          f += cp.weight * cp.pressure;
+      return Utilities::MPI::sum(f, comm);
+    }
+
+    Tensor<1, 3>
+    MortarCoupling::total_force(const std::set<types::boundary_id> &ids, const MPI_Comm comm) const
+    {
+      Tensor<1, 3> f;
+      for (const auto &cp : contact_points)
+        if (ids.empty() || ids.count(cp.boundary))
+          f += cp.weight * (-cp.pressure * cp.normal + cp.tangential);
+      return Utilities::MPI::sum(f, comm);
+    }
+
+    double
+    MortarCoupling::max_penetration(const MPI_Comm comm) const
+    {
+      double g = 0.;
+      for (const auto &cp : contact_points)
+        g = std::max(g, -cp.gap);
+      return Utilities::MPI::max(g, comm);
+    }
+
+    std::string
+    MortarCoupling::report(const SolidSystem<3> &system) const
+    {
+      const MPI_Comm comm = system.mpi_communicator;
+      std::ostringstream out;
+      out << std::setprecision(4);
+      if (type == Type::tying)
+        {
+          out << "tying, " << Utilities::MPI::sum(tying_points.size(), comm) << " mortar points";
+          return out.str();
+        }
+      unsigned int n_slip = 0;
+      for (const auto &cp : contact_points)
+        n_slip += cp.slip ? 1 : 0;
+      out << "contact, " << Utilities::MPI::sum(contact_points.size(), comm) << " active points ("
+          << Utilities::MPI::sum(n_slip, comm) << " slipping), max penetration "
+          << max_penetration(comm) << " mm, normal force " << normal_force({}, comm) << " N";
+      return out.str();
+    }
+
+    namespace
+    {
+      const bool registered = []() {
+        CouplingFactory<3>::register_kind(
+          "mortar",
+          [](ParameterHandler &prm) { MortarCoupling::declare_parameters(prm); },
+          [](ParameterHandler &prm) {
+            auto c = std::make_unique<MortarCoupling>();
+            c->parse_parameters(prm);
+            return std::unique_ptr<Coupling<3>>(std::move(c));
+          });
+        return true;
+      }();
+    } // namespace
+  } // namespace contact
+} // namespace evar

@@ -1,0 +1,218 @@
+#pragma once
+
+#include <deal.II/base/bounding_box.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <contact/contact_kernel.h>
+#include <modules/solid_system.h>
+
+#include <array>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace evar
+{
+  namespace contact
+  {
+    using namespace dealii;
+
+    /**
+     * A trilinear (Q1) boundary face of a body as the coupling sees it, on
+     * the rank that owns its cell or on a rank that received it. Vertices in
+     * the face's own order, reordered if needed so that (t0 x t1) of the
+     * bilinear map points out of the body. dofs[3 v + d]: component d at
+     * vertex v.
+     */
+    struct SurfaceFace
+    {
+      std::array<types::global_dof_index, 12> dofs;
+      std::array<Point<3>, 4>                 X;     // stress-free reference positions
+      std::array<Point<3>, 4>                 x;     // current positions
+      std::array<Point<3>, 4>                 x_old; // current positions at the last converged step
+      std::array<bool, 12>                    constrained{};
+      types::material_id                      body     = 0;
+      types::boundary_id                      boundary = 0;
+      double                                  youngs_modulus = 0.; // of its body (MPa)
+      double                                  size = 0.; // sqrt of the reference area (mm)
+
+      /** Identity of the face within a run (its four vertices' first dofs). */
+      std::array<types::global_dof_index, 4>
+      key() const;
+      /** Current bounding box, grown by half the face size on every side. */
+      BoundingBox<3>
+      search_box() const;
+
+      static constexpr unsigned int n_doubles = 12 * 5 + 4;
+      void
+      pack(std::vector<double> &buffer) const;
+      void
+      unpack(const double *data);
+    };
+
+    /**
+     * Mortar coupling of a slave surface to a master surface (METHOD (E3)-(E5)),
+     * a core Coupling of the SolidSystem:
+     *
+     * - Type = tying: the current positions of slave and master are tied,
+     *   x_s(xi) - x_m(eta) = d_0 at the mortar integration points found in the
+     *   configuration when the coupling is set up (d_0 = the offset there, zero
+     *   for coincident surfaces), enforced by a penalty on the mortar integral
+     *   W = eps/2 int_{Gamma_s} |x_s - x_m - d_0|^2 dA. Tying current positions
+     *   keeps tied points tied when a body's reference configuration changes
+     *   later (stent predeformation). The penalty form is linear, its tangent is
+     *   constant and exact, it passes the patch test exactly (a constant traction
+     *   gives a constant jump t/eps that a linear field reproduces) and it does
+     *   not clash with morphing or Dirichlet constraints on the same nodes, which
+     *   condensed dual-mortar constraints would (a dof cannot be a slave of two
+     *   constraints).
+     *
+     * - Type = contact: frictional contact of the slave surface against the
+     *   master surface at finite deformation and large sliding. Segment-based
+     *   mortar integration in the current configuration (auxiliary plane,
+     *   clipping, triangles; contact/mortar_segment.h). At each integration
+     *   point: gap g = (x_m(eta) - x_s(xi)) . n with n the slave's outward unit
+     *   normal, normal penalty p = eps_n <-g> (E4); Coulomb friction (E5) by a
+     *   tangential penalty and return map: trial t_tr = P_n t_old(xi) - eps_t P_n
+     *   [(x_s - x_s,old)(xi) - (x_m - x_m,old)(eta)], stick if |t_tr| <= mu p,
+     *   else t = mu p t_tr / |t_tr|. The history t_old is the tangential traction of
+     *   the last converged step, projected (lumped L2) to the slave nodes.
+     *   Slave traction -p n + t, the master takes the opposite. The residual of
+     *   each slave-master face pair is evaluated with Sacado forward AD over the
+     *   24 nodal coordinates, including the dependence of the segments, the
+     *   projections and the normal on them, so the tangent is the exact
+     *   derivative of the discrete residual (quadratic Newton away from
+     *   stick/slip and contact-set switches).
+     *
+     * Penalty: eps = (Penalty factor) x E_min / h, E_min the smaller Young's
+     * modulus of the two bodies (small-strain value of their laws), h the slave
+     * face size (sqrt of its reference area); a positive 'Penalty' overrides.
+     * Tangential eps_t = (Tangential penalty ratio) x eps.
+     *
+     * Search: each face's current bounding box grown by half its size on every
+     * side; a Boost.Geometry R-tree over the master boxes, rebuilt at every
+     * assembly, is queried with the slave boxes. No radius to tune: a pair whose
+     * boxes are more than half a face apart cannot be in contact at penalty
+     * penetrations, which are a small fraction of an element.
+     *
+     * Parallel: slave faces are those of locally owned cells. Every rank gathers
+     * the bounding box of its slave faces (one box per rank, all_gather); each
+     * rank sends its locally owned master faces that meet another rank's box to
+     * that rank (point to point, some_to_some) with positions, dofs and which of
+     * their dofs are constrained. The slave rank assembles the pair and writes
+     * master rows through the system's writable coupled rows. No rank holds more
+     * than the master faces near its own slave faces.
+     *
+     * Signorini mode (METHOD 4.3): if the slave body is fully prescribed, its
+     * rows are constrained and skipped, and the same machinery leaves only the
+     * master side unknown; nothing to switch.
+     *
+     * Limits: Q1 faces (Finite element degree = 1).
+     */
+    class MortarCoupling : public Coupling<3>
+    {
+    public:
+      enum class Type
+      {
+        tying,
+        contact
+      };
+
+      static void
+      declare_parameters(ParameterHandler &prm);
+      void
+      parse_parameters(ParameterHandler &prm);
+
+      bool
+      prepare(const SolidSystem<3> &system, const AffineConstraints<double> &constraints) override;
+      void
+      add_coupled_dofs(const SolidSystem<3> &system, IndexSet &dofs) const override;
+      void
+      add_sparsity_entries(const SolidSystem<3> &system, TrilinosWrappers::SparsityPattern &sp) const override;
+      bool
+      assemble(const SolidSystem<3> &           system,
+               const AffineConstraints<double> &constraints,
+               const AffineConstraints<double> &zero_constraints,
+               TrilinosWrappers::SparseMatrix * matrix,
+               TrilinosWrappers::MPI::Vector &  rhs,
+               TrilinosWrappers::MPI::Vector &  residual) override;
+      void
+      commit_step(const SolidSystem<3> &system) override;
+      std::string
+      report(const SolidSystem<3> &system) const override;
+      /** contact: '<name>_traction' (vector) and '<name>_gap', '_pressure', '_slip'. */
+      void
+      output_fields(const SolidSystem<3> &system, std::vector<OutputField> &fields) const override;
+
+      /** Sum over all ranks of int p_n dA over slave faces with these boundary ids (all if empty) (N). */
+      double
+      normal_force(const std::set<types::boundary_id> &slave_boundaries, const MPI_Comm comm) const;
+      /** Sum over all ranks of the contact force on the slave, int (-p n + t) dA (N). */
+      Tensor<1, 3>
+      total_force(const std::set<types::boundary_id> &slave_boundaries, const MPI_Comm comm) const;
+      /** Largest penetration max(-g_n, 0) over all ranks (mm). */
+      double
+      max_penetration(const MPI_Comm comm) const;
+
+      /** Integration points of the last assembly on this rank (contact). */
+      const std::vector<ContactPoint> &
+      points() const
+      {
+        return contact_points;
+      }
+
+      /**
+       * Nodal fields (lumped L2 projection of the point values onto the slave
+       * nodes; ghosted vectors of the system's dof layout): traction -p n + t,
+       * and (gap, pressure, slip indicator) in components (0, 1, 2).
+       */
+      void
+      nodal_fields(const SolidSystem<3> &          system,
+                   TrilinosWrappers::MPI::Vector &traction,
+                   TrilinosWrappers::MPI::Vector &state) const;
+
+      Type                          type = Type::contact;
+      std::set<types::boundary_id>  slave_boundaries, master_boundaries;
+      double                        penalty_factor  = 100.;
+      double                        penalty         = 0.; // > 0: overrides the scaled value
+      double                        friction_coefficient = 0.;
+      double                        tangential_ratio = 1.;
+      unsigned int                  segment_degree  = 4;
+
+    private:
+      struct TyingPoint
+      {
+        unsigned int                           slave_face;
+        std::array<types::global_dof_index, 4> master_key;
+        Tensor<1, 2>                           slave_xi, master_xi;
+        double                                 weight;
+        Tensor<1, 3>                           offset;
+      };
+
+      void
+      update_slave_faces(const SolidSystem<3> &system, const AffineConstraints<double> &constraints);
+      void
+      exchange_master_faces(const SolidSystem<3> &system, const AffineConstraints<double> &constraints);
+      double
+      pair_penalty(const SurfaceFace &slave, const SurfaceFace &master) const;
+      void
+      setup_tying();
+
+      bool                                              initialized = false;
+      std::vector<std::pair<typename DoFHandler<3>::active_cell_iterator, unsigned int>> slave_cells;
+      std::vector<SurfaceFace>                          slave_faces;
+      std::vector<std::array<Tensor<1, 3>, 4>>          slave_history; // t_old at the slave face vertices
+      std::vector<SurfaceFace>                          master_faces; // near this rank's slave faces
+      std::map<std::array<types::global_dof_index, 4>, unsigned int> master_index;
+      std::set<std::pair<unsigned int, std::array<types::global_dof_index, 4>>> pairs;
+      mutable std::set<std::pair<unsigned int, std::array<types::global_dof_index, 4>>> previous_pairs; // in the pattern
+      std::vector<TyingPoint>                           tying_points;
+      std::vector<ContactPoint>                         contact_points;
+      TrilinosWrappers::MPI::Vector                     committed_offset; // X_mesh -> x at the last converged step
+      TrilinosWrappers::MPI::Vector                     history;          // nodal t_old (ghosted)
+    };
+  } // namespace contact
+} // namespace evar

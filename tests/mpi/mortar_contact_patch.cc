@@ -1,0 +1,211 @@
+// Issue 6, acceptance 2, 4 (block friction) and 6: the frictionless contact
+// patch test on non-matching meshes transmits a uniform pressure; a pressed
+// block stays stuck below mu N and slides with a tangential force of mu N
+// above it; 1 and 2 ranks agree.
+#include <deal.II/base/mpi.h>
+
+#include <gtest/gtest.h>
+
+#include "../contact_test_tools.h"
+#include "../test_utilities.h"
+
+#include <cmath>
+#include <iostream>
+
+using namespace dealii;
+using namespace evar;
+
+namespace
+{
+  bool
+  root()
+  {
+    return Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  }
+
+  // Lower block [0,1]^2 x [0,1] (body 1), upper block [0,1]^2 x [1,2]
+  // (body 2), non-matching, touching at z = 1 with zero gap. Ids: x = 0: 1,
+  // y = 0: 2, z = 0: 3, z = 2: 4, lower top (master): 5, upper bottom
+  // (slave): 6, upper x = 0 face: 7, x = 1: 8, y = 1: 9.
+  void
+  two_blocks(Triangulation<3> &tria)
+  {
+    test_tools::make_blocks(tria,
+                            {{Point<3>(0, 0, 0), Point<3>(1, 1, 1), {3, 3, 2}, 1},
+                             {Point<3>(0, 0, 1), Point<3>(1, 1, 2), {4, 5, 2}, 2}});
+    test_tools::set_boundary_ids(tria, [](const Point<3> &c, types::material_id m) -> types::boundary_id {
+      if (std::abs(c[0]) < 1e-12)
+        return m == 1 ? 1 : 7;
+      if (std::abs(c[1]) < 1e-12)
+        return 2;
+      if (std::abs(c[0] - 1.) < 1e-12)
+        return 8;
+      if (std::abs(c[1] - 1.) < 1e-12)
+        return 9;
+      if (std::abs(c[2]) < 1e-12)
+        return 3;
+      if (std::abs(c[2] - 2.) < 1e-12)
+        return 4;
+      if (std::abs(c[2] - 1.) < 1e-12)
+        return m == 1 ? 5 : 6;
+      return 0;
+    });
+  }
+
+  std::string
+  blocks_text(const std::string &loads, const std::string &coupling, const std::string &dirichlet,
+              const std::string &solver, const std::string &stages, const std::string &upper_law)
+  {
+    return "set Bodies = lower, upper\nset Couplings = contact\nset Output interval = 0\n"
+           "set Verbose = false\nset Output directory = contact_patch_out\n"
+           "subsection Body lower\n set Material id = 1\n subsection neo-Hooke\n  set c = 0.5\n"
+           "  set beta = 2\n end\nend\n"
+           "subsection Body upper\n set Material id = 2\n subsection neo-Hooke\n" + upper_law +
+           " end\nend\n" +
+           loads + "subsection Coupling contact\n set Type = contact\n set Slave boundary ids = 6\n"
+                   " set Master boundary ids = 5\n" + coupling + "end\n"
+           "subsection Dirichlet boundary conditions\n" + dirichlet + "end\n"
+           "subsection Linear solver\n set Type = " + solver + "\nend\n"
+           "subsection Nonlinear solver\n set Relative residual tolerance = 1e-12\n"
+           " set Relative increment tolerance = 1e-12\n set Absolute residual tolerance = 1e-14\n"
+           " set Maximum iterations = 30\nend\n" + stages;
+  }
+
+  // Frictionless, different materials, rollers on the four sides (confined
+  // compression) and a dead pressure on the top: the homogeneous uniaxial
+  // strain state of each block, the upper shifted down by the uniform
+  // penetration p / eps, is the exact solution.
+  std::string
+  patch_text(const std::string &solver)
+  {
+    return blocks_text("set Loads = top\nsubsection Load top\n set Type = traction\n set Boundary ids = 4\n"
+                       " set Value = -0.05*t\n set Unit = MPa\n set Direction = 0, 0, 1\nend\n",
+                       "", " set Fixed components = 1: x, 7: x, 8: x, 2: y, 9: y, 3: z\n", solver,
+                       "set Stages = load\nsubsection Stage load\n set End time = 1\n"
+                       " set Number of steps = 2\nend\n",
+                       "  set c = 0.3\n  set beta = 0.5\n");
+  }
+
+  // Friction: pressed by a dead pressure, then the upper block's x = 0 face
+  // is pushed (prescribed u_x) or loaded by a dead shear traction on its top.
+  std::string
+  friction_text(const std::string &solver, const bool push, const double shear_ratio)
+  {
+    const double p0 = 0.05, mu = 0.3;
+    std::string  loads =
+      "set Loads = press" + std::string(push ? "" : ", shear") +
+      "\nsubsection Load press\n set Type = traction\n set Boundary ids = 4\n"
+      " set Value = -" + std::to_string(p0) + "*min(t, 1)\n set Unit = MPa\n set Direction = 0, 0, 1\nend\n";
+    if (!push)
+      loads += "subsection Load shear\n set Type = traction\n set Boundary ids = 4\n set Value = " +
+               std::to_string(shear_ratio * mu * p0) +
+               "*max(t - 1, 0)\n set Unit = MPa\n set Direction = 1, 0, 0\nend\n";
+    const std::string dirichlet =
+      " set Fixed components = 1: x, 2: y, 3: z\n" +
+      std::string(push ? " set Prescribed boundary ids = 7\n set Prescribed components = x\n"
+                         " set Prescribed displacement = 0.1*max(t - 1, 0); 0; 0\n" :
+                         "");
+    return blocks_text(loads, " set Friction coefficient = 0.3\n", dirichlet, solver,
+                       "set Stages = press, shear\nsubsection Stage press\n set End time = 1\n"
+                       " set Number of steps = 2\nend\nsubsection Stage shear\n set End time = 2\n"
+                       " set Number of steps = 10\nend\n",
+                       "  set c = 0.5\n  set beta = 2\n");
+  }
+} // namespace
+
+TEST(MortarContact, PatchTestTransmitsUniformPressure)
+{
+  Simulation sim(MPI_COMM_WORLD, patch_text("direct"), true);
+  sim.mesh_builder = two_blocks;
+  sim.run();
+  const auto &c = test_tools::coupling(sim, "contact");
+  double      sum = 0., n = 0.;
+  for (const auto &p : c.points())
+    {
+      sum += p.pressure;
+      n += 1.;
+    }
+  const double mean = Utilities::MPI::sum(sum, MPI_COMM_WORLD) / Utilities::MPI::sum(n, MPI_COMM_WORLD);
+  double       spread = 0.;
+  for (const auto &p : c.points())
+    spread = std::max(spread, std::abs(p.pressure - mean));
+  spread = Utilities::MPI::max(spread, MPI_COMM_WORLD) / mean;
+  const double force = c.normal_force({}, MPI_COMM_WORLD);
+  if (root())
+    std::cout << "contact points " << Utilities::MPI::sum(n, MPI_COMM_WORLD) << ", mean pressure " << mean
+              << " MPa, max |p - mean| / mean = " << spread << ", normal force " << force
+              << " N, max penetration " << c.max_penetration(MPI_COMM_WORLD) << " mm" << '\n';
+  EXPECT_LT(spread, 1e-6);
+  // Dead load 0.05 MPa on the 1 mm^2 top: the contact carries it all.
+  EXPECT_NEAR(force, 0.05, 1e-9);
+}
+
+TEST(MortarContact, BlockSticksBelowMuNAndSlidesAtMuN)
+{
+  // Shear traction of 0.3 mu N: every point sticks, the contact carries it.
+  // (Rollers under the lower block let both blocks, of the same law, expand
+  // alike under the pressure, so pressing alone makes no slip.)
+  {
+    Simulation sim(MPI_COMM_WORLD, friction_text("direct", false, 0.3), true);
+    sim.mesh_builder = two_blocks;
+    sim.run();
+    const auto &c = test_tools::coupling(sim, "contact");
+    unsigned int slipping = 0;
+    for (const auto &p : c.points())
+      {
+        slipping += p.slip ? 1 : 0;
+      }
+    slipping                = Utilities::MPI::sum(slipping, MPI_COMM_WORLD);
+    const Tensor<1, 3> f    = c.total_force({}, MPI_COMM_WORLD);
+    if (root())
+      std::cout << "stick case: contact force on the block " << f << " N, slipping points " << slipping
+                << '\n';
+    EXPECT_EQ(slipping, 0u);
+    EXPECT_NEAR(-f[0], 0.3 * 0.3 * 0.05, 1e-9);
+    EXPECT_NEAR(-f[2], -0.05, 1e-9);
+  }
+  // Pushed by 0.1 mm (far beyond the elastic stick displacement): every
+  // point slips and the tangential force is mu N.
+  {
+    Simulation sim(MPI_COMM_WORLD, friction_text("direct", true, 0.), true);
+    sim.mesh_builder = two_blocks;
+    sim.run();
+    const auto &c = test_tools::coupling(sim, "contact");
+    unsigned int slipping = 0, n = 0;
+    for (const auto &p : c.points())
+      {
+        slipping += p.slip ? 1 : 0;
+        n += p.pressure > 0. ? 1 : 0;
+      }
+    slipping             = Utilities::MPI::sum(slipping, MPI_COMM_WORLD);
+    n                    = Utilities::MPI::sum(n, MPI_COMM_WORLD);
+    const Tensor<1, 3> f = c.total_force({}, MPI_COMM_WORLD);
+    const double       N = c.normal_force({}, MPI_COMM_WORLD);
+    if (root())
+      std::cout << "slide case: contact force on the block " << f << " N, normal force " << N
+                << " N, |F_t| / (mu N) = " << std::abs(f[0]) / (0.3 * N) << ", slipping " << slipping
+                << " of " << n << " points" << '\n';
+    EXPECT_EQ(slipping, n);
+    EXPECT_NEAR(std::abs(f[0]) / (0.3 * N), 1., 1e-2);
+    EXPECT_LT(f[0], 0.); // friction on the block opposes the push
+  }
+}
+
+TEST(MortarContact, SameResultOnOneAndTwoRanks)
+{
+  for (const bool push : {false, true})
+    {
+      Simulation parallel(MPI_COMM_WORLD, friction_text("AMG-GMRES", push, 0.5), true);
+      parallel.mesh_builder = two_blocks;
+      parallel.run();
+      Simulation serial(MPI_COMM_SELF, friction_text("AMG-GMRES", push, 0.5), true);
+      serial.mesh_builder = two_blocks;
+      serial.run();
+      const double diff = test_tools::relative_difference(parallel.system(), serial.system(), MPI_COMM_WORLD);
+      if (root())
+        std::cout << (push ? "slide" : "stick") << " case, ranks "
+                  << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
+                  << ": max |u_N - u_1| / max |u_1| = " << diff << '\n';
+      EXPECT_LT(diff, 1e-8);
+    }
+}
