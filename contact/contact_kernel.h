@@ -1,14 +1,21 @@
 #pragma once
-// The frictional penalty contact residual of one slave/master face pair
-// (METHOD (E4), (E5)), templated on the number type so that the coupling
-// differentiates it with Sacado and the tests check it against differences.
+// Mortar penalty contact at slave nodes (METHOD (E4), (E5)): the mortar
+// integrals of one slave/master face pair, differentiated with Sacado with
+// respect to the pair's 24 nodal coordinates, and the nodal contact law that
+// combines the pairs around a slave node into its weighted gap, pressure and
+// friction traction, differentiated with respect to every coordinate those
+// pairs touch.
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
+#include <deal.II/base/types.h>
+#include <deal.II/lac/full_matrix.h>
 
+#include <Sacado.hpp>
 #include <contact/mortar_segment.h>
 
 #include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace evar
@@ -17,120 +24,242 @@ namespace evar
   {
     using namespace dealii;
 
-    /** Output of one mortar integration point of a contact coupling. */
+    /** Number type of the pair integrals: derivatives by the pair's 24 coordinates. */
+    using PairAD = Sacado::Fad::DFad<double>; // deal.II tensors support DFad, not SFad
+    /** Number type of the nodal law: derivatives by the coordinates of all pairs around a node. */
+    using NodeAD = Sacado::Fad::DFad<double>;
+
+    /** State of one slave node in contact (owned by this rank). */
     struct ContactPoint
     {
-      Point<3>           x;                 // current position on the slave surface
-      double             weight   = 0.;     // current area (mm^2)
-      double             gap      = 0.;     // g_n (mm), < 0 = penetration
-      double             pressure = 0.;     // p_n >= 0 (MPa)
-      Tensor<1, 3>       normal;            // slave outward normal
-      Tensor<1, 3>       tangential;        // tangential traction on the slave (MPa)
-      bool               slip     = false;
-      types::boundary_id boundary = 0;      // of the slave face
-      unsigned int       slave_face = 0;    // local slave face index
-      Tensor<1, 2>       slave_xi;
+      std::array<types::global_dof_index, 3> dofs{};
+      Point<3>     x;               // current position of the node
+      double       weight = 0.;     // nodal mortar area A_j = int N_j dA (mm^2)
+      double       gap    = 0.;     // weighted gap g_j = int N_j g dA / A_j (mm), < 0: penetration
+      double       pressure = 0.;   // p_j >= 0 (MPa)
+      Tensor<1, 3> normal;          // unit nodal normal (slave outward)
+      Tensor<1, 3> weighted_normal; // int N_j n dA (mm^2)
+      Tensor<1, 3> tangential;      // tangential traction on the slave (MPa)
+      bool         slip = false;
+      /** A_j split by the boundary id of the slave faces around the node. */
+      std::vector<std::pair<types::boundary_id, double>> areas;
+      types::boundary_id boundary = 0; // of the first slave face around the node
     };
 
-    /** Penalty law of a contact pair. */
+    /** Penalty law of a contact node. */
     struct PairLaw
     {
       double       eps_n = 0.;  // normal penalty (MPa/mm)
       double       eps_t = 0.;  // tangential penalty (MPa/mm)
       double       mu    = 0.;  // Coulomb coefficient
-      double       active_tolerance = 0.; // a point is active if g <= this (mm)
+      double       active_tolerance = 0.; // a node is active if g_j <= this (mm)
       unsigned int segment_degree = 4;
     };
 
     /**
-     * Residual contribution r (slave dofs 0..11, master 12..23, vertex-major)
-     * of the contact of slave face @p s against master face @p m at their
-     * current positions: at each mortar point (segment_integration_points)
-     * the gap g = (x_m - x_s) . n (n the slave's outward unit normal at xi),
-     * p = -eps_n g where g <= active_tolerance, and with mu > 0 the
-     * tangential traction by the return map from the trial
-     * t_tr = P_n t_old(xi) - eps_t P_n [(x_s - x_s,old)(xi) - (x_m - x_m,old)(eta)],
-     * stick |t_tr| <= mu p, slip t = mu p t_tr / |t_tr|; t_old is the
-     * slave-vertex history interpolated bilinearly. r_s += int N_s (p n - t),
-     * r_m -= int N_m (p n - t). Active points are appended to @p points
-     * (slave_face left 0) if given.
+     * Mortar integrals of a slave face s against a master face m over their
+     * overlap (segment_integration_points), for each slave vertex a:
+     *   gap[a]    = int N_a g dA,  g = (x_m(eta) - x_s(xi)) . n,
+     *   area[a]   = int N_a dA,
+     *   normal[a] = int N_a n dA,
+     *   slip[a]   = int N_a [(x_s - x_s,old)(xi) - (x_m - x_m,old)(eta)] dA,
+     *   phi[a][b] = int N_a Nhat_b n dA,  psi[a][b] = int N_a Nhat_b dA,
+     * with Nhat_b = N^s_b for b < 4 and -N^m_{b-4} for b >= 4 and n the
+     * slave's outward unit normal at xi. The residual of a nodal pressure p
+     * and traction t at vertex a is r_{3b+d} = p phi[a][b][d] - t_d psi[a][b].
      */
     template <typename Number>
-    void
-    contact_pair_residual(const BilinearFace<Number> &               s,
-                          const BilinearFace<Number> &               m,
-                          const std::array<Point<3>, 4> &            s_old,
-                          const std::array<Point<3>, 4> &            m_old,
-                          const std::array<Tensor<1, 3>, 4> &        history,
-                          const PairLaw &                            law,
-                          std::array<Number, 24> &                   r,
-                          std::vector<ContactPoint> *                points)
+    struct PairIntegrals
     {
-      using internal::value;
-      for (auto &v : r)
-        v = 0.;
-      const auto pts = segment_integration_points(s, m, law.segment_degree);
+      std::array<Number, 4>                              gap, area;
+      std::array<Tensor<1, 3, Number>, 4>                normal, slip;
+      std::array<std::array<Tensor<1, 3, Number>, 8>, 4> phi;
+      std::array<std::array<Number, 8>, 4>               psi;
+      bool                                               overlap = false;
+    };
+
+    template <typename Number>
+    void
+    pair_integrals(const BilinearFace<Number> &   s,
+                   const BilinearFace<Number> &   m,
+                   const std::array<Point<3>, 4> &s_old,
+                   const std::array<Point<3>, 4> &m_old,
+                   const unsigned int             degree,
+                   PairIntegrals<Number> &        out)
+    {
+      for (unsigned int a = 0; a < 4; ++a)
+        {
+          out.gap[a]    = 0.;
+          out.area[a]   = 0.;
+          out.normal[a] = Tensor<1, 3, Number>();
+          out.slip[a]   = Tensor<1, 3, Number>();
+          for (unsigned int b = 0; b < 8; ++b)
+            {
+              out.phi[a][b] = Tensor<1, 3, Number>();
+              out.psi[a][b] = 0.;
+            }
+        }
+      const auto pts = segment_integration_points(s, m, degree);
+      out.overlap    = !pts.empty();
       for (const auto &q : pts)
         {
           const Tensor<1, 3, Number> xs = s.point(q.slave_xi), xm = m.point(q.master_xi);
           const Tensor<1, 3, Number> n  = s.unit_normal(q.slave_xi);
           const Number               g  = (xm - xs) * n;
-          if (value(g) > law.active_tolerance)
-            continue;
-          const Number pn = -law.eps_n * g;
-          const auto   Ns = BilinearFace<Number>::shape_values(q.slave_xi);
-          const auto   Nm = BilinearFace<Number>::shape_values(q.master_xi);
-
-          ContactPoint cp;
-          for (unsigned int d = 0; d < 3; ++d)
+          const auto                 Ns = BilinearFace<Number>::shape_values(q.slave_xi);
+          const auto                 Nm = BilinearFace<Number>::shape_values(q.master_xi);
+          Tensor<1, 3, Number>       du;
+          for (unsigned int b = 0; b < 4; ++b)
+            for (unsigned int d = 0; d < 3; ++d)
+              du[d] += Ns[b] * (s.x[b][d] - s_old[b][d]) - Nm[b] * (m.x[b][d] - m_old[b][d]);
+          for (unsigned int a = 0; a < 4; ++a)
             {
-              cp.x[d]      = value(xs[d]);
-              cp.normal[d] = value(n[d]);
-            }
-          cp.slave_xi[0] = value(q.slave_xi[0]);
-          cp.slave_xi[1] = value(q.slave_xi[1]);
-          cp.weight      = value(q.weight);
-          cp.gap         = value(g);
-          cp.pressure    = value(pn);
-
-          Tensor<1, 3, Number> t; // tangential traction on the slave
-          if (law.mu > 0. && value(pn) >= 0.)
-            {
-              Tensor<1, 3, Number> slip, t_old;
-              for (unsigned int a = 0; a < 4; ++a)
-                for (unsigned int d = 0; d < 3; ++d)
-                  {
-                    slip[d] += Ns[a] * (s.x[a][d] - s_old[a][d]) - Nm[a] * (m.x[a][d] - m_old[a][d]);
-                    t_old[d] += Ns[a] * history[a][d];
-                  }
-              const Number               sn      = slip * n;
-              const Number               tn      = t_old * n;
-              const Tensor<1, 3, Number> t_trial = (t_old - tn * n) - law.eps_t * (slip - sn * n);
-              const Number               norm2   = t_trial * t_trial;
-              const double               limit   = law.mu * value(pn);
-              if (value(norm2) <= limit * limit)
-                t = t_trial;
-              else
-                {
-                  const Number scale = law.mu * pn / std::sqrt(norm2);
-                  t                  = scale * t_trial;
-                  cp.slip            = true;
-                }
+              const Number wN = q.weight * Ns[a];
+              out.gap[a] += wN * g;
+              out.area[a] += wN;
               for (unsigned int d = 0; d < 3; ++d)
-                cp.tangential[d] = value(t[d]);
-            }
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              const Number f = q.weight * (pn * n[d] - t[d]);
-              for (unsigned int a = 0; a < 4; ++a)
                 {
-                  r[3 * a + d] += Ns[a] * f;
-                  r[12 + 3 * a + d] -= Nm[a] * f;
+                  out.normal[a][d] += wN * n[d];
+                  out.slip[a][d] += wN * du[d];
+                }
+              for (unsigned int b = 0; b < 4; ++b)
+                {
+                  const Number ws = wN * Ns[b], wm = wN * Nm[b];
+                  out.psi[a][b] += ws;
+                  out.psi[a][4 + b] -= wm;
+                  for (unsigned int d = 0; d < 3; ++d)
+                    {
+                      out.phi[a][b][d] += ws * n[d];
+                      out.phi[a][4 + b][d] -= wm * n[d];
+                    }
                 }
             }
-          if (points)
-            points->push_back(cp);
         }
+    }
+
+    /** One pair around a slave node: its integrals, the node's vertex a in the slave face, and
+        the positions of the pair's 24 coordinates among the node's variables. */
+    struct NodePair
+    {
+      const PairIntegrals<PairAD> *integrals = nullptr;
+      unsigned int                 a         = 0;
+      std::array<unsigned int, 24> var{};
+    };
+
+    /**
+     * Contact law of one slave node j from the pairs around it:
+     * A_j = sum area[a], g_j = sum gap[a] / A_j, active if g_j <= tolerance,
+     * p_j = -eps_n g_j (E4); with mu > 0 the nodal normal n_j = W_j / |W_j|
+     * (W_j = sum normal[a]), the weighted relative tangential increment
+     * u_j = P_n sum slip[a] / A_j and the trial traction
+     * t_tr = P_n t_old - eps_t u_j; stick if |t_tr| <= mu p_j, else
+     * t_j = mu p_j t_tr / |t_tr| (E5). Adds to R (size n_vars) and K
+     * (n_vars x n_vars) the residual sum over pairs of
+     * p_j phi[a][b][d] - t_j,d psi[a][b] and its exact derivative. Returns
+     * false (nothing added) if the node is not active.
+     */
+    inline bool
+    node_contact(const std::vector<NodePair> &pairs,
+                 const unsigned int           n_vars,
+                 const Tensor<1, 3> &         history,
+                 const PairLaw &              law,
+                 std::vector<double> &        R,
+                 FullMatrix<double> *         K,
+                 ContactPoint &               state)
+    {
+      const auto lift = [n_vars](const PairAD &v, const std::array<unsigned int, 24> &var) {
+        NodeAD r(n_vars, v.val());
+        for (unsigned int k = 0; k < 24; ++k)
+          r.fastAccessDx(var[k]) += v.dx(k);
+        return r;
+      };
+      NodeAD               G(n_vars, 0.), A(n_vars, 0.);
+      Tensor<1, 3, NodeAD> W, U;
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          W[d] = NodeAD(n_vars, 0.);
+          U[d] = NodeAD(n_vars, 0.);
+        }
+      for (const auto &p : pairs)
+        {
+          const auto &I = *p.integrals;
+          G += lift(I.gap[p.a], p.var);
+          A += lift(I.area[p.a], p.var);
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              W[d] += lift(I.normal[p.a][d], p.var);
+              U[d] += lift(I.slip[p.a][d], p.var);
+            }
+        }
+      if (!(A.val() > 0.))
+        return false;
+      const NodeAD g = G / A;
+      if (g.val() > law.active_tolerance)
+        return false;
+      const NodeAD pn = -law.eps_n * g;
+
+      const NodeAD         wn = std::sqrt(W * W);
+      Tensor<1, 3, NodeAD> n;
+      for (unsigned int d = 0; d < 3; ++d)
+        n[d] = W[d] / wn;
+      Tensor<1, 3, NodeAD> t;
+      for (unsigned int d = 0; d < 3; ++d)
+        t[d] = NodeAD(n_vars, 0.);
+      bool slip = false;
+      if (law.mu > 0. && pn.val() >= 0.)
+        {
+          Tensor<1, 3, NodeAD> u;
+          for (unsigned int d = 0; d < 3; ++d)
+            u[d] = U[d] / A;
+          const NodeAD un = u * n;
+          NodeAD       hn(n_vars, 0.);
+          for (unsigned int d = 0; d < 3; ++d)
+            hn += history[d] * n[d];
+          Tensor<1, 3, NodeAD> t_trial;
+          for (unsigned int d = 0; d < 3; ++d)
+            t_trial[d] = (history[d] - hn * n[d]) - law.eps_t * (u[d] - un * n[d]);
+          const NodeAD norm2 = t_trial * t_trial;
+          const double limit = law.mu * pn.val();
+          if (norm2.val() <= limit * limit)
+            t = t_trial;
+          else
+            {
+              const NodeAD scale = law.mu * pn / std::sqrt(norm2);
+              for (unsigned int d = 0; d < 3; ++d)
+                t[d] = scale * t_trial[d];
+              slip = true;
+            }
+        }
+
+      for (const auto &p : pairs)
+        {
+          const auto &I = *p.integrals;
+          for (unsigned int b = 0; b < 8; ++b)
+            {
+              const NodeAD psi = lift(I.psi[p.a][b], p.var);
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  const NodeAD       r   = pn * lift(I.phi[p.a][b][d], p.var) - t[d] * psi;
+                  const unsigned int row = p.var[3 * b + d];
+                  R[row] += r.val();
+                  if (K)
+                    for (unsigned int k = 0; k < n_vars; ++k)
+                      (*K)(row, k) += r.fastAccessDx(k);
+                }
+            }
+        }
+
+      state.weight   = A.val();
+      state.gap      = g.val();
+      state.pressure = pn.val();
+      state.slip     = slip;
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          state.normal[d]          = n[d].val();
+          state.weighted_normal[d] = W[d].val();
+          state.tangential[d]      = t[d].val();
+        }
+      return true;
     }
   } // namespace contact
 } // namespace evar

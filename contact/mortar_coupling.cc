@@ -12,6 +12,8 @@
 #include <iomanip>
 #include <sstream>
 #include <iostream>
+#include <limits>
+#include <cstdlib>
 
 namespace evar
 {
@@ -194,8 +196,9 @@ namespace evar
         sf.body     = cell->material_id();
         sf.boundary = face->boundary_id();
         sf.size     = std::sqrt(n.norm());
-        const auto states = system.quadrature_point_states.get_data(cell);
-        sf.youngs_modulus = youngs_modulus(*system.body(cell->material_id()).law, states[0]->fields);
+        // Small-strain modulus of the body's law at default material fields
+        // (ghost cells have no quadrature-point data).
+        sf.youngs_modulus = youngs_modulus(*system.body(cell->material_id()).law, MaterialPointFields<3>());
         return sf;
       }
 
@@ -245,16 +248,19 @@ namespace evar
                         "outer 11 and 101-105 for contact).");
       prm.declare_entry("Master boundary ids", "", Patterns::List(Patterns::Integer(0)),
                         "Boundary ids of the master surface (e.g. stent exterior 20, vessel lumen 1).");
-      prm.declare_entry("Penalty factor", "100", Patterns::Double(0.),
+      prm.declare_entry("Penalty factor", "10", Patterns::Double(0.),
                         "Penalty eps = factor x E_min / h, E_min the smaller small-strain Young's "
                         "modulus of the two bodies, h the slave face size (sqrt of its area). "
-                        "Dimensionless; the penetration is about p h / (factor E_min).");
+                        "Dimensionless; the penetration is about p h / (factor E_min), the "
+                        "largest is reported every step.");
       prm.declare_entry("Penalty", "0", Patterns::Double(0.),
                         "If > 0: the normal (and tying) penalty in MPa/mm, instead of the scaled one.");
       prm.declare_entry("Friction coefficient", "0", Patterns::Double(0.),
                         "Coulomb coefficient mu (METHOD (E5): 0.4); 0: frictionless.");
-      prm.declare_entry("Tangential penalty ratio", "1", Patterns::Double(0.),
-                        "eps_t / eps_n of the tangential (stick) penalty.");
+      prm.declare_entry("Tangential penalty ratio", "0.1", Patterns::Double(0.),
+                        "eps_t / eps_n of the tangential (stick) penalty. Stiffer sticking (ratio 1) "
+                        "made Newton cycle between stick and slip in tests/mpi/mortar_contact_patch.cc; "
+                        "0.1 converges quadratically there and gives the sliding force mu N within 1 %.");
       prm.declare_entry("Segment quadrature degree", "4", Patterns::Selection("2|4|6"),
                         "Polynomial degree integrated exactly on each mortar segment triangle.");
     }
@@ -298,24 +304,19 @@ namespace evar
           AssertThrow(system.fe.degree == 1,
                       ExcMessage("Mortar coupling '" + name +
                                  "': only Finite element degree = 1 (Q1 faces) is implemented."));
+          // Slave faces of owned and ghost cells: a slave node owned here
+          // needs every slave face around it (METHOD: weighted nodal gaps).
           slave_cells.clear();
           for (const auto &cell : system.dof_handler.active_cell_iterators())
-            if (cell->is_locally_owned())
+            if (cell->is_locally_owned() || (type == Type::contact && cell->is_ghost()))
               for (const auto f : cell->face_indices())
                 if (cell->face(f)->at_boundary() && slave_boundaries.count(cell->face(f)->boundary_id()))
                   slave_cells.emplace_back(cell, f);
         }
       slave_faces.resize(slave_cells.size());
-      slave_history.assign(slave_cells.size(), std::array<Tensor<1, 3>, 4>());
       for (unsigned int i = 0; i < slave_cells.size(); ++i)
-        {
-          slave_faces[i] = make_face(system, slave_cells[i].first, slave_cells[i].second, constraints,
-                                     committed_offset);
-          if (history.size() > 0)
-            for (unsigned int v = 0; v < 4; ++v)
-              for (unsigned int d = 0; d < 3; ++d)
-                slave_history[i][v][d] = history[slave_faces[i].dofs[3 * v + d]];
-        }
+        slave_faces[i] = make_face(system, slave_cells[i].first, slave_cells[i].second, constraints,
+                                   committed_offset);
     }
 
     void
@@ -413,9 +414,22 @@ namespace evar
           std::vector<std::pair<BoundingBox<3>, unsigned int>> hits;
           tree.query(boost::geometry::index::intersects(slave_faces[s].search_box()),
                      std::back_inserter(hits));
-          for (const auto &h : hits)
-            if (master_faces[h.second].body != slave_faces[s].body)
-              pairs.emplace(s, master_faces[h.second].key());
+          bool has_owned_node = false;
+          for (unsigned int v = 0; v < 4; ++v)
+            has_owned_node |= system.locally_owned_dofs.is_element(slave_faces[s].dofs[3 * v]);
+          if (has_owned_node)
+            for (const auto &h : hits)
+              if (master_faces[h.second].body != slave_faces[s].body)
+                pairs.emplace(s, master_faces[h.second].key());
+        }
+      pair_list.assign(pairs.begin(), pairs.end());
+      node_pairs.clear();
+      for (unsigned int k = 0; k < pair_list.size(); ++k)
+        {
+          const SurfaceFace &f = slave_faces[pair_list[k].first];
+          for (unsigned int v = 0; v < 4; ++v)
+            if (system.locally_owned_dofs.is_element(f.dofs[3 * v]))
+              node_pairs[f.dofs[3 * v]].emplace_back(k, v);
         }
       // Keep the pattern as long as it covers the current pairs.
       bool changed = false;
@@ -489,16 +503,44 @@ namespace evar
       dofs.add_indices(d.begin(), d.end());
     }
 
+    std::vector<types::global_dof_index>
+    MortarCoupling::node_variables(const std::vector<std::pair<unsigned int, unsigned int>> &around) const
+    {
+      std::vector<types::global_dof_index> d;
+      for (const auto &pa : around)
+        {
+          const auto &s = slave_faces[pair_list[pa.first].first];
+          const auto &m = master_faces[master_index.at(pair_list[pa.first].second)];
+          d.insert(d.end(), s.dofs.begin(), s.dofs.end());
+          d.insert(d.end(), m.dofs.begin(), m.dofs.end());
+        }
+      std::sort(d.begin(), d.end());
+      d.erase(std::unique(d.begin(), d.end()), d.end());
+      return d;
+    }
+
     void
     MortarCoupling::add_sparsity_entries(const SolidSystem<3> &, TrilinosWrappers::SparsityPattern &sp) const
     {
-      for (const auto &p : pairs)
+      if (type == Type::tying)
         {
-          const auto &s = slave_faces[p.first];
-          const auto &m = master_faces[master_index.at(p.second)];
-          std::vector<types::global_dof_index> d(s.dofs.begin(), s.dofs.end());
-          d.insert(d.end(), m.dofs.begin(), m.dofs.end());
-          std::sort(d.begin(), d.end());
+          for (const auto &p : pairs)
+            {
+              const auto &s = slave_faces[p.first];
+              const auto &m = master_faces[master_index.at(p.second)];
+              std::vector<types::global_dof_index> d(s.dofs.begin(), s.dofs.end());
+              d.insert(d.end(), m.dofs.begin(), m.dofs.end());
+              std::sort(d.begin(), d.end());
+              for (const auto row : d)
+                sp.add_entries(row, d.begin(), d.end(), true);
+            }
+          return;
+        }
+      // A node's pressure and friction traction couple every coordinate of
+      // the pairs around it.
+      for (const auto &node : node_pairs)
+        {
+          const auto d = node_variables(node.second);
           for (const auto row : d)
             sp.add_entries(row, d.begin(), d.end(), true);
         }
@@ -573,65 +615,131 @@ namespace evar
           return true;
         }
 
-      for (const auto &p : pairs)
+      // Mortar integrals of every pair that overlaps, with derivatives by
+      // the pair's coordinates.
+      std::vector<PairIntegrals<PairAD>> integrals(pair_list.size());
+      for (unsigned int k = 0; k < pair_list.size(); ++k)
         {
-          const SurfaceFace &s  = slave_faces[p.first];
-          const SurfaceFace &m  = master_faces[master_index.at(p.second)];
+          const SurfaceFace &s = slave_faces[pair_list[k].first];
+          const SurfaceFace &m = master_faces[master_index.at(pair_list[k].second)];
           const auto         fs = bilinear<double>(s.x), fm = bilinear<double>(m.x);
           // Only faces that face each other can touch.
           const Tensor<1, 2> centre({0.5, 0.5});
           if (fs.unit_normal(centre) * fm.unit_normal(centre) >= 0.)
             continue;
-          std::vector<MortarPoint<double>> pts;
+          BilinearFace<PairAD> as, am;
+          for (unsigned int v = 0; v < 4; ++v)
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                as.x[v][d] = PairAD(24, 3 * v + d, s.x[v][d]);
+                am.x[v][d] = PairAD(24, 12 + 3 * v + d, m.x[v][d]);
+              }
           try
             {
-              pts = segment_integration_points(fs, fm, segment_degree);
+              pair_integrals(as, am, s.x_old, m.x_old, segment_degree, integrals[k]);
             }
           catch (const std::exception &e)
             {
-              std::ostringstream msg;
-              msg << "Mortar contact '" << name << "': no mortar segments for the slave face with "
-                  << "vertices " << s.x[0] << "; " << s.x[1] << "; " << s.x[2] << "; " << s.x[3]
-                  << " and the master face " << m.x[0] << "; " << m.x[1] << "; " << m.x[2] << "; "
-                  << m.x[3] << " (badly distorted faces in this Newton iterate?): " << e.what();
               // Not collective: report, and let the system cut the step back.
-              std::cerr << msg.str() << std::endl;
+              std::cerr << "Mortar contact '" << name << "': no mortar segments for the slave face with "
+                        << "vertices " << s.x[0] << "; " << s.x[1] << "; " << s.x[2] << "; " << s.x[3]
+                        << " and the master face " << m.x[0] << "; " << m.x[1] << "; " << m.x[2] << "; "
+                        << m.x[3] << " (badly distorted faces in this Newton iterate?): " << e.what()
+                        << std::endl;
               return false;
             }
-          // Active: g <= a round-off tolerance, so that closed surfaces
-          // (g = 0 to round-off) carry stiffness from the first iteration.
-          const double tol      = 1e-10 * s.size;
-          bool         touching = false;
-          for (const auto &q : pts)
-            if ((fm.point(q.master_xi) - fs.point(q.slave_xi)) * fs.unit_normal(q.slave_xi) <= tol)
-              touching = true;
-          if (!touching)
-            continue;
+        }
 
+      // The contact law at each owned slave node.
+      std::vector<double>                  R_local;
+      FullMatrix<double>                   K_local;
+      std::vector<NodePair>                around;
+      std::map<types::global_dof_index, unsigned int> position;
+      for (const auto &node : node_pairs)
+        {
+          const auto V = node_variables(node.second);
+          position.clear();
+          for (unsigned int k = 0; k < V.size(); ++k)
+            position[V[k]] = k;
+          std::vector<bool> is_constrained(V.size(), false);
+          around.clear();
           PairLaw law;
-          law.eps_n            = pair_penalty(s, m);
-          law.eps_t            = tangential_ratio * law.eps_n;
+          law.eps_n            = std::numeric_limits<double>::max();
           law.mu               = friction_coefficient;
-          law.active_tolerance = tol;
           law.segment_degree   = segment_degree;
-          BilinearFace<AD> as, am;
-          ad_faces(s, m, as, am);
-          std::array<AD, 24> r;
-          const std::size_t  first_point = contact_points.size();
-          contact_pair_residual(as, am, s.x_old, m.x_old, slave_history[p.first], law, r, &contact_points);
-          for (std::size_t k = first_point; k < contact_points.size(); ++k)
+          ContactPoint cp;
+          for (const auto &pa : node.second)
             {
-              contact_points[k].boundary   = s.boundary;
-              contact_points[k].slave_face = p.first;
+              if (!integrals[pa.first].overlap)
+                continue;
+              const SurfaceFace &s = slave_faces[pair_list[pa.first].first];
+              const SurfaceFace &m = master_faces[master_index.at(pair_list[pa.first].second)];
+              NodePair           np;
+              np.integrals = &integrals[pa.first];
+              np.a         = pa.second;
+              for (unsigned int i = 0; i < 12; ++i)
+                {
+                  np.var[i]      = position.at(s.dofs[i]);
+                  np.var[12 + i] = position.at(m.dofs[i]);
+                  is_constrained[np.var[i]]      = s.constrained[i];
+                  is_constrained[np.var[12 + i]] = m.constrained[i];
+                }
+              around.push_back(np);
+              law.eps_n            = std::min(law.eps_n, pair_penalty(s, m));
+              law.active_tolerance = 1e-10 * s.size;
+              if (cp.areas.empty())
+                {
+                  cp.boundary = s.boundary;
+                  for (unsigned int d = 0; d < 3; ++d)
+                    {
+                      cp.dofs[d] = s.dofs[3 * pa.second + d];
+                      cp.x[d]    = s.x[pa.second][d];
+                    }
+                }
+              cp.areas.emplace_back(s.boundary, integrals[pa.first].area[pa.second].val());
             }
-          gather(s, m);
-          for (unsigned int i = 0; i < 24; ++i)
+          if (around.empty())
+            continue;
+          law.eps_t = tangential_ratio * law.eps_n;
+          Tensor<1, 3> h;
+          if (history.size() > 0)
+            for (unsigned int d = 0; d < 3; ++d)
+              h[d] = history[cp.dofs[d]];
+          R_local.assign(V.size(), 0.);
+          K_local.reinit(V.size(), V.size());
+          if (!node_contact(around, V.size(), h, law, R_local, matrix ? &K_local : nullptr, cp))
+            continue;
+          contact_points.push_back(cp);
+
+          std::vector<types::global_dof_index> rows;
+          std::vector<double>                  r, minus_r;
+          for (unsigned int i = 0; i < V.size(); ++i)
+            if (!is_constrained[i])
+              {
+                rows.push_back(V[i]);
+                r.push_back(R_local[i]);
+                minus_r.push_back(-R_local[i]);
+                if (matrix)
+                  matrix->add(V[i], V.size(), V.data(), &K_local(i, 0), true, true);
+              }
+          if (!rows.empty())
             {
-              R[i] = r[i].val();
-              for (unsigned int j = 0; j < 24; ++j)
-                K(i, j) = r[i].size() > 0 ? r[i].dx(j) : 0.;
+              rhs.add(rows, minus_r);
+              residual.add(rows, r);
             }
-          distribute(dofs, constrained, R, &K, matrix, rhs, residual);
+        }
+      if (std::getenv("EVAR_CONTACT_DEBUG"))
+        {
+          unsigned int n_slip = 0;
+          double       pmin = 1e300, pmax = -1e300;
+          for (const auto &cp : contact_points)
+            {
+              n_slip += cp.slip;
+              pmin = std::min(pmin, cp.pressure);
+              pmax = std::max(pmax, cp.pressure);
+            }
+          std::cerr << "      [contact debug] active " << contact_points.size() << " slip " << n_slip
+                    << " p in [" << pmin << ", " << pmax << "]" << std::endl;
         }
       return true;
     }
@@ -649,28 +757,12 @@ namespace evar
       }
       if (type != Type::contact || friction_coefficient == 0.)
         return;
-      // Lumped L2 projection of the tangential traction to the slave nodes.
+      // Nodal history: the tangential traction of the converged step at the
+      // owned slave nodes (zero where not in contact).
       TrilinosWrappers::MPI::Vector h(system.locally_owned_dofs, comm);
-      TrilinosWrappers::MPI::Vector num, den;
-      num.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm, true);
-      den.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm, true);
       for (const auto &cp : contact_points)
-        {
-          const auto &face = slave_faces[cp.slave_face];
-          const auto  N    = shape(cp.slave_xi);
-          for (unsigned int a = 0; a < 4; ++a)
-            {
-              for (unsigned int d = 0; d < 3; ++d)
-                num[face.dofs[3 * a + d]] += cp.weight * N[a] * cp.tangential[d];
-              den[face.dofs[3 * a]] += cp.weight * N[a];
-            }
-        }
-      num.compress(VectorOperation::add);
-      den.compress(VectorOperation::add);
-      for (const auto &node : system.nodes)
-        if (node.owned && den[node.dofs[0]] > 0.)
-          for (unsigned int d = 0; d < 3; ++d)
-            h[node.dofs[d]] = num[node.dofs[d]] / den[node.dofs[0]];
+        for (unsigned int d = 0; d < 3; ++d)
+          h[cp.dofs[d]] = cp.tangential[d];
       h.compress(VectorOperation::insert);
       history.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm);
       history = h;
@@ -682,36 +774,15 @@ namespace evar
                                  TrilinosWrappers::MPI::Vector &state) const
     {
       const MPI_Comm                comm = system.mpi_communicator;
-      TrilinosWrappers::MPI::Vector num_t, num_s, den;
-      num_t.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm, true);
-      num_s.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm, true);
-      den.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm, true);
+      TrilinosWrappers::MPI::Vector t(system.locally_owned_dofs, comm), s(system.locally_owned_dofs, comm);
       for (const auto &cp : contact_points)
         {
-          const auto &face = slave_faces[cp.slave_face];
-          const auto  N    = shape(cp.slave_xi);
-          for (unsigned int a = 0; a < 4; ++a)
-            {
-              const double w = cp.weight * N[a];
-              for (unsigned int d = 0; d < 3; ++d)
-                num_t[face.dofs[3 * a + d]] += w * (-cp.pressure * cp.normal[d] + cp.tangential[d]);
-              num_s[face.dofs[3 * a]] += w * cp.gap;
-              num_s[face.dofs[3 * a + 1]] += w * cp.pressure;
-              num_s[face.dofs[3 * a + 2]] += w * (cp.slip ? 1. : 0.);
-              den[face.dofs[3 * a]] += w;
-            }
-        }
-      num_t.compress(VectorOperation::add);
-      num_s.compress(VectorOperation::add);
-      den.compress(VectorOperation::add);
-      TrilinosWrappers::MPI::Vector t(system.locally_owned_dofs, comm), s(system.locally_owned_dofs, comm);
-      for (const auto &node : system.nodes)
-        if (node.owned && den[node.dofs[0]] > 0.)
           for (unsigned int d = 0; d < 3; ++d)
-            {
-              t[node.dofs[d]] = num_t[node.dofs[d]] / den[node.dofs[0]];
-              s[node.dofs[d]] = num_s[node.dofs[d]] / den[node.dofs[0]];
-            }
+            t[cp.dofs[d]] = -cp.pressure * cp.normal[d] + cp.tangential[d];
+          s[cp.dofs[0]] = cp.gap;
+          s[cp.dofs[1]] = cp.pressure;
+          s[cp.dofs[2]] = cp.slip ? 1. : 0.;
+        }
       t.compress(VectorOperation::insert);
       s.compress(VectorOperation::insert);
       traction.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm);
@@ -740,18 +811,28 @@ namespace evar
     {
       double f = 0.;
       for (const auto &cp : contact_points)
-        if (ids.empty() || ids.count(cp.boundary))
-          f += cp.weight * cp.pressure;
+        for (const auto &a : cp.areas)
+          if (ids.empty() || ids.count(a.first))
+            f += cp.pressure * a.second;
       return Utilities::MPI::sum(f, comm);
     }
 
     Tensor<1, 3>
     MortarCoupling::total_force(const std::set<types::boundary_id> &ids, const MPI_Comm comm) const
     {
+      // The contact force on the slave: sum_j (-p_j int N_j n dA + t_j A_j),
+      // exactly the negative of the slave rows of the residual (for a node
+      // in a region, its share of A_j in the region).
       Tensor<1, 3> f;
       for (const auto &cp : contact_points)
-        if (ids.empty() || ids.count(cp.boundary))
-          f += cp.weight * (-cp.pressure * cp.normal + cp.tangential);
+        {
+          double share = 0.;
+          for (const auto &a : cp.areas)
+            if (ids.empty() || ids.count(a.first))
+              share += a.second;
+          if (cp.weight > 0.)
+            f += (share / cp.weight) * (-cp.pressure * cp.weighted_normal + cp.weight * cp.tangential);
+        }
       return Utilities::MPI::sum(f, comm);
     }
 

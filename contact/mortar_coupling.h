@@ -157,7 +157,7 @@ namespace evar
       double
       max_penetration(const MPI_Comm comm) const;
 
-      /** Integration points of the last assembly on this rank (contact). */
+      /** Active slave nodes owned by this rank at the last assembly (contact). */
       const std::vector<ContactPoint> &
       points() const
       {
@@ -176,10 +176,10 @@ namespace evar
 
       Type                          type = Type::contact;
       std::set<types::boundary_id>  slave_boundaries, master_boundaries;
-      double                        penalty_factor  = 100.;
+      double                        penalty_factor  = 10.;
       double                        penalty         = 0.; // > 0: overrides the scaled value
       double                        friction_coefficient = 0.;
-      double                        tangential_ratio = 1.;
+      double                        tangential_ratio = 0.1;
       unsigned int                  segment_degree  = 4;
 
     private:
@@ -204,11 +204,15 @@ namespace evar
       bool                                              initialized = false;
       std::vector<std::pair<typename DoFHandler<3>::active_cell_iterator, unsigned int>> slave_cells;
       std::vector<SurfaceFace>                          slave_faces;
-      std::vector<std::array<Tensor<1, 3>, 4>>          slave_history; // t_old at the slave face vertices
       std::vector<SurfaceFace>                          master_faces; // near this rank's slave faces
       std::map<std::array<types::global_dof_index, 4>, unsigned int> master_index;
       std::set<std::pair<unsigned int, std::array<types::global_dof_index, 4>>> pairs;
       mutable std::set<std::pair<unsigned int, std::array<types::global_dof_index, 4>>> previous_pairs; // in the pattern
+      /** Contact: the pairs in a fixed order, and for each owned slave node (by its x dof) its pairs and vertex. */
+      std::vector<std::pair<unsigned int, std::array<types::global_dof_index, 4>>> pair_list;
+      std::map<types::global_dof_index, std::vector<std::pair<unsigned int, unsigned int>>> node_pairs;
+      std::vector<types::global_dof_index>
+      node_variables(const std::vector<std::pair<unsigned int, unsigned int>> &around) const;
       std::vector<TyingPoint>                           tying_points;
       std::vector<ContactPoint>                         contact_points;
       TrilinosWrappers::MPI::Vector                     committed_offset; // X_mesh -> x at the last converged step

@@ -23,17 +23,18 @@ namespace
     return Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   }
 
-  // Lower block [0,1]^2 x [0,1] (body 1), upper block [0,1]^2 x [1,2]
-  // (body 2), non-matching, touching at z = 1 with zero gap. Ids: x = 0: 1,
-  // y = 0: 2, z = 0: 3, z = 2: 4, lower top (master): 5, upper bottom
+  // Lower block [-m,1+m] x [0,1] x [0,H] (body 1), upper block [0,1]^2 x [H,2H]
+  // (body 2), non-matching, touching at z = H with zero gap. Ids: x = 0: 1,
+  // y = 0: 2, z = 0: 3, z = 2H: 4, lower top (master): 5, upper bottom
   // (slave): 6, upper x = 0 face: 7, x = 1: 8, y = 1: 9.
   void
-  two_blocks(Triangulation<3> &tria)
+  two_blocks(Triangulation<3> &tria, const double H, const double lower_margin = 0.)
   {
     test_tools::make_blocks(tria,
-                            {{Point<3>(0, 0, 0), Point<3>(1, 1, 1), {3, 3, 2}, 1},
-                             {Point<3>(0, 0, 1), Point<3>(1, 1, 2), {4, 5, 2}, 2}});
-    test_tools::set_boundary_ids(tria, [](const Point<3> &c, types::material_id m) -> types::boundary_id {
+                            {{Point<3>(-lower_margin, 0, 0), Point<3>(1 + lower_margin, 1, H),
+                              {3 + 4 * static_cast<unsigned int>(lower_margin > 0), 3, 2}, 1},
+                             {Point<3>(0, 0, H), Point<3>(1, 1, 2 * H), {4, 5, 2}, 2}});
+    test_tools::set_boundary_ids(tria, [H](const Point<3> &c, types::material_id m) -> types::boundary_id {
       if (std::abs(c[0]) < 1e-12)
         return m == 1 ? 1 : 7;
       if (std::abs(c[1]) < 1e-12)
@@ -44,22 +45,45 @@ namespace
         return 9;
       if (std::abs(c[2]) < 1e-12)
         return 3;
-      if (std::abs(c[2] - 2.) < 1e-12)
+      if (std::abs(c[2] - 2. * H) < 1e-12)
         return 4;
-      if (std::abs(c[2] - 1.) < 1e-12)
+      if (std::abs(c[2] - H) < 1e-12)
         return m == 1 ? 5 : 6;
       return 0;
     });
   }
+  void
+  cube_blocks(Triangulation<3> &tria)
+  {
+    two_blocks(tria, 1.);
+  }
+  // Flat blocks for friction: the overturning moment of a shear load on the
+  // top, and with it the variation of the contact pressure, stays small; the
+  // lower block is longer (x in [-0.5, 1.5]) so the sliding block never
+  // overhangs its edge.
+  void
+  flat_blocks(Triangulation<3> &tria)
+  {
+    two_blocks(tria, 0.25, 0.5);
+  }
+  // For the stick case: equal footprints, so that pressing (Poisson ratio
+  // ~0) moves no interface point sideways and the block, held in x by
+  // friction alone, starts from a state without slip.
+  void
+  flat_blocks_equal(Triangulation<3> &tria)
+  {
+    two_blocks(tria, 0.25, 0.);
+  }
 
   std::string
   blocks_text(const std::string &loads, const std::string &coupling, const std::string &dirichlet,
-              const std::string &solver, const std::string &stages, const std::string &upper_law)
+              const std::string &solver, const std::string &stages, const std::string &lower_law,
+              const std::string &upper_law)
   {
     return "set Bodies = lower, upper\nset Couplings = contact\nset Output interval = 0\n"
            "set Verbose = false\nset Output directory = contact_patch_out\n"
-           "subsection Body lower\n set Material id = 1\n subsection neo-Hooke\n  set c = 0.5\n"
-           "  set beta = 2\n end\nend\n"
+           "subsection Body lower\n set Material id = 1\n subsection neo-Hooke\n" + lower_law +
+           " end\nend\n"
            "subsection Body upper\n set Material id = 2\n subsection neo-Hooke\n" + upper_law +
            " end\nend\n" +
            loads + "subsection Coupling contact\n set Type = contact\n set Slave boundary ids = 6\n"
@@ -83,7 +107,7 @@ namespace
                        "", " set Fixed components = 1: x, 7: x, 8: x, 2: y, 9: y, 3: z\n", solver,
                        "set Stages = load\nsubsection Stage load\n set End time = 1\n"
                        " set Number of steps = 2\nend\n",
-                       "  set c = 0.3\n  set beta = 0.5\n");
+                       "  set c = 0.5\n  set beta = 2\n", "  set c = 0.3\n  set beta = 0.5\n");
   }
 
   // Friction: pressed by a dead pressure, then the upper block's x = 0 face
@@ -101,7 +125,7 @@ namespace
                std::to_string(shear_ratio * mu * p0) +
                "*max(t - 1, 0)\n set Unit = MPa\n set Direction = 1, 0, 0\nend\n";
     const std::string dirichlet =
-      " set Fixed components = 1: x, 2: y, 3: z\n" +
+      " set Fixed components = 3: xyz, 2: y\n" +
       std::string(push ? " set Prescribed boundary ids = 7\n set Prescribed components = x\n"
                          " set Prescribed displacement = 0.1*max(t - 1, 0); 0; 0\n" :
                          "");
@@ -109,14 +133,14 @@ namespace
                        "set Stages = press, shear\nsubsection Stage press\n set End time = 1\n"
                        " set Number of steps = 2\nend\nsubsection Stage shear\n set End time = 2\n"
                        " set Number of steps = 10\nend\n",
-                       "  set c = 0.5\n  set beta = 2\n");
+                       "  set c = 0.5\n  set beta = 1e-6\n", "  set c = 0.5\n  set beta = 1e-6\n");
   }
 } // namespace
 
 TEST(MortarContact, PatchTestTransmitsUniformPressure)
 {
   Simulation sim(MPI_COMM_WORLD, patch_text("direct"), true);
-  sim.mesh_builder = two_blocks;
+  sim.mesh_builder = cube_blocks;
   sim.run();
   const auto &c = test_tools::coupling(sim, "contact");
   double      sum = 0., n = 0.;
@@ -125,16 +149,18 @@ TEST(MortarContact, PatchTestTransmitsUniformPressure)
       sum += p.pressure;
       n += 1.;
     }
-  const double mean = Utilities::MPI::sum(sum, MPI_COMM_WORLD) / Utilities::MPI::sum(n, MPI_COMM_WORLD);
+  const double n_total = Utilities::MPI::sum(n, MPI_COMM_WORLD);
+  const double mean    = Utilities::MPI::sum(sum, MPI_COMM_WORLD) / n_total;
   double       spread = 0.;
   for (const auto &p : c.points())
     spread = std::max(spread, std::abs(p.pressure - mean));
   spread = Utilities::MPI::max(spread, MPI_COMM_WORLD) / mean;
-  const double force = c.normal_force({}, MPI_COMM_WORLD);
+  const double force       = c.normal_force({}, MPI_COMM_WORLD);
+  const double penetration = c.max_penetration(MPI_COMM_WORLD);
   if (root())
-    std::cout << "contact points " << Utilities::MPI::sum(n, MPI_COMM_WORLD) << ", mean pressure " << mean
+    std::cout << "contact nodes " << n_total << ", mean pressure " << mean
               << " MPa, max |p - mean| / mean = " << spread << ", normal force " << force
-              << " N, max penetration " << c.max_penetration(MPI_COMM_WORLD) << " mm" << '\n';
+              << " N, max penetration " << penetration << " mm" << '\n';
   EXPECT_LT(spread, 1e-6);
   // Dead load 0.05 MPa on the 1 mm^2 top: the contact carries it all.
   EXPECT_NEAR(force, 0.05, 1e-9);
@@ -142,12 +168,11 @@ TEST(MortarContact, PatchTestTransmitsUniformPressure)
 
 TEST(MortarContact, BlockSticksBelowMuNAndSlidesAtMuN)
 {
-  // Shear traction of 0.3 mu N: every point sticks, the contact carries it.
-  // (Rollers under the lower block let both blocks, of the same law, expand
-  // alike under the pressure, so pressing alone makes no slip.)
+  // Shear traction of 0.3 mu N: every node sticks, the contact carries it.
+  // (Both blocks have Poisson ratio ~0, so pressing alone makes no slip.)
   {
     Simulation sim(MPI_COMM_WORLD, friction_text("direct", false, 0.3), true);
-    sim.mesh_builder = two_blocks;
+    sim.mesh_builder = flat_blocks_equal;
     sim.run();
     const auto &c = test_tools::coupling(sim, "contact");
     unsigned int slipping = 0;
@@ -168,7 +193,7 @@ TEST(MortarContact, BlockSticksBelowMuNAndSlidesAtMuN)
   // point slips and the tangential force is mu N.
   {
     Simulation sim(MPI_COMM_WORLD, friction_text("direct", true, 0.), true);
-    sim.mesh_builder = two_blocks;
+    sim.mesh_builder = flat_blocks;
     sim.run();
     const auto &c = test_tools::coupling(sim, "contact");
     unsigned int slipping = 0, n = 0;
@@ -183,10 +208,11 @@ TEST(MortarContact, BlockSticksBelowMuNAndSlidesAtMuN)
     const double       N = c.normal_force({}, MPI_COMM_WORLD);
     if (root())
       std::cout << "slide case: contact force on the block " << f << " N, normal force " << N
-                << " N, |F_t| / (mu N) = " << std::abs(f[0]) / (0.3 * N) << ", slipping " << slipping
+                << " N, |F_x| / (mu F_z) = " << std::abs(f[0]) / (0.3 * f[2]) << ", slipping " << slipping
                 << " of " << n << " points" << '\n';
     EXPECT_EQ(slipping, n);
-    EXPECT_NEAR(std::abs(f[0]) / (0.3 * N), 1., 1e-2);
+    // The tangential force on the block over its normal force: mu.
+    EXPECT_NEAR(std::abs(f[0]) / (0.3 * f[2]), 1., 1e-2);
     EXPECT_LT(f[0], 0.); // friction on the block opposes the push
   }
 }
@@ -195,11 +221,11 @@ TEST(MortarContact, SameResultOnOneAndTwoRanks)
 {
   for (const bool push : {false, true})
     {
-      Simulation parallel(MPI_COMM_WORLD, friction_text("AMG-GMRES", push, 0.5), true);
-      parallel.mesh_builder = two_blocks;
+      Simulation parallel(MPI_COMM_WORLD, friction_text("AMG-GMRES", push, 0.3), true);
+      parallel.mesh_builder = push ? flat_blocks : flat_blocks_equal;
       parallel.run();
-      Simulation serial(MPI_COMM_SELF, friction_text("AMG-GMRES", push, 0.5), true);
-      serial.mesh_builder = two_blocks;
+      Simulation serial(MPI_COMM_SELF, friction_text("AMG-GMRES", push, 0.3), true);
+      serial.mesh_builder = push ? flat_blocks : flat_blocks_equal;
       serial.run();
       const double diff = test_tools::relative_difference(parallel.system(), serial.system(), MPI_COMM_WORLD);
       if (root())

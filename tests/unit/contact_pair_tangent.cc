@@ -1,142 +1,166 @@
-// Issue 6: the contact tangent is the Sacado derivative of the pair residual
-// (normal penalty, stick, slip). Check it against central differences of
-// the same residual in double, for a warped slave face penetrating a tilted,
-// non-matching master face after a tangential slip.
-#include <Sacado.hpp>
+// Issue 6: the contact tangent is the Sacado derivative of the nodal mortar
+// penalty law (weighted gap, pressure, stick and slip) through the pair
+// integrals. Check it against central differences of the same residual, for
+// a slave node shared by two warped slave faces that penetrate two tilted,
+// non-matching master faces after a tangential slip.
 #include <contact/contact_kernel.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
+#include <map>
 
 using namespace dealii;
 using namespace evar::contact;
 
 namespace
 {
-  using AD = Sacado::Fad::DFad<double>;
-
-  // 24 coordinates: slave vertices (outward normal -z: vertex order gives
-  // t0 x t1 = -z), then master vertices (normal +z), penetrating by ~0.01.
-  std::array<double, 24>
+  // Coordinates: 6 slave vertices (two faces sharing the edge of vertices 1
+  // and 3; the node is vertex 1 of face 0 = vertex 0 of face 1) and 6 master
+  // vertices (two faces), 36 variables.
+  std::vector<double>
   configuration()
   {
-    const double s[4][3] = {{0.05, 0.02, 0.995}, {0.03, 1.01, 1.003}, {1.02, -0.01, 0.992}, {0.98, 1.04, 0.998}};
-    const double m[4][3] = {{0.31, 0.27, 0.999}, {1.43, 0.19, 1.004}, {0.37, 1.35, 0.997}, {1.41, 1.28, 1.006}};
-    std::array<double, 24> x;
-    for (unsigned int v = 0; v < 4; ++v)
-      for (unsigned int d = 0; d < 3; ++d)
-        {
-          x[3 * v + d]      = s[v][d];
-          x[12 + 3 * v + d] = m[v][d];
-        }
+    // slave: outward normal -z; faces ordered so that t0 x t1 = -z.
+    const double s[6][3] = {{0.02, 0.01, 0.995}, {0.51, 0.03, 0.993}, {0.03, 0.98, 0.992},
+                            {0.49, 1.01, 0.998}, {1.02, -0.02, 1.001}, {0.98, 1.03, 0.996}};
+    const double m[6][3] = {{0.11, -0.07, 0.999}, {0.11, 1.12, 0.997}, {0.63, -0.05, 1.004},
+                            {0.61, 1.09, 1.002}, {1.23, -0.08, 0.998}, {1.21, 1.15, 1.006}};
+    std::vector<double> x;
+    for (const auto &p : s)
+      x.insert(x.end(), p, p + 3);
+    for (const auto &p : m)
+      x.insert(x.end(), p, p + 3);
     return x;
   }
 
-  template <typename Number>
-  std::array<Number, 24>
-  residual(const std::array<Number, 24> &x, const PairLaw &law, std::vector<ContactPoint> *points = nullptr)
+  // Face vertex lists (deal.II order 0:(0,0) 1:(1,0) 2:(0,1) 3:(1,1)).
+  // Slave face 0: vertices (0, 2, 1, 3) -> t0 = +y, t1 = +x, normal -z.
+  // Slave face 1: vertices (1, 3, 4, 5). Master faces: (0, 2, 1, 3), (2, 4, 3, 5) -> normal +z.
+  const unsigned int slave_face[2][4]  = {{0, 2, 1, 3}, {1, 3, 4, 5}};
+  const unsigned int master_face[2][4] = {{6, 8, 7, 9}, {8, 10, 9, 11}};
+
+  struct Result
   {
-    BilinearFace<Number> s, m;
-    for (unsigned int v = 0; v < 4; ++v)
-      for (unsigned int d = 0; d < 3; ++d)
-        {
-          s.x[v][d] = x[3 * v + d];
-          m.x[v][d] = x[12 + 3 * v + d];
-        }
+    std::vector<double> R;
+    FullMatrix<double>  K;
+    ContactPoint        state;
+    bool                active;
+  };
+
+  Result
+  evaluate(const std::vector<double> &x, const PairLaw &law)
+  {
+    const unsigned int n = x.size();
     // Old positions: the slave was 0.004 further in -x, the master 0.001 in +y.
-    std::array<Point<3>, 4> s_old, m_old;
-    const auto              x0 = configuration();
-    for (unsigned int v = 0; v < 4; ++v)
-      for (unsigned int d = 0; d < 3; ++d)
+    std::vector<double> x_old = configuration();
+    for (unsigned int v = 0; v < 6; ++v)
+      {
+        x_old[3 * v] -= 0.004;
+        x_old[3 * (6 + v) + 1] += 0.001;
+      }
+    std::vector<PairIntegrals<PairAD>> integrals(4);
+    std::vector<NodePair>              pairs;
+    unsigned int                       k = 0;
+    for (unsigned int fs = 0; fs < 2; ++fs)
+      for (unsigned int fm = 0; fm < 2; ++fm, ++k)
         {
-          s_old[v][d] = x0[3 * v + d] - (d == 0 ? 0.004 : 0.);
-          m_old[v][d] = x0[12 + 3 * v + d] + (d == 1 ? 0.001 : 0.);
+          BilinearFace<PairAD>    s, m;
+          std::array<Point<3>, 4> s_old, m_old;
+          NodePair                np;
+          for (unsigned int v = 0; v < 4; ++v)
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                const unsigned int is = 3 * slave_face[fs][v] + d, im = 3 * master_face[fm][v] + d;
+                s.x[v][d]          = PairAD(24, 3 * v + d, x[is]);
+                m.x[v][d]          = PairAD(24, 12 + 3 * v + d, x[im]);
+                s_old[v][d]        = x_old[is];
+                m_old[v][d]        = x_old[im];
+                np.var[3 * v + d]      = is;
+                np.var[12 + 3 * v + d] = im;
+              }
+          pair_integrals(s, m, s_old, m_old, law.segment_degree, integrals[k]);
+          np.integrals = &integrals[k];
+          np.a         = fs == 0 ? 2 : 0; // global slave vertex 1
+          if (integrals[k].overlap)
+            pairs.push_back(np);
         }
-    std::array<Tensor<1, 3>, 4> history;
-    for (unsigned int v = 0; v < 4; ++v)
-      history[v] = Tensor<1, 3>({-0.02 * (1 + v), 0.01, 0.003});
-    std::array<Number, 24> r;
-    contact_pair_residual(s, m, s_old, m_old, history, law, r, points);
+    Result r;
+    r.R.assign(n, 0.);
+    r.K.reinit(n, n);
+    r.active = node_contact(pairs, n, Tensor<1, 3>({-0.02, 0.01, 0.003}), law, r.R, &r.K, r.state);
     return r;
   }
 
   double
-  tangent_error(const PairLaw &law, unsigned int &n_points, unsigned int &n_slip)
+  tangent_error(const PairLaw &law, ContactPoint &state)
   {
-    const auto         x = configuration();
-    std::array<AD, 24> xa;
-    for (unsigned int i = 0; i < 24; ++i)
-      xa[i] = AD(24, i, x[i]);
-    std::vector<ContactPoint> points;
-    const auto                ra = residual(xa, law, &points);
-    n_points                     = points.size();
-    n_slip                       = 0;
-    for (const auto &p : points)
-      n_slip += p.slip ? 1 : 0;
-    double       err = 0., scale = 0.;
-    const double h = 1e-7;
-    for (unsigned int j = 0; j < 24; ++j)
+    const auto   x  = configuration();
+    const Result r0 = evaluate(x, law);
+    EXPECT_TRUE(r0.active);
+    state              = r0.state;
+    double       err   = 0., scale = 0.;
+    const double h     = 1e-7;
+    for (unsigned int j = 0; j < x.size(); ++j)
       {
         auto xp = x, xm = x;
         xp[j] += h;
         xm[j] -= h;
-        const auto rp = residual(xp, law), rm = residual(xm, law);
-        for (unsigned int i = 0; i < 24; ++i)
+        const Result rp = evaluate(xp, law), rm = evaluate(xm, law);
+        for (unsigned int i = 0; i < x.size(); ++i)
           {
-            const double fd = (rp[i] - rm[i]) / (2 * h);
-            const double ad = ra[i].size() ? ra[i].dx(j) : 0.;
-            err             = std::max(err, std::abs(fd - ad));
-            scale           = std::max(scale, std::abs(ad));
+            const double fd = (rp.R[i] - rm.R[i]) / (2 * h);
+            err             = std::max(err, std::abs(fd - r0.K(i, j)));
+            scale           = std::max(scale, std::abs(r0.K(i, j)));
           }
       }
     return err / scale;
   }
 } // namespace
 
-TEST(ContactPairTangent, MatchesFiniteDifferencesFrictionlessStickAndSlip)
+TEST(ContactNodeTangent, MatchesFiniteDifferencesFrictionlessStickAndSlip)
 {
   PairLaw law;
   law.eps_n          = 100.;
   law.eps_t          = 100.;
   law.segment_degree = 4;
+  law.active_tolerance = 1e-10;
   struct Case
   {
     const char *name;
     double      mu;
+    bool        slip;
   };
-  for (const Case c : {Case{"frictionless", 0.}, Case{"stick", 50.}, Case{"slip", 0.3}})
+  for (const Case c : {Case{"frictionless", 0., false}, Case{"stick", 50., false}, Case{"slip", 0.3, true}})
     {
       law.mu = c.mu;
-      unsigned int n_points = 0, n_slip = 0;
-      const double err = tangent_error(law, n_points, n_slip);
-      std::cout << c.name << ": " << n_points << " active points, " << n_slip
-                << " slipping, max |K_AD - K_FD| / max |K| = " << err << '\n';
+      ContactPoint state;
+      const double err = tangent_error(law, state);
+      std::cout << c.name << ": gap " << state.gap << ", p " << state.pressure << ", |t| "
+                << state.tangential.norm() << ", slip " << state.slip
+                << ", max |K_AD - K_FD| / max |K| = " << err << '\n';
       EXPECT_LT(err, 1e-6);
-      EXPECT_GT(n_points, 10u);
-      if (std::string(c.name) == "stick")
-        EXPECT_EQ(n_slip, 0u);
-      if (std::string(c.name) == "slip")
-        EXPECT_EQ(n_slip, n_points);
+      EXPECT_LT(state.gap, 0.);
+      EXPECT_EQ(state.slip, c.slip);
     }
 }
 
-TEST(ContactPairTangent, ForcesBalance)
+TEST(ContactNodeTangent, ForcesBalance)
 {
-  // Slave and master forces are equal and opposite (linear momentum).
+  // Slave and master forces of a node are equal and opposite (linear momentum).
   PairLaw law;
-  law.eps_n = 100.;
-  law.eps_t = 100.;
-  law.mu    = 0.3;
-  const auto x = configuration();
-  const auto r = residual(x, law);
+  law.eps_n          = 100.;
+  law.eps_t          = 100.;
+  law.mu             = 0.3;
+  law.segment_degree = 4;
+  const Result r = evaluate(configuration(), law);
   Tensor<1, 3> fs, fm;
-  for (unsigned int a = 0; a < 4; ++a)
+  for (unsigned int v = 0; v < 6; ++v)
     for (unsigned int d = 0; d < 3; ++d)
       {
-        fs[d] += r[3 * a + d];
-        fm[d] += r[12 + 3 * a + d];
+        fs[d] += r.R[3 * v + d];
+        fm[d] += r.R[3 * (6 + v) + d];
       }
   std::cout << "slave force " << fs << ", master force " << fm << '\n';
   EXPECT_GT(fs.norm(), 1e-4);
