@@ -248,11 +248,12 @@ namespace evar
                         "outer 11 and 101-105 for contact).");
       prm.declare_entry("Master boundary ids", "", Patterns::List(Patterns::Integer(0)),
                         "Boundary ids of the master surface (e.g. stent exterior 20, vessel lumen 1).");
-      prm.declare_entry("Penalty factor", "10", Patterns::Double(0.),
+      prm.declare_entry("Penalty factor", "0", Patterns::Double(0.),
                         "Penalty eps = factor x E_min / h, E_min the smaller small-strain Young's "
                         "modulus of the two bodies, h the slave face size (sqrt of its area). "
-                        "Dimensionless; the penetration is about p h / (factor E_min), the "
-                        "largest is reported every step.");
+                        "Dimensionless; the penetration (tying: the jump) is about p h / (factor "
+                        "E_min), the largest is reported every step. 0: 10 for contact, 100 for tying "
+                        "(bilateral and linear, so a stiffer penalty costs no Newton iterations).");
       prm.declare_entry("Penalty", "0", Patterns::Double(0.),
                         "If > 0: the normal (and tying) penalty in MPa/mm, instead of the scaled one.");
       prm.declare_entry("Friction coefficient", "0", Patterns::Double(0.),
@@ -281,7 +282,9 @@ namespace evar
         AssertThrow(master_boundaries.count(id) == 0,
                     ExcMessage("Coupling: boundary id " + std::to_string(id) +
                                " is both slave and master."));
-      penalty_factor       = prm.get_double("Penalty factor");
+      penalty_factor = prm.get_double("Penalty factor");
+      if (penalty_factor == 0.)
+        penalty_factor = type == Type::tying ? 100. : 10.;
       penalty              = prm.get_double("Penalty");
       friction_coefficient = prm.get_double("Friction coefficient");
       tangential_ratio     = prm.get_double("Tangential penalty ratio");
