@@ -50,11 +50,12 @@ namespace
   double
   tangent_error(const std::vector<BoundaryLoad> &loads,
                 const bool                       subtract_cell,
-                const std::string &              kernel = "displacement")
+                const std::string &              kernel    = "displacement",
+                const double                     thickness = 1.2)
   {
     SolidSystem<3> s(MPI_COMM_SELF, 1);
     GridGenerator::subdivided_hyper_rectangle(s.triangulation, {1, 1, 1}, Point<3>(),
-                                              Point<3>(1., 0.8, 1.2), true);
+                                              Point<3>(1., 0.8, thickness), true);
     // Distort the cell so no shape-function symmetry hides an error.
     GridTools::transform(
       [](const Point<3> &p) {
@@ -78,7 +79,9 @@ namespace
     s.setup();
 
     std::mt19937                           gen(7);
-    std::uniform_real_distribution<double> dist(-0.15, 0.15);
+    // Random displacements up to 0.15 (1/8 of the thickness of a thin cell).
+    const double                           amplitude = std::min(0.15, 0.125 * thickness);
+    std::uniform_real_distribution<double> dist(-amplitude, amplitude);
     const unsigned int                     n = s.dof_handler.n_dofs();
     Vector<double>                         u(n);
     for (auto &x : u)
@@ -143,6 +146,15 @@ TEST(TangentFiniteDifferences, EASKernel)
 {
   const double error = tangent_error({}, false, "EAS");
   std::cout << "EAS condensed tangent vs central differences: " << error << '\n';
+  EXPECT_LT(error, 1e-6);
+}
+
+// Solid-shell (ANS + 5 EAS modes, condensed) on a thin distorted cell
+// (thickness 0.2 along z); same tolerance.
+TEST(TangentFiniteDifferences, SolidShellKernel)
+{
+  const double error = tangent_error({}, false, "solid-shell", 0.2);
+  std::cout << "solid-shell condensed tangent vs central differences: " << error << '\n';
   EXPECT_LT(error, 1e-6);
 }
 
