@@ -1,0 +1,252 @@
+// Issue 7: the solid-shell on two problems of the shell obstacle course
+// (MacNeal & Harder 1985; Belytschko et al. 1985), one hexahedron through
+// the thickness, quarter models with symmetry, geometrically linear regime.
+//
+// The loads are scaled down by 1e-3 (displacement / thickness ~ 1e-3) and
+// the displacement is scaled back by 1e3; the tests check that halving the
+// scale changes the scaled-back result by less than 0.1 % (linear regime).
+// (Much smaller loads hit the round-off floor of the residual: stresses of
+// E x 1e-7 computed from C = I + 2E carry absolute errors of E x 1e-16.) Point and body loads are consistent nodal forces
+// computed here and added through a Coupling (the core has no body load).
+// Neo-Hooke with the small-strain E and nu: mu = 2c = E / (2(1 + nu)),
+// nu = beta / (1 + 2 beta).
+//
+// Scordelis-Lo roof: R = 25, L = 50, half-angle 40 deg, t = 0.25,
+// E = 4.32e8, nu = 0, self weight 90 per unit area (here the body force
+// 90 / t per unit volume, the same per unit mid-surface area exactly since
+// the mean radius is R), rigid diaphragms (u_y = u_z = 0) at the ends.
+// Reference: vertical displacement at the midspan of the free edge 0.3024
+// (MacNeal & Harder 1985; 0.3086 in Belytschko et al., deep-shell value).
+//
+// Pinched hemisphere with an 18 deg hole: R = 10, t = 0.04, E = 6.825e7,
+// nu = 0.3, radial pinching loads 2 on the full model (1 on the quarter
+// model at each load point), outward at (R, 0, 0), inward at (0, R, 0).
+// Reference: radial displacement under the load 0.0924 (MacNeal & Harder:
+// 0.094; 0.0924 the converged value used since Simo et al. 1990).
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <modules/simulation.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+using namespace dealii;
+using namespace evar;
+
+namespace
+{
+  constexpr double default_load_scale = 1e-3;
+
+  /** Constant external nodal forces f: R -= f (dead load). */
+  class NodalForces : public Coupling<3>
+  {
+  public:
+    std::map<types::global_dof_index, double> force;
+
+    void
+    add_sparsity_entries(const SolidSystem<3> &, TrilinosWrappers::SparsityPattern &) const override
+    {}
+
+    void
+    assemble(const SolidSystem<3> &s, const AffineConstraints<double> &constraints,
+             const AffineConstraints<double> &zero_constraints, TrilinosWrappers::SparseMatrix *,
+             TrilinosWrappers::MPI::Vector &rhs, TrilinosWrappers::MPI::Vector &residual) override
+    {
+      for (const auto &f : force)
+        if (s.locally_owned_dofs.is_element(f.first))
+          {
+            Vector<double>                       r(1), b(1);
+            std::vector<types::global_dof_index> dof(1, f.first);
+            r[0] = -f.second;
+            b[0] = f.second;
+            constraints.distribute_local_to_global(b, dof, rhs);
+            zero_constraints.distribute_local_to_global(r, dof, residual);
+          }
+    }
+  };
+
+  std::string
+  parameters(const std::string &kernel, const double c, const double beta, const std::string &fixed)
+  {
+    std::ostringstream text;
+    text << std::setprecision(17)
+         << "set Bodies = shell\nset Stages = load\nset Output interval = 0\n"
+            "set Verbose = " << (std::getenv("EVAR_TEST_VERBOSE") ? "true" : "false") << "\nset Output directory = solid_shell_obstacle_out\n"
+            "subsection Body shell\n set Element technology = "
+         << kernel << "\n subsection neo-Hooke\n  set c = " << c << "\n  set beta = " << beta
+         << "\n end\nend\n"
+            "subsection Dirichlet boundary conditions\n set Fixed components = "
+         << fixed
+         << "\nend\n"
+            "subsection Nonlinear solver\n set Absolute residual tolerance = 1e-20\n"
+            " set Relative residual tolerance = 1e-8\nend\n"
+            "subsection Linear solver\n set Type = direct\nend\n"
+            "subsection Stage load\n set Number of steps = 1\nend\n";
+    return text.str();
+  }
+
+  /** Consistent nodal forces of a body force b (per unit reference volume). */
+  void
+  add_body_force(const SolidSystem<3> &s, const Tensor<1, 3> &b, std::map<types::global_dof_index, double> &f)
+  {
+    FEValues<3> fe_values(s.reference_mapping(), s.fe, s.quadrature, update_values | update_JxW_values);
+    std::vector<types::global_dof_index> dofs(s.fe.dofs_per_cell);
+    for (const auto &cell : s.dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          cell->get_dof_indices(dofs);
+          for (unsigned int i = 0; i < s.fe.dofs_per_cell; ++i)
+            {
+              const unsigned int a = s.fe.system_to_component_index(i).first;
+              for (unsigned int q = 0; q < fe_values.n_quadrature_points; ++q)
+                f[dofs[i]] += b[a] * fe_values.shape_value_component(i, q, a) * fe_values.JxW(q);
+            }
+        }
+  }
+
+  // Scordelis-Lo: parameter space (x, theta, r) -> (x, r sin theta, r cos theta).
+  // Ids: 0 x = 0 (midspan symmetry), 1 x = 25 (diaphragm), 2 theta = 0
+  // (crown symmetry), 3 theta = 40 deg (free edge), 4, 5 inner, outer.
+  double
+  scordelis_lo(const std::string &kernel, const unsigned int n, const double load_scale = default_load_scale)
+  {
+    const double R = 25., half_length = 25., phi = 40. * M_PI / 180., t = 0.25, E = 4.32e8, beta = 1e-6;
+    const double nu = beta / (1. + 2. * beta), c = E / (4. * (1. + nu));
+    Simulation   sim(MPI_COMM_SELF, parameters(kernel, c, beta, "0: x, 1: yz, 2: y"), true);
+    sim.mesh_builder = [=](Triangulation<3> &tria) {
+      GridGenerator::subdivided_hyper_rectangle(tria, {n, n, 1}, Point<3>(0., 0., R - 0.5 * t),
+                                                Point<3>(half_length, phi, R + 0.5 * t), true);
+      GridTools::transform(
+        [](const Point<3> &p) { return Point<3>(p[0], p[2] * std::sin(p[1]), p[2] * std::cos(p[1])); }, tria);
+      for (const auto &cell : tria.active_cell_iterators())
+        cell->set_material_id(0);
+    };
+    sim.setup();
+    auto forces = std::make_unique<NodalForces>();
+    add_body_force(sim.system(), Tensor<1, 3>({0., 0., -90. / t * load_scale}), forces->force);
+    sim.system().couplings.push_back(std::move(forces));
+    sim.run();
+    // Midspan of the free edge: x = 0, theta = 40 deg (inner and outer node).
+    double w     = 0.;
+    int    count = 0;
+    for (const auto &node : sim.system().nodes)
+      {
+        const Point<3> &X = node.mesh_position;
+        if (std::abs(X[0]) < 1e-9 && std::abs(std::atan2(X[1], X[2]) - phi) < 1e-9)
+          {
+            w += sim.system().solution[node.dofs[2]];
+            ++count;
+          }
+      }
+    EXPECT_EQ(count, 2);
+    return -w / count / load_scale;
+  }
+
+  // Hemisphere: parameter space (theta, phi, r) -> spherical (right-handed).
+  // Ids: 0 theta = 18 deg (hole), 1 theta = 90 deg (equator), 2 phi = 0
+  // (plane y = 0), 3 phi = 90 deg (plane x = 0), 4, 5 inner, outer.
+  double
+  hemisphere(const std::string &kernel, const unsigned int n, const double load_scale = default_load_scale)
+  {
+    const double R = 10., t = 0.04, E = 6.825e7, nu = 0.3;
+    const double beta = nu / (1. - 2. * nu), c = E / (4. * (1. + nu));
+    Simulation   sim(MPI_COMM_SELF, parameters(kernel, c, beta, "2: y, 3: x"), true);
+    sim.mesh_builder = [=](Triangulation<3> &tria) {
+      GridGenerator::subdivided_hyper_rectangle(tria, {n, n, 1},
+                                                Point<3>(18. * M_PI / 180., 0., R - 0.5 * t),
+                                                Point<3>(0.5 * M_PI, 0.5 * M_PI, R + 0.5 * t), true);
+      GridTools::transform(
+        [](const Point<3> &p) {
+          return Point<3>(p[2] * std::sin(p[0]) * std::cos(p[1]), p[2] * std::sin(p[0]) * std::sin(p[1]),
+                          p[2] * std::cos(p[0]));
+        },
+        tria);
+      for (const auto &cell : tria.active_cell_iterators())
+        cell->set_material_id(0);
+    };
+    sim.setup();
+    auto forces = std::make_unique<NodalForces>();
+    // Load points: both nodes through the thickness at (R, 0, 0) and (0, R, 0).
+    types::global_dof_index z_dof = numbers::invalid_dof_index;
+    for (const auto &node : sim.system().nodes)
+      {
+        const Point<3> &X = node.mesh_position;
+        if (std::abs(X[2]) < 1e-9 && std::abs(X[1]) < 1e-9)
+          forces->force[node.dofs[0]] += 0.5 * load_scale;
+        if (std::abs(X[2]) < 1e-9 && std::abs(X[0]) < 1e-9)
+          forces->force[node.dofs[1]] -= 0.5 * load_scale;
+        if (std::abs(X[2]) < 1e-9 && z_dof == numbers::invalid_dof_index)
+          z_dof = node.dofs[2]; // one equator node: removes the rigid translation in z
+      }
+    EXPECT_EQ(forces->force.size(), 4u);
+    sim.system().couplings.push_back(std::move(forces));
+    sim.constraint_provider = [z_dof](double, std::map<types::global_dof_index, double> &targets) {
+      targets[z_dof] = 0.;
+    };
+    sim.run();
+    double u = 0., v = 0.;
+    for (const auto &node : sim.system().nodes)
+      {
+        const Point<3> &X = node.mesh_position;
+        if (std::abs(X[2]) < 1e-9 && std::abs(X[1]) < 1e-9)
+          u += 0.5 * sim.system().solution[node.dofs[0]];
+        if (std::abs(X[2]) < 1e-9 && std::abs(X[0]) < 1e-9)
+          v -= 0.5 * sim.system().solution[node.dofs[1]];
+      }
+    // By symmetry of the problem the two load points move the same amount.
+    EXPECT_NEAR(u, v, 1e-3 * std::abs(u));
+    return u / load_scale;
+  }
+} // namespace
+
+TEST(SolidShellObstacleCourse, ScordelisLoRoof)
+{
+  std::cout << "Scordelis-Lo roof, quarter model n x n x 1; vertical displacement at the midspan of "
+               "the free edge / 0.3024\n   n   displacement  solid-shell   (Q1)\n";
+  double last = 0.;
+  for (const unsigned int n : {4u, 8u, 16u})
+    {
+      const double ss = scordelis_lo("solid-shell", n) / 0.3024;
+      const double q1 = n <= 8 ? scordelis_lo("displacement", n) / 0.3024 : std::nan("");
+      std::cout << std::setw(4) << n << std::setw(14) << ss * 0.3024 << std::setw(13) << ss
+                << std::setw(14) << q1 << '\n';
+      last = ss;
+    }
+  // Issue 7: within 5 % at 16 x 16.
+  EXPECT_NEAR(last, 1., 0.05);
+  const double half = scordelis_lo("solid-shell", 16, 0.5 * default_load_scale) / 0.3024;
+  std::cout << "  linearity: at half the load " << half << " (relative change " << half / last - 1.
+            << ")\n";
+  EXPECT_NEAR(half / last, 1., 1e-3);
+}
+
+TEST(SolidShellObstacleCourse, PinchedHemisphere)
+{
+  std::cout << "Pinched hemisphere (18 deg hole), quarter model n x n x 1; radial displacement "
+               "under the load / 0.0924\n   n   displacement  solid-shell   (Q1)\n";
+  double last = 0.;
+  for (const unsigned int n : {4u, 8u, 16u})
+    {
+      const double ss = hemisphere("solid-shell", n) / 0.0924;
+      // Q1 locks (its displacement is ~1e-3 of the reference): 100 x the
+      // load keeps it linear and above the residual round-off floor.
+      const double q1 = n <= 8 ? hemisphere("displacement", n, 100. * default_load_scale) / 0.0924 : std::nan("");
+      std::cout << std::setw(4) << n << std::setw(14) << ss * 0.0924 << std::setw(13) << ss
+                << std::setw(14) << q1 << '\n';
+      last = ss;
+    }
+  EXPECT_NEAR(last, 1., 0.05);
+  const double half = hemisphere("solid-shell", 16, 0.5 * default_load_scale) / 0.0924;
+  std::cout << "  linearity: at half the load " << half << " (relative change " << half / last - 1.
+            << ")\n";
+  EXPECT_NEAR(half / last, 1., 1e-3);
+}
