@@ -155,7 +155,7 @@ namespace evar
     static constexpr unsigned int n_vertices = 8;
     static constexpr unsigned int n_dofs     = 24;
 
-    /** Enhanced mode m: covariant component (k, l) (and (l, k)) times r_p (times r_p2 if < 3). */
+    /** Enhanced mode m: covariant component (k, l) (and (l, k)) times r_p. */
     struct Mode
     {
       unsigned int k, l, p;
@@ -443,9 +443,9 @@ namespace evar
     }
 
     /**
-     * Residuals R_u (24) and R_alpha of the cell at (u, alpha); false if a
-     * point inverts. With @p kinematics (Number = double) also the assumed
-     * C and the compatible F per point.
+     * Residuals R_u (24; left zero unless @p need_r_u) and R_alpha of the
+     * cell at (u, alpha); false if a point inverts. With @p kinematics
+     * (Number = double) also the assumed C and the compatible F per point.
      */
     template <typename Number>
     bool
@@ -456,7 +456,8 @@ namespace evar
              const std::array<Number, n_modes> &  alpha,
              std::array<Number, n_dofs> &         r,
              std::array<Number, n_modes> &        r_a,
-             std::vector<PointKinematics> *       kinematics) const
+             std::vector<PointKinematics> *       kinematics,
+             const bool                           need_r_u = true) const
     {
       for (auto &x : r)
         x = 0.;
@@ -553,7 +554,7 @@ namespace evar
           const Tensor<2, 3, Number>          S_0   = J0i * S_hat * J0it; // against the centre basis
           const double dV = weight_q[q] * geo.j[q] / determinant(state.prestress_deformation_gradient);
 
-          for (unsigned int i = 0; i < n_dofs; ++i)
+          for (unsigned int i = 0; i < (need_r_u ? n_dofs : 0); ++i)
             {
               const unsigned int v = vertex[i], a = component[i];
               Number             ri = 0.;
@@ -596,7 +597,7 @@ namespace evar
           std::array<ADNumber, n_modes> a_ad, r_a;
           for (unsigned int k = 0; k < n_modes; ++k)
             a_ad[k] = ADNumber(n_modes, k, alpha[k]);
-          if (!residual<ADNumber>(ctx, *ctx.law_ad, geo, u_ad, a_ad, r, r_a, nullptr))
+          if (!residual<ADNumber>(ctx, *ctx.law_ad, geo, u_ad, a_ad, r, r_a, nullptr, false))
             return false;
           LAPACKFullMatrix<double> K_aa(n_modes, n_modes);
           Vector<double>           rhs(n_modes);

@@ -216,3 +216,56 @@ TEST(SolidShellCantilever, LargeDeflectionElasticaWithQuadraticNewton)
   EXPECT_NEAR(tip.w / length, 0.30172, 0.01 * 0.30172);
   EXPECT_NEAR(-tip.u / length, 0.05643, 0.03 * 0.05643);
 }
+
+// MULF prestress (METHOD 4.1) with the solid-shell: the thin cantilever of
+// the table (L/h = 50, 5 x 1 x 1) prestressed by its tip load. The fold
+// moves the compatible I + Grad u into F_p while the kernel's strain is the
+// assumed one (C = F_p^T (I + 2E) F_p); the hold steps must absorb the
+// difference so that the imaged geometry is in equilibrium with the load.
+TEST(SolidShellCantilever, MULFPrestressKeepsImagedGeometry)
+{
+  const double h = 0.2, width = 2., I = width * h * h * h / 12.;
+  const double P = 3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
+  std::ostringstream text;
+  text << std::setprecision(17)
+       << "set Bodies = beam\nset Loads = shear\nset Stages = prestress, check\nset Output interval = 0\n"
+          "set Verbose = false\nset Output directory = solid_shell_mulf_out\n"
+          "subsection Body beam\n set Element technology = solid-shell\n subsection neo-Hooke\n"
+          "  set c = " << c << "\n  set beta = 0.3\n end\nend\n"
+          "subsection Load shear\n set Type = traction\n set Boundary ids = 1\n"
+          " set Direction = 0, 0, 1\n set Value = " << P / (width * h) << "*min(t, 1)\nend\n"
+          "subsection Dirichlet boundary conditions\n set Fixed components = 0: xyz\nend\n"
+          "subsection Nonlinear solver\n set Relative residual tolerance = 1e-11\n"
+          " set Relative increment tolerance = 1e-11\n set Absolute residual tolerance = 1e-16\nend\n"
+          "subsection Linear solver\n set Type = direct\nend\n"
+          "subsection Stage prestress\n set Type = prestress\n set Prestressed bodies = beam\n"
+          " set End time = 1\n set Number of steps = 2\n set Maximum hold steps = 40\n"
+          " set Prestress displacement tolerance = 1e-12\nend\n"
+          "subsection Stage check\n set End time = 2\n set Number of steps = 1\nend\n";
+  Simulation sim(MPI_COMM_SELF, text.str(), true);
+  sim.mesh_builder = [=](Triangulation<3> &tria) {
+    GridGenerator::subdivided_hyper_rectangle(tria, {5, 1, 1}, Point<3>(), Point<3>(length, width, h), true);
+    for (const auto &cell : tria.active_cell_iterators())
+      cell->set_material_id(0);
+  };
+  sim.setup();
+  sim.run_stage(sim.stages()[0]);
+  unsigned int holds = 0;
+  for (const auto &r : sim.history())
+    holds += r.stage == "prestress hold";
+  sim.run_stage(sim.stages()[1]);
+  const double u_max    = sim.system().max_displacement();
+  const double r_imaged = sim.history().back().residual_history.front();
+  const double r_load   = sim.history().front().residual_history.front();
+  std::cout << "solid-shell MULF: " << holds << " hold steps; max |u| of the check stage " << u_max
+            << " mm (tip deflection of the load 1e-2 mm); residual of the imaged geometry / first "
+               "load residual "
+            << r_imaged / r_load << '\n';
+  // The hold tolerance is 1e-12 mm: the check stage must not move the
+  // imaged geometry by more than 1e-8 of the 1e-2 mm deflection (1e-10 mm).
+  EXPECT_LE(u_max, 1e-10);
+  // The imaged geometry's residual is that of the last fold (<= 1e-12 mm,
+  // 1e-10 of the deflection) times the ratio of the stiff (thickness,
+  // membrane) to the bending stiffness that resists the load (~1e4 here).
+  EXPECT_LT(r_imaged / r_load, 1e-6);
+}
