@@ -22,7 +22,10 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <random>
+#include <string>
+#include <vector>
 
 using namespace dealii;
 using namespace evar;
@@ -199,4 +202,61 @@ TEST(SolidShellKernel, OnlyQ1)
     {
       EXPECT_NE(std::string(e.what()).find("Finite element degree = 1"), std::string::npos) << e.what();
     }
+}
+
+// The kernel works on the stress-free reference configuration X_ref (the
+// mesh moved by the reference shift), not on the mesh: after an affine
+// change of X_ref (stretch and transverse shear, cells stay parallelepipeds
+// so ANS and EAS are exact for homogeneous states), the residual of the
+// homogeneous deformation x = (I + A) X_ref equals that of the displacement
+// element node by node. Using the mesh vertices instead would change it at
+// O(1).
+TEST(SolidShellKernel, UsesTheStressFreeReferenceConfiguration)
+{
+  std::map<std::string, std::vector<double>> residuals;
+  for (const std::string kernel : {"displacement", "solid-shell"})
+    {
+      SolidSystem<3> s(MPI_COMM_SELF, 1);
+      GridGenerator::subdivided_hyper_rectangle(s.triangulation, {3, 2, 1}, Point<3>(),
+                                                Point<3>(1., 1., 0.1));
+      ParameterHandler prm;
+      MaterialLawFactory<3>::declare_parameters(prm);
+      prm.enter_subsection("neo-Hooke");
+      prm.set("c", "1.0");
+      prm.set("beta", "0.8");
+      prm.leave_subsection();
+      Body<3> b;
+      b.law    = MaterialLawFactory<3>::create("neo-Hooke", prm);
+      b.law_ad = MaterialLawFactory<3>::create_ad("neo-Hooke", prm);
+      b.kernel = CellKernelFactory<3>::create(kernel);
+      s.add_body(std::move(b));
+      s.setup();
+      s.change_reference_configuration(0, [](const Point<3> &X) {
+        return Point<3>(1.2 * X[0] + 0.3 * X[2], 0.9 * X[1] - 0.2 * X[2], 1.1 * X[2]);
+      });
+      TrilinosWrappers::MPI::Vector u(s.locally_owned_dofs, MPI_COMM_SELF);
+      for (const auto &node : s.nodes)
+        {
+          const Point<3> X = s.reference_position(node);
+          for (unsigned int a = 0; a < 3; ++a)
+            u[node.dofs[a]] = A[a][0] * X[0] + A[a][1] * X[1] + A[a][2] * X[2];
+        }
+      u.compress(VectorOperation::insert);
+      s.set_solution(u);
+      AffineConstraints<double> none(s.locally_relevant_dofs);
+      none.close();
+      ASSERT_TRUE(s.assemble(0., {}, none, none, false));
+      for (unsigned int i = 0; i < s.dof_handler.n_dofs(); ++i)
+        residuals[kernel].push_back(s.residual[i]);
+    }
+  double diff = 0., scale = 0.;
+  for (unsigned int i = 0; i < residuals["displacement"].size(); ++i)
+    {
+      diff  = std::max(diff, std::abs(residuals["solid-shell"][i] - residuals["displacement"][i]));
+      scale = std::max(scale, std::abs(residuals["displacement"][i]));
+    }
+  std::cout << "changed reference configuration, homogeneous state: max |R_ss - R_Q1| / max |R_Q1| = "
+            << diff / scale << '\n';
+  // Same stress, same nodal forces up to round-off (1e-16 x a few hundred operations).
+  EXPECT_LT(diff / scale, 1e-12);
 }
