@@ -29,6 +29,8 @@
 
 #include <modules/simulation.h>
 
+#include "../test_utilities.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -36,6 +38,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 using namespace dealii;
@@ -45,11 +48,15 @@ namespace
 {
   constexpr double default_load_scale = 1e-3;
 
-  /** Constant external nodal forces f: R -= f (dead load). */
+  /**
+   * External nodal forces factor * f: R -= factor * f (dead load). The
+   * factor (the pseudo-time of a ramp) is set by the test before each step.
+   */
   class NodalForces : public Coupling<3>
   {
   public:
     std::map<types::global_dof_index, double> force;
+    std::shared_ptr<double>                   factor = std::make_shared<double>(1.);
 
     void
     add_sparsity_entries(const SolidSystem<3> &, TrilinosWrappers::SparsityPattern &) const override
@@ -65,8 +72,8 @@ namespace
           {
             Vector<double>                       r(1), b(1);
             std::vector<types::global_dof_index> dof(1, f.first);
-            r[0] = -f.second;
-            b[0] = f.second;
+            r[0] = -*factor * f.second;
+            b[0] = *factor * f.second;
             constraints.distribute_local_to_global(b, dof, rhs);
             zero_constraints.distribute_local_to_global(r, dof, residual);
           }
@@ -74,12 +81,15 @@ namespace
   };
 
   std::string
-  parameters(const std::string &kernel, const double c, const double beta, const std::string &fixed)
+  parameters(const std::string &kernel, const double c, const double beta, const std::string &fixed,
+             const unsigned int n_steps = 1)
   {
     std::ostringstream text;
     text << std::setprecision(17)
          << "set Bodies = shell\nset Stages = load\nset Output interval = 0\n"
-            "set Verbose = " << (std::getenv("EVAR_TEST_VERBOSE") ? "true" : "false") << "\nset Output directory = solid_shell_obstacle_out\n"
+            "set Verbose = "
+         << (std::getenv("EVAR_TEST_VERBOSE") ? "true" : "false") // Newton log for debugging
+         << "\nset Output directory = solid_shell_obstacle_out\n"
             "subsection Body shell\n set Element technology = "
          << kernel << "\n subsection neo-Hooke\n  set c = " << c << "\n  set beta = " << beta
          << "\n end\nend\n"
@@ -89,7 +99,8 @@ namespace
             "subsection Nonlinear solver\n set Absolute residual tolerance = 1e-20\n"
             " set Relative residual tolerance = 1e-8\nend\n"
             "subsection Linear solver\n set Type = direct\nend\n"
-            "subsection Stage load\n set Number of steps = 1\nend\n";
+            "subsection Stage load\n set Number of steps = "
+         << n_steps << "\nend\n";
     return text.str();
   }
 
@@ -154,12 +165,20 @@ namespace
   // Hemisphere: parameter space (theta, phi, r) -> spherical (right-handed).
   // Ids: 0 theta = 18 deg (hole), 1 theta = 90 deg (equator), 2 phi = 0
   // (plane y = 0), 3 phi = 90 deg (plane x = 0), 4, 5 inner, outer.
-  double
-  hemisphere(const std::string &kernel, const unsigned int n, const double load_scale = default_load_scale)
+  struct HemisphereResult
+  {
+    double                  u = 0., v = 0.; // outward at (R, 0, 0), inward at (0, R, 0)
+    std::vector<StepRecord> history;
+  };
+
+  // Loads F per load point of the quarter model at t = 1, ramped linearly
+  // in n_steps steps.
+  HemisphereResult
+  hemisphere_run(const std::string &kernel, const unsigned int n, const double F, const unsigned int n_steps)
   {
     const double R = 10., t = 0.04, E = 6.825e7, nu = 0.3;
     const double beta = nu / (1. - 2. * nu), c = E / (4. * (1. + nu));
-    Simulation   sim(MPI_COMM_SELF, parameters(kernel, c, beta, "2: y, 3: x"), true);
+    Simulation   sim(MPI_COMM_SELF, parameters(kernel, c, beta, "2: y, 3: x", n_steps), true);
     sim.mesh_builder = [=](Triangulation<3> &tria) {
       GridGenerator::subdivided_hyper_rectangle(tria, {n, n, 1},
                                                 Point<3>(18. * M_PI / 180., 0., R - 0.5 * t),
@@ -181,32 +200,44 @@ namespace
       {
         const Point<3> &X = node.mesh_position;
         if (std::abs(X[2]) < 1e-9 && std::abs(X[1]) < 1e-9)
-          forces->force[node.dofs[0]] += 0.5 * load_scale;
+          forces->force[node.dofs[0]] += 0.5 * F;
         if (std::abs(X[2]) < 1e-9 && std::abs(X[0]) < 1e-9)
-          forces->force[node.dofs[1]] -= 0.5 * load_scale;
+          forces->force[node.dofs[1]] -= 0.5 * F;
         if (std::abs(X[2]) < 1e-9 && z_dof == numbers::invalid_dof_index)
           z_dof = node.dofs[2]; // one equator node: removes the rigid translation in z
       }
     EXPECT_EQ(forces->force.size(), 4u);
+    // The Newton solve calls the constraint provider once per step with the
+    // step's pseudo-time: it also sets the load factor of the ramp.
+    std::shared_ptr<double> factor = forces->factor;
     sim.system().couplings.push_back(std::move(forces));
-    sim.constraint_provider = [z_dof](double, std::map<types::global_dof_index, double> &targets) {
+    sim.constraint_provider = [z_dof, factor](double time, std::map<types::global_dof_index, double> &targets) {
       targets[z_dof] = 0.;
+      *factor        = time;
     };
     sim.run();
-    double u = 0., v = 0.;
+    HemisphereResult result;
     for (const auto &node : sim.system().nodes)
       {
         const Point<3> &X = node.mesh_position;
         if (std::abs(X[2]) < 1e-9 && std::abs(X[1]) < 1e-9)
-          u += 0.5 * sim.system().solution[node.dofs[0]];
+          result.u += 0.5 * sim.system().solution[node.dofs[0]];
         if (std::abs(X[2]) < 1e-9 && std::abs(X[0]) < 1e-9)
-          v -= 0.5 * sim.system().solution[node.dofs[1]];
+          result.v -= 0.5 * sim.system().solution[node.dofs[1]];
       }
+    result.history = sim.history();
+    return result;
+  }
+
+  double
+  hemisphere(const std::string &kernel, const unsigned int n, const double load_scale = default_load_scale)
+  {
+    const HemisphereResult r = hemisphere_run(kernel, n, load_scale, 1);
     // In the linear regime the two load points move the same amount (mirror
     // symmetry); 1 % allows the locked comparison kernels their larger
     // load and still catches a wrong load node or a missing factor.
-    EXPECT_NEAR(u, v, 1e-2 * std::abs(u));
-    return u / load_scale;
+    EXPECT_NEAR(r.u, r.v, 1e-2 * std::abs(r.u));
+    return r.u / load_scale;
   }
 } // namespace
 
@@ -254,4 +285,31 @@ TEST(SolidShellObstacleCourse, PinchedHemisphere)
   std::cout << "  linearity: at half the load " << half << " (relative change " << half / last - 1.
             << ")\n";
   EXPECT_NEAR(half / last, 1., 1e-3);
+}
+
+// Large deformation: the pinched hemisphere (quarter model 16 x 16) under
+// pinching loads F = 10 per load point of the quarter model in 5 steps (the
+// load points move by ~0.9 mm = 22 thicknesses). Every step must converge
+// without cutback, with Newton's quadratic rate. As in the elastica, the
+// first iteration of a step overshoots (linearised rotations stretch the
+// thickness: |R| from 2 to ~4e5); best_newton_order is the largest order
+// over the triples above the round-off floor.
+TEST(SolidShellObstacleCourse, NonlinearPinchedHemisphereNewton)
+{
+  const double       F       = 10.;
+  const unsigned int n_steps = 5;
+  const auto         r       = hemisphere_run("solid-shell", 16, F, n_steps);
+  std::cout << "Nonlinear pinched hemisphere, F = " << F << " per quarter-model load point, " << n_steps
+            << " steps: outward u_A = " << r.u << " mm, inward -v_B = " << r.v << " mm\n";
+  ASSERT_EQ(r.history.size(), n_steps) << "no cutbacks";
+  for (unsigned int s = 0; s < r.history.size(); ++s)
+    {
+      const auto &res = r.history[s].residual_history;
+      std::cout << "  step " << s + 1 << " |R|:";
+      for (const double x : res)
+        std::cout << ' ' << std::scientific << std::setprecision(3) << x;
+      const double order = test_tools::best_newton_order(res);
+      std::cout << std::defaultfloat << std::setprecision(6) << "   observed order " << order << '\n';
+      EXPECT_GT(order, 1.8) << "step " << s + 1;
+    }
 }
