@@ -38,6 +38,7 @@ namespace
   struct PatchResult
   {
     double       max_node_error = 0., max_stress_deviation = 0., stress_scale = 0.;
+    double       max_stress_error = 0.; // against the Cauchy stress of F = I + A
     unsigned int n_interior = 0;
   };
 
@@ -107,12 +108,19 @@ namespace
             r.max_node_error   = std::max(r.max_node_error, std::abs(s.solution[node.dofs[a]] - exact));
           }
       }
+    Tensor<2, 3> F;
+    for (unsigned int a = 0; a < 3; ++a)
+      for (unsigned int b = 0; b < 3; ++b)
+        F[a][b] = (a == b ? 1. : 0.) + A[a][b];
+    const SymmetricTensor<2, 3> exact =
+      point_result(*sim.system().body(0).law, F, MaterialPointFields<3>()).cauchy_stress;
     SymmetricTensor<2, 3> first;
     bool                  have_first = false;
     test_tools::for_each_point(sim.system(), [&](const SymmetricTensor<2, 3> &sigma, const Point<3> &) {
       if (!have_first)
         first = sigma, have_first = true, r.stress_scale = sigma.norm();
       r.max_stress_deviation = std::max(r.max_stress_deviation, (sigma - first).norm());
+      r.max_stress_error     = std::max(r.max_stress_error, (sigma - exact).norm() / exact.norm());
     });
     return r;
   }
@@ -124,14 +132,17 @@ TEST(SolidShellPatchTest, DistortedPrismaticMeshReproducesHomogeneousDeformation
   std::cout << "solid-shell patch test (in-plane distorted prisms): " << r.n_interior
             << " interior nodes, max |u - A X| = " << r.max_node_error
             << " mm, max |sigma - sigma_0| / |sigma_0| = " << r.max_stress_deviation / r.stress_scale
-            << '\n';
+            << ", max |sigma - sigma(I + A)| / |sigma(I + A)| = " << r.max_stress_error << '\n';
   ASSERT_EQ(r.n_interior, 9u);
   // Newton to a relative residual of 1e-13 on u ~ 0.1 mm: round-off; the
   // issue's bound 1e-10 mm leaves orders of margin. A wrong ANS sampling
   // point, basis or EAS mode with nonzero mean gives errors ~1e-3.
   EXPECT_LT(r.max_node_error, 1e-10);
-  // Uniform stress (c = 1 MPa, |sigma| ~ 0.5 MPa), also checks point_results().
+  // Uniform stress (c = 1 MPa, |sigma| ~ 0.5 MPa), and the right one:
+  // point_results() reports sigma of F* = R U* (assumed C), which must be
+  // the Cauchy stress of F = I + A here.
   EXPECT_LT(r.max_stress_deviation / r.stress_scale, 1e-9);
+  EXPECT_LT(r.max_stress_error, 1e-9);
 }
 
 // Cells warped through the thickness: ANS interpolates covariant
