@@ -313,3 +313,52 @@ TEST(SolidShellObstacleCourse, NonlinearPinchedHemisphereNewton)
       EXPECT_GT(order, 1.8) << "step " << s + 1;
     }
 }
+
+// Face loads on solid-shell faces are assembled by the core, independently
+// of the kernel: a thin tube (quarter model, R_i = 10, t = 0.2, plane strain,
+// 32 x 1 x 1 cells, one through the wall) inflated by a follower pressure
+// p = 1e-3 MPa on its lumen. Reference: the Lame plane-strain solution
+// u_r(r) = (1 + nu)/E ((1 - 2 nu) A r + B / r), A = p a^2 / (b^2 - a^2),
+// B = A b^2, at the inner and outer wall (nodes on the circles).
+TEST(SolidShellFaceLoads, ThinTubeUnderFollowerPressureMatchesLame)
+{
+  const double a = 10., b = 10.2, p = 1e-3, c = 50., beta = 0.3;
+  const double nu = beta / (1. + 2. * beta), E = 4. * c * (1. + nu);
+  std::ostringstream text;
+  text << std::setprecision(17)
+       << "set Bodies = tube\nset Loads = lumen\nset Stages = load\nset Output interval = 0\n"
+          "set Verbose = false\nset Output directory = solid_shell_tube_out\n"
+          "subsection Mesh\n set Type = quarter cylinder\n set Inner radius = " << a
+       << "\n set Outer radius = " << b
+       << "\n set Length = 1\n set Radial cells = 1\n set Circumferential cells = 32\n"
+          " set Axial cells = 1\nend\n"
+          "subsection Body tube\n set Element technology = solid-shell\n subsection neo-Hooke\n"
+          "  set c = " << c << "\n  set beta = " << beta << "\n end\nend\n"
+          "subsection Load lumen\n set Type = follower pressure\n set Boundary ids = 0\n"
+          " set Value = " << p << "*t\n set Unit = MPa\nend\n"
+          "subsection Dirichlet boundary conditions\n set Fixed components = 2: x, 3: y, 4: z, 5: z\nend\n"
+          "subsection Linear solver\n set Type = direct\nend\n";
+  Simulation sim(MPI_COMM_SELF, text.str(), true);
+  sim.run();
+  const double A = p * a * a / (b * b - a * a), B = A * b * b;
+  const auto   lame = [&](const double r) { return (1. + nu) / E * ((1. - 2. * nu) * A * r + B / r); };
+  double       worst = 0.;
+  unsigned int count = 0;
+  for (const auto &node : sim.system().nodes)
+    {
+      const Point<3> &X = node.mesh_position;
+      const double    r = std::hypot(X[0], X[1]);
+      const double    u_r =
+        (sim.system().solution[node.dofs[0]] * X[0] + sim.system().solution[node.dofs[1]] * X[1]) / r;
+      worst = std::max(worst, std::abs(u_r / lame(r) - 1.));
+      ++count;
+    }
+  std::cout << "thin tube under follower pressure, solid-shell: " << count
+            << " nodes, max |u_r / u_r,Lame - 1| = " << worst << '\n';
+  // Geometric nonlinearity (strain 1e-4: 1e-4 relative), facet bending of
+  // 32 flat cells (l^4 / (32 t^2 R^2) ~ 5e-4) and the linear-through-the-
+  // wall displacement against the 1/r field of Lame (t/R = 0.02 squared:
+  // 4e-4) are upper bounds (measured: 2e-5): 0.1 %; a pressure assembled
+  // on the wrong face or with the wrong area is off by O(1).
+  EXPECT_LT(worst, 1e-3);
+}
