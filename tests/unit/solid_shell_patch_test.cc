@@ -39,6 +39,7 @@ namespace
   {
     double       max_node_error = 0., max_stress_deviation = 0., stress_scale = 0.;
     double       max_stress_error = 0.; // against the Cauchy stress of F = I + A
+    std::vector<std::vector<double>> residuals; // Newton |R| per load step
     unsigned int n_interior = 0;
   };
 
@@ -95,6 +96,8 @@ namespace
     sim.run();
 
     PatchResult r;
+    for (const auto &step : sim.history())
+      r.residuals.push_back(step.residual_history);
     const auto &s = sim.system();
     for (const auto &node : s.nodes)
       {
@@ -162,6 +165,19 @@ TEST(SolidShellPatchTest, WarpedCellsConvergeWithTheWarp)
                 << ss.max_node_error << '\n';
       EXPECT_LT(q1.max_node_error, 1e-10); // the set-up is right
       errors.push_back(ss.max_node_error);
+      if (warp == 1.)
+        // A thick, well-conditioned finite-strain problem (10 % strains on
+        // distorted, warped cells): the condensed AD tangent must give
+        // Newton's quadratic rate (2; 1.8 for noise).
+        for (unsigned int s = 0; s < ss.residuals.size(); ++s)
+          {
+            std::cout << "  solid-shell Newton, step " << s + 1 << " |R|:";
+            for (const double x : ss.residuals[s])
+              std::cout << ' ' << x;
+            const double order = test_tools::best_newton_order(ss.residuals[s]);
+            std::cout << "   observed order " << order << '\n';
+            EXPECT_GT(order, 1.8) << "step " << s + 1;
+          }
     }
   // Halving the warp at least halves the error (up to 20 %: 0.6); a
   // kernel inconsistent on warped cells would stall at a finite error.
