@@ -62,7 +62,7 @@ namespace
     add_sparsity_entries(const SolidSystem<3> &, TrilinosWrappers::SparsityPattern &) const override
     {}
 
-    void
+    bool
     assemble(const SolidSystem<3> &s, const AffineConstraints<double> &constraints,
              const AffineConstraints<double> &zero_constraints, TrilinosWrappers::SparseMatrix *,
              TrilinosWrappers::MPI::Vector &rhs, TrilinosWrappers::MPI::Vector &residual) override
@@ -77,6 +77,7 @@ namespace
             constraints.distribute_local_to_global(b, dof, rhs);
             zero_constraints.distribute_local_to_global(r, dof, residual);
           }
+      return true;
     }
   };
 
