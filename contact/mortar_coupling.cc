@@ -574,6 +574,7 @@ namespace evar
 
       if (type == Type::tying)
         {
+          tying_normal_force = 0.;
           // Tying points are stored pair by pair.
           std::size_t k = 0;
           while (k < tying_points.size())
@@ -605,6 +606,11 @@ namespace evar
                   Tensor<1, 3> jump = -t.offset;
                   for (unsigned int a = 0; a < 4; ++a)
                     jump += Ns[a] * s.x[a] - Nm[a] * m.x[a];
+                  // Normal tie force on the slave, -eps w jump along -n (n the
+                  // slave's outward normal, towards the master): positive
+                  // pushes the slave away from the master (compression).
+                  tying_normal_force +=
+                    eps * t.weight * (jump * bilinear<double>(s.x).unit_normal(t.slave_xi));
                   for (unsigned int a = 0; a < 8; ++a)
                     for (unsigned int d = 0; d < 3; ++d)
                       {
@@ -812,6 +818,8 @@ namespace evar
     double
     MortarCoupling::normal_force(const std::set<types::boundary_id> &ids, const MPI_Comm comm) const
     {
+      if (type == Type::tying)
+        return Utilities::MPI::sum(tying_normal_force, comm);
       double f = 0.;
       for (const auto &cp : contact_points)
         for (const auto &a : cp.areas)

@@ -147,7 +147,12 @@ namespace evar
       void
       output_fields(const SolidSystem<3> &system, std::vector<OutputField> &fields) const override;
 
-      /** Sum over all ranks of int p_n dA over slave faces with these boundary ids (all if empty) (N). */
+      /**
+       * Contact: sum over all ranks of int p_n dA over slave faces with these
+       * boundary ids (all if empty) (N). Tying: the normal tie force on the
+       * whole slave surface, positive where it pushes the slave away from the
+       * master (the ids are ignored).
+       */
       double
       normal_force(const std::set<types::boundary_id> &slave_boundaries, const MPI_Comm comm) const;
       /** Sum over all ranks of the contact force on the slave, int (-p n + t) dA (N). */
@@ -214,6 +219,7 @@ namespace evar
       std::vector<types::global_dof_index>
       node_variables(const std::vector<std::pair<unsigned int, unsigned int>> &around) const;
       std::vector<TyingPoint>                           tying_points;
+      double                                            tying_normal_force = 0.;
       std::vector<ContactPoint>                         contact_points;
       TrilinosWrappers::MPI::Vector                     committed_offset; // X_mesh -> x at the last converged step
       TrilinosWrappers::MPI::Vector                     history;          // nodal t_old (ghosted)

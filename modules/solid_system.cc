@@ -318,8 +318,10 @@ namespace evar
       if (node.owned && prestressed.count(node.body))
         for (unsigned int d = 0; d < dim; ++d)
           {
-            offset[node.dofs[d]] += u[node.dofs[d]];
-            u[node.dofs[d]] = 0.;
+            // Assignments only, values from the ghosted vectors (see
+            // change_reference_configuration()).
+            offset[node.dofs[d]] = prestress_displacement[node.dofs[d]] + solution[node.dofs[d]];
+            u[node.dofs[d]]      = 0.;
           }
     u.compress(VectorOperation::insert);
     offset.compress(VectorOperation::insert);
@@ -355,8 +357,12 @@ namespace evar
           const Tensor<1, dim> delta = new_reference(node, X) - X;
           for (unsigned int d = 0; d < dim; ++d)
             {
-              shift[node.dofs[d]] += delta[d];
-              u[node.dofs[d]] -= delta[d];
+              // Assignments only (values read from the ghosted vectors): a
+              // '+=' after an insert makes TrilinosWrappers call the
+              // collective GlobalAssemble on the ranks that write only, which
+              // deadlocks when a rank owns no node of the body.
+              shift[node.dofs[d]] = reference_shift[node.dofs[d]] + delta[d];
+              u[node.dofs[d]]     = solution[node.dofs[d]] - delta[d];
             }
         }
     u.compress(VectorOperation::insert);
