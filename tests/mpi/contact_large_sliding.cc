@@ -1,0 +1,186 @@
+// Issue 6, verification: large sliding on a curved master. A block (slave)
+// is pressed radially onto the outer surface of a thick cylindrical segment
+// (master, radius 10 mm, 20 elements along an 80 degree arc, element length
+// 0.70 mm) and then turned about the cylinder axis by 24 degrees (6 master
+// elements) by a prescribed motion of its top face, frictionless. Every step
+// converges (Simulation throws otherwise), Newton is quadratic (the tangent
+// is the exact derivative of the discrete residual, and the contact set
+// stays the same while sliding), and the normal force varies smoothly:
+// for the continuum the state is invariant under the rotation, so the force
+// is constant; on the faceted Q1 surfaces it ripples with the master
+// element period, but a master element boundary must not make it jump.
+// 1 and 2 ranks give the same displacement.
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/numbers.h>
+
+#include <gtest/gtest.h>
+
+#include "../contact_test_tools.h"
+#include "../test_utilities.h"
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+
+using namespace dealii;
+using namespace evar;
+
+namespace
+{
+  bool
+  root()
+  {
+    return Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  }
+
+  constexpr double deg      = numbers::PI / 180.;
+  constexpr double radius   = 10.;
+  constexpr double press    = 0.03;      // radial displacement of the block top (mm)
+  constexpr double turn     = 24. * deg; // rotation while sliding (rad): 6 master elements
+  constexpr unsigned int n_slide_steps = 48; // an eighth of a master element per step
+
+  // Master (body 1): r in [8, 10], theta in [-40, 40] deg from +z towards
+  // +x, 20 x 1 x 3 cells, y in [0, 1]. Block (body 2): r in [10, 11], theta
+  // in [-18, -6] deg (3 master elements), 5 x 1 x 2 cells. x = r sin(theta),
+  // z = r cos(theta): the cylinder axis is the y axis. Ids: master inner
+  // arc 1 (fixed), master outer arc 2 (master), block inner arc 3 (slave),
+  // block top 4 (prescribed), y = 0 and y = 1: 5 (rollers), others 0.
+  void
+  cylinder_and_block(Triangulation<3> &tria)
+  {
+    test_tools::make_blocks(tria,
+                            {{Point<3>(0, 0, 0), Point<3>(1, 1, 1), {20, 1, 3}, 1},
+                             {Point<3>(0, 0, 0), Point<3>(1, 1, 1), {5, 1, 2}, 2}},
+                            [](const Point<3> &X, unsigned int b) {
+                              const double theta = b == 0 ? (-40. + 80. * X[0]) * deg : (-18. + 12. * X[0]) * deg;
+                              const double r     = b == 0 ? 8. + 2. * X[2] : radius + X[2];
+                              return Point<3>(r * std::sin(theta), X[1], r * std::cos(theta));
+                            });
+    test_tools::set_boundary_ids(tria, [](const Point<3> &c, types::material_id m) -> types::boundary_id {
+      const double r = std::sqrt(c[0] * c[0] + c[2] * c[2]);
+      if (std::abs(c[1]) < 1e-12 || std::abs(c[1] - 1.) < 1e-12)
+        return 5;
+      if (m == 1)
+        return r < 8.1 ? 1 : r > 9.9 ? 2 : 0;
+      return r < 10.1 ? 3 : r > 10.9 ? 4 : 0;
+    });
+  }
+
+  // Stage press (t in [0, 1], 2 steps): the block top moves radially in by
+  // 'press'. Stage slide (t in [1, 2]): it turns about the y axis by
+  // 'turn', u = R(phi) (1 - d / r) X - X.
+  std::string
+  case_text(const std::string &solver, const double friction)
+  {
+    const std::string d   = "(" + std::to_string(press) + "*min(t, 1))";
+    const std::string phi = "(" + std::to_string(turn) + "*max(t - 1, 0))";
+    const std::string s   = "(1 - " + d + "/sqrt(x^2 + z^2))";
+    return "set Bodies = cylinder, block\nset Stages = press, slide\n"
+           "set Couplings = contact\nset Output interval = 0\nset Verbose = false\n"
+           "set Output directory = contact_sliding_out\n"
+           "subsection Body cylinder\n set Material id = 1\n subsection neo-Hooke\n  set c = 5\n"
+           "  set beta = 2\n end\nend\n"
+           "subsection Body block\n set Material id = 2\n subsection neo-Hooke\n  set c = 0.5\n"
+           "  set beta = 2\n end\nend\n"
+           "subsection Coupling contact\n set Type = contact\n set Slave boundary ids = 3\n"
+           " set Master boundary ids = 2\n set Friction coefficient = " + std::to_string(friction) + "\nend\n"
+           "subsection Dirichlet boundary conditions\n set Fixed components = 1: xyz, 5: y\n"
+           " set Prescribed boundary ids = 4\n set Prescribed components = xz\n"
+           " set Prescribed displacement = " + s + "*(x*cos(" + phi + ") + z*sin(" + phi + ")) - x; 0; " + s +
+           "*(z*cos(" + phi + ") - x*sin(" + phi + ")) - z\nend\n"
+           "subsection Linear solver\n set Type = " + solver + "\nend\n"
+           "subsection Nonlinear solver\n set Relative residual tolerance = 1e-12\n"
+           " set Relative increment tolerance = 1e-12\n set Absolute residual tolerance = 1e-14\n"
+           " set Maximum iterations = 30\nend\n"
+           "subsection Stage press\n set End time = 1\n set Number of steps = 2\nend\n"
+           "subsection Stage slide\n set End time = 2\n set Number of steps = " + std::to_string(n_slide_steps) +
+           "\nend\n";
+  }
+
+  void
+  print_sequence(const StepRecord &r)
+  {
+    std::cout << "  t = " << std::setw(8) << r.time << ": |R| =";
+    for (const double v : r.residual_history)
+      std::cout << ' ' << std::setprecision(3) << v;
+    std::cout << std::setprecision(6) << "  order " << test_tools::best_newton_order(r.residual_history) << '\n';
+  }
+} // namespace
+
+TEST(ContactLargeSliding, FrictionlessSlidingIsSmoothAndQuadratic)
+{
+  Simulation sim(MPI_COMM_WORLD, case_text("direct", 0.), true);
+  sim.mesh_builder = cylinder_and_block;
+  std::vector<double> force, time;
+  sim.step_observers.push_back([&](const StepRecord &r) {
+    force.push_back(test_tools::coupling(sim, "contact").normal_force({}, MPI_COMM_WORLD));
+    time.push_back(r.time);
+  });
+  sim.run();
+  const auto &h = sim.history();
+  ASSERT_EQ(h.size(), 2 + n_slide_steps);
+  ASSERT_EQ(force.size(), h.size());
+
+  if (root())
+    {
+      const double arc = 80. * deg * radius / 20.;
+      std::cout << "large sliding, frictionless: master element " << arc << " mm, slide "
+                << turn * radius / arc << " master elements\n"
+                << std::setw(8) << "t" << std::setw(12) << "arc (mm)" << std::setw(12) << "N (N)"
+                << std::setw(14) << "dN/N" << std::setw(8) << "Newton" << '\n';
+      for (unsigned int k = 0; k < h.size(); ++k)
+        std::cout << std::setw(8) << time[k] << std::setw(12) << std::max(time[k] - 1., 0.) * turn * radius
+                  << std::setw(12) << force[k] << std::setw(14)
+                  << (k > 0 ? force[k] / force[k - 1] - 1. : 0.) << std::setw(8) << h[k].newton_iterations
+                  << '\n';
+    }
+  // Newton residuals of the press and of slide steps at the start, when the
+  // block's ends cross master vertices, and at the end.
+  const std::vector<unsigned int> shown = {1, 2, 3, 10, 14, 2 + n_slide_steps - 1};
+  if (root())
+    std::cout << "Newton residual sequences:\n";
+  for (const unsigned int k : shown)
+    {
+      if (root())
+        print_sequence(h[k]);
+      // Quadratic: the coupling's tangent is the exact AD derivative and
+      // the contact set does not change while sliding. 1.8 leaves room for
+      // the round-off at the last residuals, a linear (inexact) tangent
+      // gives about 1.
+      EXPECT_GT(test_tools::best_newton_order(h[k].residual_history), 1.8) << "t = " << h[k].time;
+    }
+  // Smooth normal force. Physically constant; the faceted surfaces (master
+  // chord sag R (1 - cos 2 deg) = 6e-3 mm against the 0.03 mm press) make it
+  // ripple with the master element period. A step changes the sliding
+  // position by a quarter master element; a slave face losing or gaining a
+  // master face at an element boundary would change the force by about a
+  // fifth (5 slave faces carry it): 2 % per step separates the two.
+  double lo = force[2], hi = force[2];
+  for (unsigned int k = 3; k < force.size(); ++k)
+    {
+      EXPECT_LT(std::abs(force[k] / force[k - 1] - 1.), 2e-2) << "t = " << time[k];
+      lo = std::min(lo, force[k]);
+      hi = std::max(hi, force[k]);
+    }
+  if (root())
+    std::cout << "normal force while sliding: min " << lo << " N, max " << hi << " N, (max - min) / max = "
+              << (hi - lo) / hi << '\n';
+  EXPECT_GT(lo, 0.);
+  // Over the whole slide: within 5 % of its value at the start.
+  EXPECT_LT((hi - lo) / hi, 5e-2);
+}
+
+TEST(ContactLargeSliding, SameResultOnOneAndTwoRanks)
+{
+  Simulation parallel(MPI_COMM_WORLD, case_text("direct", 0.), true);
+  parallel.mesh_builder = cylinder_and_block;
+  parallel.run();
+  Simulation serial(MPI_COMM_SELF, case_text("direct", 0.), true);
+  serial.mesh_builder = cylinder_and_block;
+  serial.run();
+  const double diff = test_tools::relative_difference(parallel.system(), serial.system(), MPI_COMM_WORLD);
+  if (root())
+    std::cout << "ranks " << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
+              << ": max |u_N - u_1| / max |u_1| = " << diff << '\n';
+  EXPECT_LT(diff, 1e-8);
+}
