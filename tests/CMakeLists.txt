@@ -2,6 +2,7 @@
 #   tests/unit/<name>.cc  GoogleTest executable, run serially     label: unit
 #   tests/mpi/<name>.cc   GoogleTest executable, run on 1 and 2 ranks as
 #                         <name>.mpirun=1 and <name>.mpirun=2       label: mpi
+#                         (<name>_heavy.cc: label heavy instead)
 #   verification and regression cases: evar_add_case() below.
 # Default run (scripts/test.sh): every label except "heavy".
 
@@ -45,8 +46,16 @@ foreach(_t ${_mpi_tests})
     add_test(NAME ${_name}.mpirun=${_np}
       COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${_np} --oversubscribe $<TARGET_FILE:${_name}>
       WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-    set_tests_properties(${_name}.mpirun=${_np} PROPERTIES LABELS "mpi" ENVIRONMENT "${EVAR_MPI_ENV}"
-      PROCESSORS ${_np} TIMEOUT 900)
+    # <name>_heavy.cc: finer variants of a case, label "heavy" (not in the default run).
+    if(_name MATCHES "_heavy$")
+      set(_labels "heavy")
+      set(_timeout 3600)
+    else()
+      set(_labels "mpi")
+      set(_timeout 900)
+    endif()
+    set_tests_properties(${_name}.mpirun=${_np} PROPERTIES LABELS "${_labels}" ENVIRONMENT "${EVAR_MPI_ENV}"
+      PROCESSORS ${_np} TIMEOUT ${_timeout})
   endforeach()
 endforeach()
 

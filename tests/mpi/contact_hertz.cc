@@ -31,6 +31,12 @@
 using namespace dealii;
 using namespace evar;
 
+// Mesh levels first, first + 1, first + 2 (h = a/8 / 2^level); the "heavy"
+// variant contact_hertz_heavy.cc starts one level finer.
+#ifndef EVAR_HERTZ_FIRST_LEVEL
+#  define EVAR_HERTZ_FIRST_LEVEL 0
+#endif
+
 namespace
 {
   bool
@@ -88,7 +94,7 @@ namespace
   {
     Mesh m;
     m.h       = a_design / (8 << level);
-    m.block_x = graded(m.h, 2. * a_design, depth, 1.15);
+    m.block_x = graded(m.h, 1.5 * a_design, depth, 1.25);
     // Indenter cap: the quarter cylinder's part x in [0, 3 a]; it is 1000 x
     // stiffer, so only the shape of its surface near the contact matters.
     m.phi_max = 3. * a_design / R;
@@ -248,7 +254,7 @@ namespace
 TEST(ContactHertz, RefinementStudyConvergesToHertz)
 {
   std::vector<Result> results;
-  for (unsigned int level = 0; level < 3; ++level)
+  for (unsigned int level = EVAR_HERTZ_FIRST_LEVEL; level < EVAR_HERTZ_FIRST_LEVEL + 3; ++level)
     results.push_back(run_level(level, MPI_COMM_WORLD));
   if (root())
     {
@@ -275,6 +281,7 @@ TEST(ContactHertz, RefinementStudyConvergesToHertz)
   EXPECT_NEAR(results.back().p0 / results.back().p0_hertz, 1., 5e-2);
 }
 
+#if EVAR_HERTZ_FIRST_LEVEL == 0
 TEST(ContactHertz, SameResultOnOneAndTwoRanks)
 {
   std::unique_ptr<Simulation> parallel, serial;
@@ -286,3 +293,4 @@ TEST(ContactHertz, SameResultOnOneAndTwoRanks)
               << ": max |u_N - u_1| / max |u_1| = " << diff << '\n';
   EXPECT_LT(diff, 1e-8);
 }
+#endif

@@ -76,13 +76,16 @@ namespace
   // Stage press (t in [0, 1], 2 steps): the dead load. Stage push (t in
   // [1, 2], 10 steps): u_x of the left face to 0.1 mm, far beyond the
   // elastic deformation before sliding (P / (E A) ~ 1e-3 mm).
+  // Both blocks of the same law (c = 0.5 MPa, beta = 2: E = 2.8 MPa, as in
+  // CGS-4 where both bodies share one material) unless @p c_slope is given.
   std::string
-  case_text(const std::string &solver)
+  case_text(const std::string &solver, const double c_slope = 0.5)
   {
     return "set Bodies = slope, block\nset Loads = weight\nset Stages = press, push\n"
            "set Couplings = contact\nset Output interval = 0\nset Verbose = false\n"
            "set Output directory = contact_inclined_out\n"
-           "subsection Body slope\n set Material id = 1\n subsection neo-Hooke\n  set c = 5\n"
+           "subsection Body slope\n set Material id = 1\n subsection neo-Hooke\n  set c = " +
+           std::to_string(c_slope) + "\n"
            "  set beta = 2\n end\nend\n"
            "subsection Body block\n set Material id = 2\n subsection neo-Hooke\n  set c = 0.5\n"
            "  set beta = 2\n end\nend\n"
@@ -110,10 +113,13 @@ namespace
   };
 } // namespace
 
-TEST(ContactInclinedFriction, PushForceRatioIsCoulombOnTheSlope)
+namespace
 {
+  void
+  check_push_ratio(const double c_slope)
+  {
   const double exact = (mu + tan_alpha) / (1. - mu * tan_alpha);
-  Simulation   sim(MPI_COMM_WORLD, case_text("direct"), true);
+  Simulation   sim(MPI_COMM_WORLD, case_text("direct", c_slope), true);
   sim.mesh_builder = slope_blocks;
   std::vector<StepForces> steps;
   sim.step_observers.push_back([&](const StepRecord &r) {
@@ -142,7 +148,7 @@ TEST(ContactInclinedFriction, PushForceRatioIsCoulombOnTheSlope)
                 << std::setw(9) << "slip" << '\n';
       for (const auto &s : steps)
         std::cout << std::setw(6) << s.time << std::setw(14) << s.force[0] << std::setw(14) << s.force[2]
-                  << std::setw(12) << std::abs(s.force[0]) / std::abs(s.force[2]) << std::setw(12)
+                  << std::setw(12) << std::abs(s.force[0]) / std::abs(s.force[2]) << ' ' << std::setw(12)
                   << std::abs(s.force[0]) / std::abs(s.force[2]) / exact - 1. << std::setw(9) << s.active
                   << std::setw(9) << s.slipping << '\n';
     }
@@ -164,6 +170,21 @@ TEST(ContactInclinedFriction, PushForceRatioIsCoulombOnTheSlope)
       EXPECT_NEAR(std::abs(steps[k].force[0]) / std::abs(steps[k].force[2]) / exact, 1., 1e-2)
         << "t = " << steps[k].time;
     }
+}
+} // namespace
+
+TEST(ContactInclinedFriction, PushForceRatioIsCoulombOnTheSlope)
+{
+  check_push_ratio(0.5);
+}
+
+// The slope 10 x stiffer than the block: pressing alone now makes the
+// block's edge slip outwards against the stiffer slope (its lateral Poisson
+// expansion is resisted), so the press stage has stick and slip zones; the
+// sliding ratio is the same.
+TEST(ContactInclinedFriction, PushForceRatioWithAStifferSlope)
+{
+  check_push_ratio(5.);
 }
 
 TEST(ContactInclinedFriction, SameResultOnOneAndTwoRanks)

@@ -118,25 +118,33 @@ TEST(ContactLargeSliding, FrictionlessSlidingIsSmoothAndQuadratic)
   });
   sim.run();
   const auto &h = sim.history();
-  ASSERT_EQ(h.size(), 2 + n_slide_steps);
   ASSERT_EQ(force.size(), h.size());
+  ASSERT_NEAR(h.back().time, 2., 1e-12);
+  unsigned int cutbacks = 0;
+  for (const auto &r : h)
+    cutbacks += r.cutbacks;
 
   if (root())
     {
       const double arc = 80. * deg * radius / 20.;
       std::cout << "large sliding, frictionless: master element " << arc << " mm, slide "
-                << turn * radius / arc << " master elements\n"
+                << turn * radius / arc << " master elements, " << cutbacks << " cutbacks\n"
                 << std::setw(8) << "t" << std::setw(12) << "arc (mm)" << std::setw(12) << "N (N)"
-                << std::setw(14) << "dN/N" << std::setw(8) << "Newton" << '\n';
+                << std::setw(14) << "dN/N" << std::setw(8) << "Newton" << std::setw(9) << "cutback" << '\n';
       for (unsigned int k = 0; k < h.size(); ++k)
         std::cout << std::setw(8) << time[k] << std::setw(12) << std::max(time[k] - 1., 0.) * turn * radius
                   << std::setw(12) << force[k] << std::setw(14)
                   << (k > 0 ? force[k] / force[k - 1] - 1. : 0.) << std::setw(8) << h[k].newton_iterations
-                  << '\n';
+                  << std::setw(9) << h[k].cutbacks << '\n';
     }
-  // Newton residuals of the press and of slide steps at the start, when the
-  // block's ends cross master vertices, and at the end.
-  const std::vector<unsigned int> shown = {1, 2, 3, 10, 14, 2 + n_slide_steps - 1};
+  // Every step converges at its planned size: with the exact tangent Newton
+  // needs no cutback on a conforming contact whose active set does not change.
+  EXPECT_EQ(cutbacks, 0u);
+  // Newton residuals of the press and of slide steps at the start, in the
+  // middle and at the end.
+  const std::vector<unsigned int> shown = {1, 2, 3, static_cast<unsigned int>(h.size() / 2),
+                                           static_cast<unsigned int>(h.size() / 2 + 1),
+                                           static_cast<unsigned int>(h.size() - 1)};
   if (root())
     std::cout << "Newton residual sequences:\n";
   for (const unsigned int k : shown)
@@ -152,7 +160,7 @@ TEST(ContactLargeSliding, FrictionlessSlidingIsSmoothAndQuadratic)
   // Smooth normal force. Physically constant; the faceted surfaces (master
   // chord sag R (1 - cos 2 deg) = 6e-3 mm against the 0.03 mm press) make it
   // ripple with the master element period. A step changes the sliding
-  // position by a quarter master element; a slave face losing or gaining a
+  // position by an eighth of a master element; a slave face losing or gaining a
   // master face at an element boundary would change the force by about a
   // fifth (5 slave faces carry it): 2 % per step separates the two.
   double lo = force[2], hi = force[2];
