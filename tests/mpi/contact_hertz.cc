@@ -160,7 +160,9 @@ namespace
 
   struct Result
   {
-    double h, force_per_length, a, a_lo, a_hi, p0, a_hertz, p0_hertz;
+    double       h, force_per_length, a, a_lo, a_hi, p0, a_hertz, p0_hertz;
+    unsigned int newton = 0, dofs = 0;
+    double       wall = 0.;
   };
 
   /**
@@ -244,7 +246,11 @@ namespace
     auto       sim = std::make_unique<Simulation>(comm, case_text("direct"), true);
     sim->mesh_builder = [m](Triangulation<3> &t) { build(t, m); };
     sim->run();
-    const Result r = comm == MPI_COMM_WORLD ? measure(*sim, m) : Result{};
+    Result r = comm == MPI_COMM_WORLD ? measure(*sim, m) : Result{};
+    r.dofs   = sim->system().dof_handler.n_dofs();
+    for (const auto &step : sim->history())
+      r.newton += step.newton_iterations;
+    r.wall = sim->history().back().wall_time; // since the Simulation started
     if (keep)
       *keep = std::move(sim);
     return r;
@@ -264,13 +270,15 @@ TEST(ContactHertz, RefinementStudyConvergesToHertz)
                 << std::setw(10) << "h (mm)" << std::setw(11) << "P' (N/mm)" << std::setw(11) << "a (mm)"
                 << std::setw(22) << "[x_k, x_k+1]" << std::setw(11) << "a_Hertz" << std::setw(9)
                 << "err a" << std::setw(11) << "p0 (MPa)" << std::setw(11) << "p0_Hertz" << std::setw(9)
-                << "err p0" << '\n';
+                << "err p0" << std::setw(8) << "dofs" << std::setw(8) << "Newton" << std::setw(9) << "wall s"
+                << '\n';
       for (const auto &r : results)
         std::cout << std::setprecision(5) << std::setw(10) << r.h << std::setw(11) << r.force_per_length
                   << std::setw(11) << r.a << std::setw(11) << r.a_lo << std::setw(11) << r.a_hi
                   << std::setw(11) << r.a_hertz << std::setw(9) << std::setprecision(3)
                   << r.a / r.a_hertz - 1. << std::setw(11) << std::setprecision(5) << r.p0 << std::setw(11)
-                  << r.p0_hertz << std::setw(9) << std::setprecision(3) << r.p0 / r.p0_hertz - 1. << '\n';
+                  << r.p0_hertz << std::setw(9) << std::setprecision(3) << r.p0 / r.p0_hertz - 1. << std::setw(8)
+                  << r.dofs << std::setw(8) << r.newton << std::setw(9) << r.wall << '\n';
     }
   // The load is small: a / 2R = 2e-3 strains, geometric nonlinearity far
   // below the 5 % acceptance; the designed half-width is reached.
