@@ -107,75 +107,94 @@ namespace
   }
 } // namespace
 
+namespace
+{
+  void
+  check_sliding(const double friction)
+  {
+    Simulation sim(MPI_COMM_WORLD, case_text("direct", friction), true);
+    sim.mesh_builder = cylinder_and_block;
+    std::vector<double> force, time;
+    sim.step_observers.push_back([&](const StepRecord &r) {
+      force.push_back(test_tools::coupling(sim, "contact").normal_force({}, MPI_COMM_WORLD));
+      time.push_back(r.time);
+    });
+    sim.run();
+    const auto &h = sim.history();
+    ASSERT_EQ(force.size(), h.size());
+    ASSERT_NEAR(h.back().time, 2., 1e-12);
+    unsigned int cutbacks = 0;
+    for (const auto &r : h)
+      cutbacks += r.cutbacks;
+
+    if (root())
+      {
+        const double arc = 80. * deg * radius / 20.;
+        std::cout << "large sliding, mu = " << friction << ": master element " << arc << " mm, slide "
+                  << turn * radius / arc << " master elements, " << cutbacks << " cutbacks\n"
+                  << std::setw(8) << "t" << std::setw(12) << "arc (mm)" << std::setw(12) << "N (N)"
+                  << std::setw(14) << "dN/N" << std::setw(8) << "Newton" << std::setw(9) << "cutback" << '\n';
+        for (unsigned int k = 0; k < h.size(); ++k)
+          std::cout << std::setw(8) << time[k] << std::setw(12) << std::max(time[k] - 1., 0.) * turn * radius
+                    << std::setw(12) << force[k] << std::setw(14)
+                    << (k > 0 ? force[k] / force[k - 1] - 1. : 0.) << std::setw(8) << h[k].newton_iterations
+                    << std::setw(9) << h[k].cutbacks << '\n';
+      }
+    // Every step converges at its planned size: with the exact tangent Newton
+    // needs no cutback on a conforming contact whose active set does not change.
+    EXPECT_EQ(cutbacks, 0u);
+    // Newton residuals of the press and of slide steps at the start, in the
+    // middle and at the end.
+    const std::vector<unsigned int> shown = {1, 2, 3, static_cast<unsigned int>(h.size() / 2),
+                                             static_cast<unsigned int>(h.size() / 2 + 1),
+                                             static_cast<unsigned int>(h.size() - 1)};
+    if (root())
+      std::cout << "Newton residual sequences:\n";
+    for (const unsigned int k : shown)
+      {
+        if (root())
+          print_sequence(h[k]);
+        // Quadratic: the coupling's tangent is the exact AD derivative and
+        // the contact set does not change while sliding. 1.8 leaves room for
+        // the round-off at the last residuals, a linear (inexact) tangent
+        // gives about 1.
+        EXPECT_GT(test_tools::best_newton_order(h[k].residual_history), 1.8) << "t = " << h[k].time;
+      }
+    // Smooth normal force. Physically constant; the faceted surfaces (master
+    // chord sag R (1 - cos 2 deg) = 6e-3 mm against the 0.03 mm press) make it
+    // ripple with the master element period. A step changes the sliding
+    // position by an eighth of a master element; a slave face losing or gaining a
+    // master face at an element boundary would change the force by about a
+    // fifth (5 slave faces carry it): 2 % per step separates the two.
+    // From the second slide step on: the first one turns the press state
+    // (with friction: sticking) into sliding, a physical change.
+    double lo = force[2], hi = force[2];
+    for (unsigned int k = 3; k < force.size(); ++k)
+      {
+        EXPECT_LT(std::abs(force[k] / force[k - 1] - 1.), 2e-2) << "t = " << time[k];
+        lo = std::min(lo, force[k]);
+        hi = std::max(hi, force[k]);
+      }
+    if (root())
+      std::cout << "normal force while sliding: min " << lo << " N, max " << hi << " N, (max - min) / max = "
+                << (hi - lo) / hi << '\n';
+    EXPECT_GT(lo, 0.);
+    // Over the whole slide (press end to slide end): max and min within 5 %.
+    EXPECT_LT((hi - lo) / hi, 5e-2);
+  }
+} // namespace
+
 TEST(ContactLargeSliding, FrictionlessSlidingIsSmoothAndQuadratic)
 {
-  Simulation sim(MPI_COMM_WORLD, case_text("direct", 0.), true);
-  sim.mesh_builder = cylinder_and_block;
-  std::vector<double> force, time;
-  sim.step_observers.push_back([&](const StepRecord &r) {
-    force.push_back(test_tools::coupling(sim, "contact").normal_force({}, MPI_COMM_WORLD));
-    time.push_back(r.time);
-  });
-  sim.run();
-  const auto &h = sim.history();
-  ASSERT_EQ(force.size(), h.size());
-  ASSERT_NEAR(h.back().time, 2., 1e-12);
-  unsigned int cutbacks = 0;
-  for (const auto &r : h)
-    cutbacks += r.cutbacks;
+  check_sliding(0.);
+}
 
-  if (root())
-    {
-      const double arc = 80. * deg * radius / 20.;
-      std::cout << "large sliding, frictionless: master element " << arc << " mm, slide "
-                << turn * radius / arc << " master elements, " << cutbacks << " cutbacks\n"
-                << std::setw(8) << "t" << std::setw(12) << "arc (mm)" << std::setw(12) << "N (N)"
-                << std::setw(14) << "dN/N" << std::setw(8) << "Newton" << std::setw(9) << "cutback" << '\n';
-      for (unsigned int k = 0; k < h.size(); ++k)
-        std::cout << std::setw(8) << time[k] << std::setw(12) << std::max(time[k] - 1., 0.) * turn * radius
-                  << std::setw(12) << force[k] << std::setw(14)
-                  << (k > 0 ? force[k] / force[k - 1] - 1. : 0.) << std::setw(8) << h[k].newton_iterations
-                  << std::setw(9) << h[k].cutbacks << '\n';
-    }
-  // Every step converges at its planned size: with the exact tangent Newton
-  // needs no cutback on a conforming contact whose active set does not change.
-  EXPECT_EQ(cutbacks, 0u);
-  // Newton residuals of the press and of slide steps at the start, in the
-  // middle and at the end.
-  const std::vector<unsigned int> shown = {1, 2, 3, static_cast<unsigned int>(h.size() / 2),
-                                           static_cast<unsigned int>(h.size() / 2 + 1),
-                                           static_cast<unsigned int>(h.size() - 1)};
-  if (root())
-    std::cout << "Newton residual sequences:\n";
-  for (const unsigned int k : shown)
-    {
-      if (root())
-        print_sequence(h[k]);
-      // Quadratic: the coupling's tangent is the exact AD derivative and
-      // the contact set does not change while sliding. 1.8 leaves room for
-      // the round-off at the last residuals, a linear (inexact) tangent
-      // gives about 1.
-      EXPECT_GT(test_tools::best_newton_order(h[k].residual_history), 1.8) << "t = " << h[k].time;
-    }
-  // Smooth normal force. Physically constant; the faceted surfaces (master
-  // chord sag R (1 - cos 2 deg) = 6e-3 mm against the 0.03 mm press) make it
-  // ripple with the master element period. A step changes the sliding
-  // position by an eighth of a master element; a slave face losing or gaining a
-  // master face at an element boundary would change the force by about a
-  // fifth (5 slave faces carry it): 2 % per step separates the two.
-  double lo = force[2], hi = force[2];
-  for (unsigned int k = 3; k < force.size(); ++k)
-    {
-      EXPECT_LT(std::abs(force[k] / force[k - 1] - 1.), 2e-2) << "t = " << time[k];
-      lo = std::min(lo, force[k]);
-      hi = std::max(hi, force[k]);
-    }
-  if (root())
-    std::cout << "normal force while sliding: min " << lo << " N, max " << hi << " N, (max - min) / max = "
-              << (hi - lo) / hi << '\n';
-  EXPECT_GT(lo, 0.);
-  // Over the whole slide: within 5 % of its value at the start.
-  EXPECT_LT((hi - lo) / hi, 5e-2);
+// Coulomb friction mu = 0.2 against the sliding: the block is dragged over
+// the cylinder, every point slips once it slides; the same smoothness and
+// Newton rate are expected (the return map is smooth while all points slip).
+TEST(ContactLargeSliding, FrictionalSlidingIsSmoothAndQuadratic)
+{
+  check_sliding(0.2);
 }
 
 TEST(ContactLargeSliding, SameResultOnOneAndTwoRanks)
