@@ -171,7 +171,9 @@ namespace
    * slave position x_k and the next slave node x_{k+1}: near the edge the
    * Hertz pressure goes like sqrt(a - x), so p^2 is linear there and is
    * extrapolated from the last two active positions to zero, kept within
-   * [x_k, x_{k+1}].
+   * [x_k, x_{k+1}]. The half-width is thus known to the slave node spacing
+   * 0.7 h at worst (2.4 % of a on the finest default mesh, below the 5 %
+   * acceptance); the table prints the bracket.
    */
   Result
   measure(Simulation &sim, const Mesh &m)
