@@ -235,3 +235,82 @@ TEST(MortarContact, SameResultOnOneAndTwoRanks)
       EXPECT_LT(diff, 1e-8);
     }
 }
+
+namespace
+{
+  // Signorini (METHOD 4.3): the upper block (one cell thick, so every node is
+  // on a prescribed face) is moved down as a rigid body; only the lower block
+  // is unknown. Upper faces: bottom (slave) 6, all others 10.
+  void
+  signorini_blocks(Triangulation<3> &tria)
+  {
+    test_tools::make_blocks(tria,
+                            {{Point<3>(0, 0, 0), Point<3>(1, 1, 1), {3, 3, 2}, 1},
+                             {Point<3>(0, 0, 1), Point<3>(1, 1, 1.25), {4, 5, 1}, 2}});
+    test_tools::set_boundary_ids(tria, [](const Point<3> &c, types::material_id m) -> types::boundary_id {
+      if (m == 2)
+        return std::abs(c[2] - 1.) < 1e-12 ? 6 : 10;
+      if (std::abs(c[0]) < 1e-12)
+        return 1;
+      if (std::abs(c[1]) < 1e-12)
+        return 2;
+      if (std::abs(c[0] - 1.) < 1e-12)
+        return 8;
+      if (std::abs(c[1] - 1.) < 1e-12)
+        return 9;
+      if (std::abs(c[2]) < 1e-12)
+        return 3;
+      return 5; // lower top: master
+    });
+  }
+} // namespace
+
+TEST(MortarContact, SignoriniPrescribedSlaveLoadsOnlyTheMaster)
+{
+  const std::string text =
+    blocks_text("set Loads =\n", "",
+                " set Fixed components = 1: x, 8: x, 2: y, 9: y, 3: z\n"
+                " set Prescribed boundary ids = 6, 10\n set Prescribed components = xyz\n"
+                " set Prescribed displacement = 0; 0; -0.01*t\n",
+                "direct",
+                "set Stages = load\nsubsection Stage load\n set End time = 1\n set Number of steps = 2\nend\n",
+                "  set c = 0.5\n  set beta = 2\n", "  set c = 0.5\n  set beta = 2\n");
+  Simulation sim(MPI_COMM_WORLD, text, true);
+  sim.mesh_builder = signorini_blocks;
+  sim.run();
+  const auto &c = test_tools::coupling(sim, "contact");
+  double      p_sum = 0., n = 0.;
+  for (const auto &p : c.points())
+    {
+      p_sum += p.pressure;
+      n += 1.;
+    }
+  const double n_total = Utilities::MPI::sum(n, MPI_COMM_WORLD);
+  const double p_mean  = Utilities::MPI::sum(p_sum, MPI_COMM_WORLD) / n_total;
+  double       spread  = 0.;
+  for (const auto &p : c.points())
+    spread = std::max(spread, std::abs(p.pressure - p_mean));
+  spread = Utilities::MPI::max(spread, MPI_COMM_WORLD) / p_mean;
+  // The lower block carries the pressure as a homogeneous sigma_zz.
+  double s_min = 1e300, s_max = -1e300;
+  test_tools::for_each_point(sim.system(), [&](const SymmetricTensor<2, 3> &sigma, const Point<3> &X) {
+    if (X[2] < 1.)
+      {
+        s_min = std::min(s_min, sigma[2][2]);
+        s_max = std::max(s_max, sigma[2][2]);
+      }
+  });
+  s_min = Utilities::MPI::min(s_min, MPI_COMM_WORLD);
+  s_max = Utilities::MPI::max(s_max, MPI_COMM_WORLD);
+  const double force = c.normal_force({}, MPI_COMM_WORLD);
+  if (root())
+    std::cout << "Signorini: " << n_total << " contact nodes, pressure " << p_mean
+              << " MPa (max |p - mean| / mean " << spread << "), lower block sigma_zz in [" << s_min << ", "
+              << s_max << "] MPa, normal force " << force << " N" << '\n';
+  EXPECT_GT(p_mean, 1e-3);
+  EXPECT_LT(spread, 1e-6);
+  // Cauchy sigma_zz of the lower block against the contact pressure on the
+  // (slightly compressed) interface: both are forces per current area.
+  EXPECT_LT(std::abs(-s_min - p_mean) / p_mean, 1e-6);
+  EXPECT_LT(std::abs(-s_max - p_mean) / p_mean, 1e-6);
+}
