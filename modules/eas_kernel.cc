@@ -6,6 +6,7 @@
 #include <deal.II/lac/lapack_full_matrix.h>
 
 #include <modules/cell_kernel.h>
+#include <modules/static_condensation.h>
 #include <modules/tensor_utilities.h>
 
 #include <array>
@@ -133,28 +134,7 @@ namespace evar
         return false;
 
       // K = K_uu - K_ua K_aa^{-1} K_au.
-      FullMatrix<double> K_aa(n_modes, n_modes), K_au(n_modes, n), K_aa_inv_K_au(n_modes, n);
-      for (unsigned int k = 0; k < n_modes; ++k)
-        {
-          for (unsigned int l = 0; l < n_modes; ++l)
-            K_aa(k, l) = r_a[k].fastAccessDx(n + l);
-          for (unsigned int j = 0; j < n; ++j)
-            K_au(k, j) = r_a[k].fastAccessDx(j);
-        }
-      FullMatrix<double> K_aa_inv(n_modes, n_modes);
-      K_aa_inv.invert(K_aa);
-      K_aa_inv.mmult(K_aa_inv_K_au, K_au);
-      for (unsigned int i = 0; i < n; ++i)
-        {
-          R[i] += r[i].val();
-          for (unsigned int j = 0; j < n; ++j)
-            {
-              double k = r[i].fastAccessDx(j);
-              for (unsigned int l = 0; l < n_modes; ++l)
-                k -= r[i].fastAccessDx(n + l) * K_aa_inv_K_au(l, j);
-              (*K)(i, j) += k;
-            }
-        }
+      add_condensed(r, r_a, n, n_modes, R, *K);
       return true;
     }
 

@@ -7,6 +7,7 @@
 #include <deal.II/lac/lapack_full_matrix.h>
 
 #include <modules/cell_kernel.h>
+#include <modules/static_condensation.h>
 #include <modules/solid_shell_kernel.h>
 #include <modules/tensor_utilities.h>
 
@@ -255,28 +256,7 @@ namespace evar
         return false;
 
       // K = K_uu - K_ua K_aa^{-1} K_au.
-      FullMatrix<double> K_aa(n_modes, n_modes), K_au(n_modes, n_dofs), K_aa_inv(n_modes, n_modes),
-        K_aa_inv_K_au(n_modes, n_dofs);
-      for (unsigned int k = 0; k < n_modes; ++k)
-        {
-          for (unsigned int l = 0; l < n_modes; ++l)
-            K_aa(k, l) = r_a[k].fastAccessDx(n_dofs + l);
-          for (unsigned int j = 0; j < n_dofs; ++j)
-            K_au(k, j) = r_a[k].fastAccessDx(j);
-        }
-      K_aa_inv.invert(K_aa);
-      K_aa_inv.mmult(K_aa_inv_K_au, K_au);
-      for (unsigned int i = 0; i < n_dofs; ++i)
-        {
-          R[i] += r[i].val();
-          for (unsigned int j = 0; j < n_dofs; ++j)
-            {
-              double k = r[i].fastAccessDx(j);
-              for (unsigned int l = 0; l < n_modes; ++l)
-                k -= r[i].fastAccessDx(n_dofs + l) * K_aa_inv_K_au(l, j);
-              (*K)(i, j) += k;
-            }
-        }
+      add_condensed(r, r_a, n_dofs, n_modes, R, *K);
       return true;
     }
 
