@@ -55,7 +55,7 @@ main(int argc, char **argv)
             }
           else
             {
-              evar::Simulation::declare_parameters(prm, {"body"}, {"pressure"}, {"load"});
+              evar::Simulation::declare_parameters(prm, {"body"}, {"pressure"}, {"load"}, {"contact"});
               if (root)
                 prm.print_parameters(std::cout, ParameterHandler::PRM);
             }

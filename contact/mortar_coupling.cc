@@ -393,6 +393,29 @@ namespace evar
         }
       update_slave_faces(system, constraints);
       exchange_master_faces(system, constraints);
+      if (!initialized)
+        {
+          const auto count = [&](const std::set<types::boundary_id> &ids) {
+            unsigned int n = 0;
+            for (const auto &cell : system.triangulation.active_cell_iterators())
+              if (cell->is_locally_owned())
+                for (const auto f : cell->face_indices())
+                  n += (cell->face(f)->at_boundary() && ids.count(cell->face(f)->boundary_id())) ? 1 : 0;
+            return Utilities::MPI::sum(n, system.mpi_communicator);
+          };
+          const auto list = [](const std::set<types::boundary_id> &ids) {
+            std::string l;
+            for (const auto id : ids)
+              l += (l.empty() ? "" : ", ") + std::to_string(id);
+            return l;
+          };
+          AssertThrow(count(slave_boundaries) > 0,
+                      ExcMessage("Coupling '" + name + "': no boundary face of the mesh has one of the "
+                                 "'Slave boundary ids' (" + list(slave_boundaries) + ")."));
+          AssertThrow(count(master_boundaries) > 0,
+                      ExcMessage("Coupling '" + name + "': no boundary face of the mesh has one of the "
+                                 "'Master boundary ids' (" + list(master_boundaries) + ")."));
+        }
 
       if (type == Type::tying)
         {

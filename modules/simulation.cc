@@ -79,13 +79,7 @@ namespace evar
       coupling_names = get_names(lists, "Couplings");
     }
     AssertThrow(!body_names.empty(), ExcMessage("'Bodies' is empty: name at least one body."));
-    declare_parameters(prm, body_names, load_names, stage_names);
-    for (const auto &name : coupling_names)
-      {
-        prm.enter_subsection("Coupling " + name);
-        CouplingFactory<3>::declare_parameters(prm);
-        prm.leave_subsection();
-      }
+    declare_parameters(prm, body_names, load_names, stage_names, coupling_names);
     parse_text_or_file(prm, source, is_text, false);
 
     output_directory = prm.get("Output directory");
@@ -153,9 +147,16 @@ namespace evar
   Simulation::declare_parameters(ParameterHandler &              prm,
                                  const std::vector<std::string> &bodies,
                                  const std::vector<std::string> &loads,
-                                 const std::vector<std::string> &stages)
+                                 const std::vector<std::string> &stages,
+                                 const std::vector<std::string> &couplings)
   {
     declare_lists(prm);
+    for (const auto &name : couplings)
+      {
+        prm.enter_subsection("Coupling " + name);
+        CouplingFactory<3>::declare_parameters(prm);
+        prm.leave_subsection();
+      }
     prm.declare_entry("Output directory", "output", Patterns::Anything(),
                       "Directory of solution.pvd, the .pvtu/.vtu files and history.csv "
                       "(relative to the current directory); created if missing.");

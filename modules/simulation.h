@@ -82,7 +82,8 @@ namespace evar
     declare_parameters(ParameterHandler &              prm,
                        const std::vector<std::string> &bodies,
                        const std::vector<std::string> &loads,
-                       const std::vector<std::string> &stages);
+                       const std::vector<std::string> &stages,
+                       const std::vector<std::string> &couplings = {});
 
     /** Mesh, bodies, dofs and states; called by run() if not done before. */
     void
