@@ -21,15 +21,6 @@ namespace evar
   {
     namespace
     {
-      using AD = Sacado::Fad::DFad<double>;
-
-      template <typename Number>
-      double
-      value(const Number &v)
-      {
-        return Sacado::ScalarValue<Number>::eval(v);
-      }
-
       /** Young's modulus of the small-strain limit of a body's law. */
       double
       youngs_modulus(const MaterialLaw<3> &law, const MaterialPointFields<3> &fields)
@@ -58,18 +49,6 @@ namespace evar
           for (unsigned int d = 0; d < 3; ++d)
             f.x[v][d] = x[v][d];
         return f;
-      }
-
-      /** Slave and master face with their 24 current coordinates as AD variables. */
-      void
-      ad_faces(const SurfaceFace &s, const SurfaceFace &m, BilinearFace<AD> &fs, BilinearFace<AD> &fm)
-      {
-        for (unsigned int v = 0; v < 4; ++v)
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              fs.x[v][d] = AD(24, 3 * v + d, s.x[v][d]);
-              fm.x[v][d] = AD(24, 12 + 3 * v + d, m.x[v][d]);
-            }
       }
 
       std::array<double, 4>

@@ -71,26 +71,29 @@ namespace evar
      *   constraints).
      *
      * - Type = contact: frictional contact of the slave surface against the
-     *   master surface at finite deformation and large sliding. Segment-based
-     *   mortar integration in the current configuration (auxiliary plane,
-     *   clipping, triangles; contact/mortar_segment.h). At each integration
-     *   point: gap g = (x_m(eta) - x_s(xi)) . n with n the slave's outward unit
-     *   normal, normal penalty p = eps_n <-g> (E4); Coulomb friction (E5) by a
-     *   tangential penalty and return map: trial t_tr = P_n t_old(xi) - eps_t P_n
-     *   [(x_s - x_s,old)(xi) - (x_m - x_m,old)(eta)], stick if |t_tr| <= mu p,
-     *   else t = mu p t_tr / |t_tr|. The history t_old is the tangential traction of
-     *   the last converged step, projected (lumped L2) to the slave nodes.
-     *   Slave traction -p n + t, the master takes the opposite. The residual of
-     *   each slave-master face pair is evaluated with Sacado forward AD over the
-     *   24 nodal coordinates, including the dependence of the segments, the
-     *   projections and the normal on them, so the tangent is the exact
-     *   derivative of the discrete residual (quadratic Newton away from
-     *   stick/slip and contact-set switches).
+     *   master surface at finite deformation and large sliding, as a mortar
+     *   penalty at the slave nodes. Segment-based mortar integration in the
+     *   current configuration (auxiliary plane, clipping, triangles;
+     *   contact/mortar_segment.h) gives per slave node j the weighted gap
+     *   g_j = int N_j g dA / int N_j dA (g = (x_m - x_s) . n, n the slave's
+     *   outward normal), p_j = eps_n <-g_j> (E4), and the weighted relative
+     *   tangential increment since the last converged step; Coulomb friction
+     *   (E5) by a tangential penalty and a nodal return map, stick if
+     *   |t_tr| <= mu p_j, else t_j = mu p_j t_tr / |t_tr|, with the nodal
+     *   tangential traction of the last converged step as history. The pair
+     *   integrals are differentiated with Sacado over the pair's 24 nodal
+     *   coordinates (segments, projections and normal included) and lifted
+     *   into the node's variables (contact/contact_kernel.h), so the tangent
+     *   is the exact derivative of the discrete residual (quadratic Newton
+     *   away from stick/slip and contact-set switches). Nodal (rather than
+     *   integration-point) penalties keep the pressure free of the
+     *   point-to-point oscillation of over-constrained penalty mortar.
      *
      * Penalty: eps = (Penalty factor) x E_min / h, E_min the smaller Young's
      * modulus of the two bodies (small-strain value of their laws), h the slave
-     * face size (sqrt of its reference area); a positive 'Penalty' overrides.
-     * Tangential eps_t = (Tangential penalty ratio) x eps.
+     * face size (sqrt of its reference area); factor 10 for contact, 100 for
+     * tying by default; a positive 'Penalty' overrides.
+     * Tangential eps_t = (Tangential penalty ratio, default 0.1) x eps.
      *
      * Search: each face's current bounding box grown by half its size on every
      * side; a Boost.Geometry R-tree over the master boxes, rebuilt at every
@@ -98,7 +101,9 @@ namespace evar
      * boxes are more than half a face apart cannot be in contact at penalty
      * penetrations, which are a small fraction of an element.
      *
-     * Parallel: slave faces are those of locally owned cells. Every rank gathers
+     * Parallel: slave faces are those of locally owned and ghost cells (a
+     * node's weighted gap needs every face around it); each owned slave node
+     * is evaluated by its owner. Every rank gathers
      * the bounding box of its slave faces (one box per rank, all_gather); each
      * rank sends its locally owned master faces that meet another rank's box to
      * that rank (point to point, some_to_some) with positions, dofs and which of
