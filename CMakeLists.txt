@@ -30,32 +30,29 @@ find_package(Boost REQUIRED)
 
 option(EVAR_WERROR "Treat warnings as errors" OFF)
 
-# A library of one top-level directory: every .cc in it, SHARED so
-# self-registering plugins (static registration objects) are never dropped.
-function(evar_add_library name dir)
-  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cc)
-  add_library(${name} SHARED ${_sources})
+# A library of one top-level directory, from the source list in its own
+# CMakeLists.txt; SHARED so self-registering plugins (static registration
+# objects) are never dropped.
+function(evar_add_library name)
+  add_library(${name} SHARED ${ARGN})
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
   deal_ii_setup_target(${name})
   target_compile_options(${name} PRIVATE -Wall -Wextra -Wno-unused-parameter)
   set_target_properties(${name} PROPERTIES OUTPUT_NAME evar_${name})
 endfunction()
 
-evar_add_library(modules modules)
+# Dependency direction: modules <- materials, contact, morphing <- apps.
+add_subdirectory(modules)
 
-# Plugin libraries on top of the core; a directory without sources yet is skipped.
-add_library(evar_all INTERFACE)
-target_link_libraries(evar_all INTERFACE modules)
 # Plugins register themselves from static objects: keep every plugin library
 # on the link line even when no symbol of it is referenced.
+add_library(evar_all INTERFACE)
+target_link_libraries(evar_all INTERFACE modules)
 target_link_options(evar_all INTERFACE "LINKER:--no-as-needed")
 foreach(_plugin materials contact morphing)
-  file(GLOB _plugin_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${_plugin}/*.cc)
-  if(_plugin_sources)
-    evar_add_library(${_plugin} ${_plugin})
-    target_link_libraries(${_plugin} modules)
-    target_link_libraries(evar_all INTERFACE ${_plugin})
-  endif()
+  add_subdirectory(${_plugin})
+  target_link_libraries(${_plugin} modules)
+  target_link_libraries(evar_all INTERFACE ${_plugin})
 endforeach()
 
 add_subdirectory(apps)

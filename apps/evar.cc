@@ -7,7 +7,7 @@
 //   evar --help
 #include <deal.II/base/mpi.h>
 
-#include <modules/simulation.h>
+#include <modules/solver/simulation.h>
 
 #include <iostream>
 
@@ -55,7 +55,7 @@ main(int argc, char **argv)
             }
           else
             {
-              evar::Simulation::declare_parameters(prm, {"body"}, {"pressure"}, {"load"}, {"contact"});
+              evar::Simulation::declare_parameters(prm, evar::ParameterLists::examples());
               if (root)
                 prm.print_parameters(std::cout, ParameterHandler::PRM);
             }

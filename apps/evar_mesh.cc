@@ -13,8 +13,8 @@
 #include <deal.II/numerics/data_out_faces.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
-#include <modules/geometry_ids.h>
-#include <modules/model_geometry.h>
+#include <modules/core/geometry_ids.h>
+#include <modules/geometry/model_geometry.h>
 
 #include <filesystem>
 #include <fstream>

@@ -11,7 +11,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <contact/mortar_coupling.h>
-#include <modules/simulation.h>
+#include <modules/solver/simulation.h>
 
 #include "../tests/contact_test_tools.h"
 
@@ -47,8 +47,8 @@ namespace
       " end\nend\n"
       "subsection Body upper\n set Material id = 2\n subsection neo-Hooke\n  set c = 0.5\n  set beta = 2\n"
       " end\nend\n"
-      "subsection Coupling contact\n set Type = contact\n set Slave boundary ids = 2\n"
-      " set Master boundary ids = 1\nend\n";
+      "subsection Coupling contact\n set Type = mortar contact\n set Slave surface = 2\n"
+      " set Master surface = 1\nend\n";
     Case &c = cases[n];
     c.sim   = std::make_unique<Simulation>(MPI_COMM_WORLD, text, true);
     const unsigned int m = 3 * n / 4;
@@ -73,7 +73,7 @@ namespace
     c.none.reinit(s.locally_relevant_dofs);
     c.none.close();
     // One assembly so that the pattern holds the pairs of this state.
-    s.assemble(0., {}, c.none, c.none, true);
+    s.assemble({}, {}, c.none, c.none, true);
     return c;
   }
 
@@ -123,7 +123,7 @@ namespace
     Case &             c = get_case(n);
     SolidSystem<3> &   s = c.sim->system();
     for (auto _ : state)
-      benchmark::DoNotOptimize(s.assemble(0., {}, c.none, c.none, true));
+      benchmark::DoNotOptimize(s.assemble({}, {}, c.none, c.none, true));
     slave_faces_counter(state, n);
   }
 } // namespace

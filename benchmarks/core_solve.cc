@@ -5,7 +5,7 @@
 //   mpirun -np 2 build/benchmarks/core_solve
 #include <deal.II/base/mpi.h>
 
-#include <modules/simulation.h>
+#include <modules/solver/simulation.h>
 
 #include <iostream>
 

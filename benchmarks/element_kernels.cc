@@ -6,7 +6,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/grid/grid_generator.h>
 
-#include <modules/solid_system.h>
+#include <modules/core/solid_system.h>
 
 #include <benchmark/benchmark.h>
 
@@ -47,7 +47,7 @@ namespace
     AffineConstraints<double> none(s->locally_relevant_dofs);
     none.close();
     for (auto _ : state)
-      benchmark::DoNotOptimize(s->assemble(0., {}, none, none, true));
+      benchmark::DoNotOptimize(s->assemble({}, {}, none, none, true));
     state.counters["elements/s"] = benchmark::Counter(
       double(s->triangulation.n_active_cells()) * state.iterations(), benchmark::Counter::kIsRate);
   }

@@ -5,7 +5,7 @@
 // Machine-readable: --benchmark_format=json.
 #include <deal.II/base/parameter_handler.h>
 
-#include <modules/material_law.h>
+#include <modules/core/material_law.h>
 
 #include <benchmark/benchmark.h>
 
@@ -68,8 +68,8 @@ namespace
 int
 main(int argc, char **argv)
 {
-  for (const auto &e : MaterialLawFactory<dim>::entries())
-    benchmark::RegisterBenchmark(("stress_and_tangent/" + e.first).c_str(), stress_and_tangent, e.first);
+  for (const auto &name : MaterialLawFactory<dim>::names())
+    benchmark::RegisterBenchmark(("stress_and_tangent/" + name).c_str(), stress_and_tangent, name);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -4,8 +4,8 @@
 #include <Sacado.hpp>
 #include <contact/mortar_coupling.h>
 #include <contact/mortar_segment.h>
-#include <modules/coupling_factory.h>
-#include <modules/parameter_tools.h>
+#include <modules/core/geometry_ids.h>
+#include <modules/core/parameter_tools.h>
 
 #include <algorithm>
 #include <cmath>
@@ -219,14 +219,13 @@ namespace evar
     void
     MortarCoupling::declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("Type", "contact", Patterns::Selection("tying|contact"),
-                        "tying: slave and master current positions tied (METHOD (E3)); contact: "
-                        "frictional mortar contact, slave against master (METHOD (E4), (E5)).");
-      prm.declare_entry("Slave boundary ids", "", Patterns::List(Patterns::Integer(0)),
-                        "Boundary ids of the slave surface (e.g. graft luminal 10 for tying, graft "
-                        "outer 11 and 101-105 for contact).");
-      prm.declare_entry("Master boundary ids", "", Patterns::List(Patterns::Integer(0)),
-                        "Boundary ids of the master surface (e.g. stent exterior 20, vessel lumen 1).");
+      prm.declare_entry("Slave surface", "", Patterns::Anything(),
+                        "Boundary ids or surface names of the slave surface (e.g. 'graft luminal' for "
+                        "tying, 'graft outer' for contact). Surface names:\n" +
+                          surface_names_documentation());
+      prm.declare_entry("Master surface", "", Patterns::Anything(),
+                        "Boundary ids or surface names of the master surface (e.g. 'stent exterior', "
+                        "'vessel lumen').");
       prm.declare_entry("Penalty factor", "0", Patterns::Double(0.),
                         "Penalty eps = factor x E_min / h, E_min the smaller small-strain Young's "
                         "modulus of the two bodies, h the slave face size (sqrt of its area). "
@@ -248,15 +247,10 @@ namespace evar
     void
     MortarCoupling::parse_parameters(ParameterHandler &prm)
     {
-      type = prm.get("Type") == "tying" ? Type::tying : Type::contact;
-      slave_boundaries.clear();
-      master_boundaries.clear();
-      for (const auto &s : Utilities::split_string_list(prm.get("Slave boundary ids")))
-        slave_boundaries.insert(std::stoi(s));
-      for (const auto &s : Utilities::split_string_list(prm.get("Master boundary ids")))
-        master_boundaries.insert(std::stoi(s));
+      slave_boundaries  = parse_surfaces(prm.get("Slave surface"), "Coupling/Slave surface");
+      master_boundaries = parse_surfaces(prm.get("Master surface"), "Coupling/Master surface");
       AssertThrow(!slave_boundaries.empty() && !master_boundaries.empty(),
-                  ExcMessage("Coupling: 'Slave boundary ids' and 'Master boundary ids' must not be empty."));
+                  ExcMessage("Coupling: 'Slave surface' and 'Master surface' must not be empty."));
       for (const auto id : slave_boundaries)
         AssertThrow(master_boundaries.count(id) == 0,
                     ExcMessage("Coupling: boundary id " + std::to_string(id) +
@@ -880,17 +874,34 @@ namespace evar
 
     namespace
     {
-      const bool registered = []() {
-        CouplingFactory<3>::register_kind(
-          "mortar",
-          [](ParameterHandler &prm) { MortarCoupling::declare_parameters(prm); },
-          [](ParameterHandler &prm) {
-            auto c = std::make_unique<MortarCoupling>();
-            c->parse_parameters(prm);
-            return std::unique_ptr<Coupling<3>>(std::move(c));
-          });
-        return true;
-      }();
+      /** Mortar tying (METHOD (E3)). */
+      class MortarTying : public MortarCoupling
+      {
+      public:
+        MortarTying()
+        {
+          type = Type::tying;
+        }
+      };
+
+      /** Frictional mortar contact (METHOD (E4), (E5)). */
+      class MortarContact : public MortarCoupling
+      {
+      public:
+        MortarContact()
+        {
+          type = Type::contact;
+        }
+      };
     } // namespace
+
+    EVAR_REGISTER_COUPLING(MortarTying,
+                           "mortar tying",
+                           "Tying of slave and master current positions by a penalty on the mortar integral "
+                           "(METHOD (E3)): stent exterior to graft luminal surface.")
+    EVAR_REGISTER_COUPLING(MortarContact,
+                           "mortar contact",
+                           "Frictional contact of the slave surface against the master surface, nodal mortar "
+                           "penalty with Coulomb friction (METHOD (E4), (E5)): graft outer against vessel lumen.")
   } // namespace contact
 } // namespace evar

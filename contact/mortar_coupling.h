@@ -6,7 +6,7 @@
 #include <deal.II/base/tensor.h>
 
 #include <contact/contact_kernel.h>
-#include <modules/solid_system.h>
+#include <modules/core/solid_system.h>
 
 #include <array>
 #include <map>
@@ -129,7 +129,7 @@ namespace evar
       static void
       declare_parameters(ParameterHandler &prm);
       void
-      parse_parameters(ParameterHandler &prm);
+      parse_parameters(ParameterHandler &prm) override;
 
       bool
       prepare(const SolidSystem<3> &system, const AffineConstraints<double> &constraints) override;

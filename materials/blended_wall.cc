@@ -1,6 +1,6 @@
 // Vessel wall blended between healthy and aneurysmatic laws by the local
 // vessel diameter, METHOD (E19).
-#include <modules/material_law.h>
+#include <modules/core/material_law.h>
 
 #include <materials/composite_law.h>
 

@@ -1,6 +1,6 @@
 // Calcification superposed on a vessel law, METHOD (E21).
-#include <modules/material_law.h>
-#include <modules/tensor_utilities.h>
+#include <modules/core/material_law.h>
+#include <modules/core/tensor_utilities.h>
 
 #include <materials/composite_law.h>
 #include <materials/cosine_ramp.h>

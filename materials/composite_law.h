@@ -2,7 +2,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
-#include <modules/material_law.h>
+#include <modules/core/material_law.h>
 
 #include <memory>
 #include <string>

@@ -1,6 +1,6 @@
 // Compressible neo-Hooke law of stent and graft, METHOD (E15).
-#include <modules/material_law.h>
-#include <modules/tensor_utilities.h>
+#include <modules/core/material_law.h>
+#include <modules/core/tensor_utilities.h>
 
 #include <cmath>
 

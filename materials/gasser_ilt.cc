@@ -1,7 +1,7 @@
 // Intraluminal thrombus (ILT): Gasser's law with a stiffness graded through
 // the thrombus thickness, METHOD (E20), plus the Ogden volumetric term (E16).
-#include <modules/material_law.h>
-#include <modules/tensor_utilities.h>
+#include <modules/core/material_law.h>
+#include <modules/core/tensor_utilities.h>
 
 #include <materials/ilt_stiffness.h>
 #include <materials/isochoric_invariants.h>

@@ -1,7 +1,7 @@
 // Healthy aortic wall: Gasser-Ogden-Holzapfel law with two dispersed fibre
 // families, METHOD (E17), plus the Ogden volumetric term (E16).
-#include <modules/material_law.h>
-#include <modules/tensor_utilities.h>
+#include <modules/core/material_law.h>
+#include <modules/core/tensor_utilities.h>
 
 #include <materials/isochoric_invariants.h>
 #include <materials/ogden_volumetric.h>

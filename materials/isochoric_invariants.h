@@ -3,7 +3,7 @@
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
 
-#include <modules/tensor_utilities.h>
+#include <modules/core/tensor_utilities.h>
 
 #include <cmath>
 

@@ -32,7 +32,7 @@ namespace evar
   }
 
   CentrelineFieldProvider::Settings
-  CentrelineFieldProvider::parse_parameters(ParameterHandler &prm)
+  CentrelineFieldProvider::parse_settings(ParameterHandler &prm)
   {
     Settings s;
     s.fibre_angle      = prm.get_double("Fibre angle") * numbers::PI / 180.;

@@ -3,7 +3,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/numerics/rtree.h>
 
-#include <modules/material_field_provider.h>
+#include <modules/core/material_field_provider.h>
 
 #include <materials/vessel_centreline.h>
 
@@ -47,7 +47,7 @@ namespace evar
     declare_parameters(ParameterHandler &prm);
 
     static Settings
-    parse_parameters(ParameterHandler &prm);
+    parse_settings(ParameterHandler &prm);
 
     CentrelineFieldProvider(VesselCentreline centreline, const Settings &settings);
 

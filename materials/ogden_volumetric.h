@@ -2,7 +2,7 @@
 
 #include <deal.II/base/symmetric_tensor.h>
 
-#include <modules/tensor_utilities.h>
+#include <modules/core/tensor_utilities.h>
 
 #include <cmath>
 

@@ -1,7 +1,7 @@
 // Aneurysmatic (AAA) wall: Raghavan-Vorp law, METHOD (E18), plus the Ogden
 // volumetric term (E16).
-#include <modules/material_law.h>
-#include <modules/tensor_utilities.h>
+#include <modules/core/material_law.h>
+#include <modules/core/tensor_utilities.h>
 
 #include <materials/isochoric_invariants.h>
 #include <materials/ogden_volumetric.h>

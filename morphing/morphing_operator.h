@@ -2,7 +2,7 @@
 
 #include <deal.II/base/types.h>
 
-#include <modules/solid_system.h>
+#include <modules/core/solid_system.h>
 #include <morphing/morpher.h>
 
 #include <map>

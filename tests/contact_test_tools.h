@@ -5,7 +5,7 @@
 #include <deal.II/grid/tria.h>
 
 #include <contact/mortar_coupling.h>
-#include <modules/simulation.h>
+#include <modules/solver/simulation.h>
 
 #include <functional>
 #include <vector>

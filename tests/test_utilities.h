@@ -3,12 +3,13 @@
 // Helpers shared by the evar tests.
 #include <deal.II/base/mpi.h>
 
-#include <modules/simulation.h>
+#include <modules/solver/simulation.h>
 
 #include <cmath>
 #include <map>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace evar::test_tools
@@ -26,7 +27,7 @@ namespace evar::test_tools
         {
           fe_values.reinit(cell);
           cell->get_dof_values(s.solution, local_u);
-          const auto     states = s.quadrature_point_states.get_data(cell);
+          const auto     states = std::as_const(s.quadrature_point_states).get_data(cell);
           CellContext<3> ctx;
           ctx.cell               = cell;
           ctx.local_displacement = &local_u;

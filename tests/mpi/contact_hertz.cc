@@ -146,8 +146,8 @@ namespace
            std::to_string(c_block) + "\n  set beta = " + std::to_string(beta) + "\n end\nend\n" +
            "subsection Body indenter\n set Material id = 2\n subsection neo-Hooke\n  set c = " +
            std::to_string(c_indenter) + "\n  set beta = " + std::to_string(beta) + "\n end\nend\n" +
-           "subsection Coupling contact\n set Type = contact\n set Slave boundary ids = 2\n"
-           " set Master boundary ids = 1\nend\n"
+           "subsection Coupling contact\n set Type = mortar contact\n set Slave surface = 2\n"
+           " set Master surface = 1\nend\n"
            "subsection Dirichlet boundary conditions\n set Fixed components = 3: xyz, 5: x, 6: y\n"
            " set Prescribed boundary ids = 4\n set Prescribed components = z\n"
            " set Prescribed displacement = 0; 0; -" + std::to_string(approach) + "*t\nend\n"

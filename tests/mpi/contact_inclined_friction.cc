@@ -92,8 +92,8 @@ namespace
            "subsection Load weight\n set Type = traction\n set Boundary ids = 5\n set Value = -" +
            std::to_string(load) +
            "*min(t, 1)\n set Unit = MPa\n set Direction = 0, 0, 1\nend\n"
-           "subsection Coupling contact\n set Type = contact\n set Slave boundary ids = 3\n"
-           " set Master boundary ids = 2\n set Friction coefficient = " + std::to_string(mu) + "\nend\n"
+           "subsection Coupling contact\n set Type = mortar contact\n set Slave surface = 3\n"
+           " set Master surface = 2\n set Friction coefficient = " + std::to_string(mu) + "\nend\n"
            "subsection Dirichlet boundary conditions\n set Fixed components = 1: xyz, 6: y\n"
            " set Prescribed boundary ids = 4\n set Prescribed components = x\n"
            " set Prescribed displacement = 0.1*max(t - 1, 0); 0; 0\nend\n"
@@ -122,7 +122,7 @@ namespace
   Simulation   sim(MPI_COMM_WORLD, case_text("direct", c_slope), true);
   sim.mesh_builder = slope_blocks;
   std::vector<StepForces> steps;
-  sim.step_observers.push_back([&](const StepRecord &r) {
+  sim.step_callbacks.push_back([&](const StepRecord &r) {
     const auto & c = test_tools::coupling(sim, "contact");
     unsigned int active = 0, slipping = 0;
     for (const auto &p : c.points())

@@ -82,8 +82,8 @@ namespace
            "  set beta = 2\n end\nend\n"
            "subsection Body block\n set Material id = 2\n subsection neo-Hooke\n  set c = 0.5\n"
            "  set beta = 2\n end\nend\n"
-           "subsection Coupling contact\n set Type = contact\n set Slave boundary ids = 3\n"
-           " set Master boundary ids = 2\n set Friction coefficient = " + std::to_string(friction) + "\nend\n"
+           "subsection Coupling contact\n set Type = mortar contact\n set Slave surface = 3\n"
+           " set Master surface = 2\n set Friction coefficient = " + std::to_string(friction) + "\nend\n"
            "subsection Dirichlet boundary conditions\n set Fixed components = 1: xyz, 5: y\n"
            " set Prescribed boundary ids = 4\n set Prescribed components = xz\n"
            " set Prescribed displacement = " + s + "*(x*cos(" + phi + ") + z*sin(" + phi + ")) - x; 0; " + s +
@@ -115,7 +115,7 @@ namespace
     Simulation sim(MPI_COMM_WORLD, case_text("direct", friction), true);
     sim.mesh_builder = cylinder_and_block;
     std::vector<double> force, time;
-    sim.step_observers.push_back([&](const StepRecord &r) {
+    sim.step_callbacks.push_back([&](const StepRecord &r) {
       force.push_back(test_tools::coupling(sim, "contact").normal_force({}, MPI_COMM_WORLD));
       time.push_back(r.time);
     });

@@ -4,7 +4,7 @@
 // here by shooting with RK4; Newton's quadratic rate; 1 vs N ranks.
 #include <deal.II/base/mpi.h>
 
-#include <modules/simulation.h>
+#include <modules/solver/simulation.h>
 
 #include <gtest/gtest.h>
 

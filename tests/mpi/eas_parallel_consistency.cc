@@ -4,7 +4,7 @@
 // h = 0.2 mm, 20 x 1 x 1 cells so both ranks own cells along the bending
 // beam) under a large dead tip load (P L^2 / EI = 1, 4 steps), in
 // parallel and serially on every rank.
-#include <modules/simulation.h>
+#include <modules/solver/simulation.h>
 
 #include "../test_utilities.h"
 

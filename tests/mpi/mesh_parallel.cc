@@ -3,7 +3,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/distributed/tria.h>
 
-#include <modules/geometry_ids.h>
+#include <modules/core/geometry_ids.h>
 
 #include <gtest/gtest.h>
 

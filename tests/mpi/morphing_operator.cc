@@ -5,8 +5,8 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/grid/tria.h>
 
-#include <modules/simulation.h>
-#include <modules/tensor_utilities.h>
+#include <modules/solver/simulation.h>
+#include <modules/core/tensor_utilities.h>
 #include <morphing/morphing_operator.h>
 #include <morphing/tube_mesh.h>
 

@@ -86,8 +86,8 @@ namespace
            " end\nend\n"
            "subsection Body upper\n set Material id = 2\n subsection neo-Hooke\n" + upper_law +
            " end\nend\n" +
-           loads + "subsection Coupling contact\n set Type = contact\n set Slave boundary ids = 6\n"
-                   " set Master boundary ids = 5\n" + coupling + "end\n"
+           loads + "subsection Coupling contact\n set Type = mortar contact\n set Slave surface = 6\n"
+                   " set Master surface = 5\n" + coupling + "end\n"
            "subsection Dirichlet boundary conditions\n" + dirichlet + "end\n"
            "subsection Linear solver\n set Type = " + solver + "\nend\n"
            "subsection Nonlinear solver\n set Relative residual tolerance = 1e-12\n"

@@ -68,9 +68,12 @@ namespace
   }
 
   std::string
-  case_text(const std::string &solver)
+  case_text(const std::string &solver, const bool second_stage = false)
   {
-    return "set Bodies = lower, upper\nset Loads = top\nset Stages = load\nset Couplings = tie\n"
+    return std::string("set Bodies = lower, upper\nset Loads = top\nset Couplings = tie\n") +
+           (second_stage ? "set Stages = load, after predeformation\n"
+                           "subsection Stage after predeformation\n set End time = 1.5\n set Number of steps = 2\nend\n" :
+                           "set Stages = load\n") +
            "set Output interval = 0\nset Verbose = false\nset Output directory = tying_out\n"
            "subsection Body lower\n set Material id = 1\n subsection neo-Hooke\n  set c = 0.5\n"
            "  set beta = 2\n end\nend\n"
@@ -78,8 +81,8 @@ namespace
            "  set beta = 2\n end\nend\n"
            "subsection Load top\n set Type = traction\n set Boundary ids = 4\n set Value = 0.2*t\n"
            " set Unit = MPa\n set Direction = 0, 0, 1\nend\n"
-           "subsection Coupling tie\n set Type = tying\n set Slave boundary ids = 6\n"
-           " set Master boundary ids = 5\nend\n"
+           "subsection Coupling tie\n set Type = mortar tying\n set Slave surface = 6\n"
+           " set Master surface = 5\nend\n"
            "subsection Dirichlet boundary conditions\n set Fixed components = 1: x, 2: y, 3: z\nend\n"
            "subsection Linear solver\n set Type = " + solver + "\nend\n"
            "subsection Nonlinear solver\n set Relative residual tolerance = 1e-13\n"
@@ -178,9 +181,9 @@ TEST(MortarTying, NonMatchingPatchTestGivesConstantStress)
 
 TEST(MortarTying, TiedCurrentPositionsStayTiedAfterAReferenceChange)
 {
-  Simulation sim(MPI_COMM_WORLD, case_text("direct"), true);
+  Simulation sim(MPI_COMM_WORLD, case_text("direct", true), true);
   sim.mesh_builder = two_blocks;
-  sim.run();
+  sim.run_stage(0);
   const double jump_before = interface_jump(sim);
   // Predeform the upper block: its stress-free reference grows by 5 % in x
   // and y (about the roller planes); the current configuration stays, then
@@ -188,11 +191,7 @@ TEST(MortarTying, TiedCurrentPositionsStayTiedAfterAReferenceChange)
   sim.system().change_reference_configuration(2, [](const Point<3> &X) {
     return Point<3>(1.05 * X[0], 1.05 * X[1], X[2]);
   });
-  StageParameters again = sim.stages()[0];
-  again.name            = "after predeformation";
-  again.end_time        = 1.5;
-  again.n_steps         = 2;
-  sim.run_stage(again);
+  sim.run_stage(1);
   const double jump_after = interface_jump(sim);
   const auto   spread     = stress_spread(sim);
   if (root())

@@ -4,8 +4,8 @@
 // with the analytically known stress.
 #include <deal.II/base/mpi.h>
 
-#include <modules/simulation.h>
-#include <modules/tensor_utilities.h>
+#include <modules/solver/simulation.h>
+#include <modules/core/tensor_utilities.h>
 
 #include <gtest/gtest.h>
 
@@ -46,11 +46,11 @@ TEST(Prestress, MULFKeepsImagedGeometryAndBuildsLameHoopStress)
 {
   Simulation sim(MPI_COMM_WORLD, vessel_tube, true);
   sim.setup();
-  sim.run_stage(sim.stages()[0]);
+  sim.run_stage(0);
   // After the prestress stage u = 0 by construction; the check stage solves
   // equilibrium at the same pressure without folding: the imaged geometry
   // must already be in equilibrium.
-  sim.run_stage(sim.stages()[1]);
+  sim.run_stage(1);
   const double u_max = sim.system().max_displacement();
   // The check step starts from the imaged geometry with F_p: its first
   // residual, relative to the first residual of the pressure ramp, says how
@@ -111,8 +111,8 @@ TEST(Prestress, MULFWithTissueSpringsConverges)
     "subsection Stage check\n set End time = 2\nend\n";
   Simulation sim(MPI_COMM_WORLD, text, true);
   sim.setup();
-  EXPECT_NO_THROW(sim.run_stage(sim.stages()[0]));
-  sim.run_stage(sim.stages()[1]);
+  EXPECT_NO_THROW(sim.run_stage(0));
+  sim.run_stage(1);
   const double u_max = sim.system().max_displacement();
   if (root())
     std::cout << "block on tissue springs: MULF steps " << sim.history().size() - 1

@@ -64,8 +64,8 @@ namespace
     " subsection neo-Hooke\n  set c = 50\n  set beta = 0.75\n end\nend\n"
     "subsection Body tube\n set Material id = 2\n set Element technology = solid-shell\n"
     " subsection neo-Hooke\n  set c = 5\n  set beta = 2.625\n end\nend\n"
-    "subsection Coupling tie\n set Type = tying\n set Slave boundary ids = 6\n"
-    " set Master boundary ids = 5\nend\n"
+    "subsection Coupling tie\n set Type = mortar tying\n set Slave surface = 6\n"
+    " set Master surface = 5\nend\n"
     "subsection Dirichlet boundary conditions\n set Fixed components = 1: y, 2: x, 3: z, 4: z\nend\n"
     "subsection Linear solver\n set Type = direct\nend\n"
     "subsection Nonlinear solver\n set Relative residual tolerance = 1e-12\n"
@@ -82,7 +82,7 @@ namespace
     sim.system().change_reference_configuration(1, [](const Point<3> &X) {
       return Point<3>(1.02 * X[0], 1.02 * X[1], X[2]);
     });
-    sim.run_stage(sim.stages()[0]);
+    sim.run_stage(0);
     return test_tools::coupling(sim, "tie").normal_force({}, sim.system().mpi_communicator);
   }
 } // namespace

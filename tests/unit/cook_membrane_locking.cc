@@ -2,7 +2,7 @@
 // (Poisson ratio 0.4999, plane strain): the F-bar Q1 tip displacement at
 // 8, 16, 32 elements per edge converges to a fine Q2 reference computed
 // here, while plain Q1 locks.
-#include <modules/simulation.h>
+#include <modules/solver/simulation.h>
 
 #include <gtest/gtest.h>
 

@@ -2,10 +2,10 @@
 // mapped to evar ids by the parameter maps; centreline and Hounsfield CSV.
 #include <deal.II/grid/tria.h>
 
-#include <modules/geometry_ids.h>
-#include <modules/gmsh_import.h>
-#include <modules/hounsfield_field.h>
-#include <modules/mesh_statistics.h>
+#include <modules/core/geometry_ids.h>
+#include <modules/geometry/gmsh_import.h>
+#include <modules/geometry/hounsfield_field.h>
+#include <modules/geometry/mesh_statistics.h>
 
 #include <gtest/gtest.h>
 

@@ -306,13 +306,13 @@ TEST(CentrelineFieldProvider, ParametersParseAndValidate)
   ParameterHandler prm;
   CentrelineFieldProvider::declare_parameters(prm);
   // Defaults: 49.98 deg, 22.5 mm, distance to centreline.
-  auto s = CentrelineFieldProvider::parse_parameters(prm);
+  auto s = CentrelineFieldProvider::parse_settings(prm);
   EXPECT_NEAR(s.fibre_angle, deg(49.98), 1e-15);
   EXPECT_EQ(s.healthy_diameter, 22.5);
   EXPECT_TRUE(s.diameter_source == CentrelineFieldProvider::DiameterSource::distance);
   prm.set("Fibre angle", "30");
   prm.set("Diameter source", "centreline diameters");
-  s = CentrelineFieldProvider::parse_parameters(prm);
+  s = CentrelineFieldProvider::parse_settings(prm);
   EXPECT_NEAR(s.fibre_angle, deg(30.), 1e-15);
   EXPECT_TRUE(s.diameter_source == CentrelineFieldProvider::DiameterSource::centreline);
   // Out-of-range values are rejected by the patterns.

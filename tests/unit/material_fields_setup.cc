@@ -1,6 +1,7 @@
 // Issue 3: material fields chosen per body in the parameters are computed at
 // set-up at every quadrature point and written to the output.
-#include <modules/simulation.h>
+#include <modules/core/output_writer.h>
+#include <modules/solver/simulation.h>
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 // and that the laws use these functions as specified.
 #include <deal.II/base/parameter_handler.h>
 
-#include <modules/material_law.h>
+#include <modules/core/material_law.h>
 
 #include <materials/cosine_ramp.h>
 #include <materials/ilt_stiffness.h>

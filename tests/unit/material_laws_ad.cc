@@ -4,7 +4,7 @@
 // S(I) = 0, objectivity.
 #include <deal.II/base/parameter_handler.h>
 
-#include <modules/material_law.h>
+#include <modules/core/material_law.h>
 
 #include <gtest/gtest.h>
 
@@ -291,10 +291,7 @@ TEST_P(EveryMaterialLaw, Objectivity)
 std::vector<std::string>
 registered_laws()
 {
-  std::vector<std::string> names;
-  for (const auto &e : MaterialLawFactory<dim>::entries())
-    names.push_back(e.first);
-  return names;
+  return MaterialLawFactory<dim>::names();
 }
 
 TEST(MaterialLawRegistry, HoldsEveryLawOfMethodSection3)
@@ -303,7 +300,7 @@ TEST(MaterialLawRegistry, HoldsEveryLawOfMethodSection3)
   for (const std::string name : {"neo-Hooke", "GOH healthy wall", "Raghavan-Vorp AAA wall",
                                  "blended wall", "Gasser ILT", "calcified blended wall",
                                  "calcified Gasser ILT"})
-    EXPECT_EQ(MaterialLawFactory<dim>::entries().count(name), 1u) << name;
+    EXPECT_TRUE(MaterialLawList::has(name)) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Registered,

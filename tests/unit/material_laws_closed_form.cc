@@ -5,7 +5,7 @@
 // fibres, and the small-strain shear moduli used for the default bulk moduli.
 #include <deal.II/base/parameter_handler.h>
 
-#include <modules/material_law.h>
+#include <modules/core/material_law.h>
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // every number is measured on the generated mesh (modules/mesh_statistics.h).
 #include <deal.II/grid/tria.h>
 
-#include <modules/geometry_ids.h>
+#include <modules/core/geometry_ids.h>
 
 #include <gtest/gtest.h>
 

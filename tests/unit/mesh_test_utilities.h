@@ -4,7 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/grid/tria.h>
 
-#include <modules/model_geometry.h>
+#include <modules/geometry/model_geometry.h>
 
 #include <map>
 #include <string>

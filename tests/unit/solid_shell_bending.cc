@@ -17,7 +17,7 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 
-#include <modules/simulation.h>
+#include <modules/solver/simulation.h>
 
 #include "../test_utilities.h"
 
@@ -249,11 +249,11 @@ TEST(SolidShellCantilever, MULFPrestressKeepsImagedGeometry)
       cell->set_material_id(0);
   };
   sim.setup();
-  sim.run_stage(sim.stages()[0]);
+  sim.run_stage(0);
   unsigned int holds = 0;
   for (const auto &r : sim.history())
     holds += r.stage == "prestress hold";
-  sim.run_stage(sim.stages()[1]);
+  sim.run_stage(1);
   const double u_max    = sim.system().max_displacement();
   const double r_imaged = sim.history().back().residual_history.front();
   const double r_load   = sim.history().front().residual_history.front();

@@ -1,8 +1,8 @@
 // Issue 7: every graft cell of the stent-graft generator (demo and paper
 // presets) has a clear thickness direction for the solid-shell kernel, and
 // it is the radial one (the graft is one hexahedron through its thickness).
-#include <modules/geometry_ids.h>
-#include <modules/solid_shell_kernel.h>
+#include <modules/core/geometry_ids.h>
+#include <modules/elements/solid_shell_kernel.h>
 
 #include <gtest/gtest.h>
 

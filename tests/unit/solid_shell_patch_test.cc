@@ -12,8 +12,8 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 
-#include <modules/simulation.h>
-#include <modules/solid_shell_kernel.h>
+#include <modules/solver/simulation.h>
+#include <modules/elements/solid_shell_kernel.h>
 
 #include "../test_utilities.h"
 
@@ -272,7 +272,7 @@ TEST(SolidShellKernel, UsesTheStressFreeReferenceConfiguration)
       s.set_solution(u);
       AffineConstraints<double> none(s.locally_relevant_dofs);
       none.close();
-      ASSERT_TRUE(s.assemble(0., {}, none, none, false));
+      ASSERT_TRUE(s.assemble({}, {}, none, none, false));
       for (unsigned int i = 0; i < s.dof_handler.n_dofs(); ++i)
         residuals[kernel].push_back(s.residual[i]);
     }

@@ -27,7 +27,7 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 
-#include <modules/simulation.h>
+#include <modules/solver/simulation.h>
 
 #include "../test_utilities.h"
 

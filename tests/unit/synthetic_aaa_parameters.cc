@@ -1,6 +1,6 @@
 // Bad geometry parameters stop with a message naming the parameter; the
 // calcification spots depend on the seed only, reproducibly.
-#include <modules/hounsfield_field.h>
+#include <modules/geometry/hounsfield_field.h>
 
 #include <gtest/gtest.h>
 

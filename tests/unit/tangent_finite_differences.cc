@@ -4,8 +4,8 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 
-#include <modules/simulation.h>
-#include <modules/solid_system.h>
+#include <modules/solver/simulation.h>
+#include <modules/core/solid_system.h>
 
 #include <gtest/gtest.h>
 
@@ -33,7 +33,10 @@ namespace
     s.set_solution(v);
     AffineConstraints<double> none(s.locally_relevant_dofs);
     none.close();
-    EXPECT_TRUE(s.assemble(0.5, loads, none, none, true));
+    std::vector<double> values;
+    for (const auto &l : loads)
+      values.push_back(l.value(0.5));
+    EXPECT_TRUE(s.assemble(loads, values, none, none, true));
     const unsigned int n = u.size();
     Assembled          a{FullMatrix<double>(n, n), Vector<double>(n)};
     for (unsigned int i = 0; i < n; ++i)

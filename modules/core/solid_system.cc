@@ -1,0 +1,471 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/lac/sparsity_tools.h>
+
+#include <modules/core/solid_system.h>
+
+#include <unordered_map>
+#include <utility>
+
+namespace evar
+{
+  template <int dim>
+  SolidSystem<dim>::SolidSystem(const MPI_Comm comm, const unsigned int degree)
+    : mpi_communicator(comm)
+    , triangulation(comm)
+    , fe(FE_Q<dim>(degree), dim)
+    , dof_handler(triangulation)
+    , quadrature(degree + 1)
+    , face_quadrature(degree + 1)
+  {}
+
+  template <int dim>
+  void
+  SolidSystem<dim>::add_body(Body<dim> b)
+  {
+    AssertThrow(bodies.count(b.id) == 0,
+                ExcMessage("Two bodies have material id " + std::to_string(b.id) + "."));
+    bodies.emplace(b.id, std::move(b));
+  }
+
+  template <int dim>
+  const Body<dim> &
+  SolidSystem<dim>::body(const types::material_id id) const
+  {
+    const auto it = bodies.find(id);
+    AssertThrow(it != bodies.end(),
+                ExcMessage("The mesh has cells with material id " + std::to_string(id) +
+                           " but no body declares that id ('Material id' in a 'Body' subsection)."));
+    return it->second;
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::setup()
+  {
+    // Every material id in the mesh must belong to a body.
+    std::set<types::material_id> ids;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        ids.insert(cell->material_id());
+    for (const auto id : ids)
+      (void)body(id);
+
+    dof_handler.distribute_dofs(fe);
+    locally_owned_dofs = dof_handler.locally_owned_dofs();
+    DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant_dofs);
+
+    solution.reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
+    reference_shift.reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
+    prestress_displacement.reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
+    mapping = std::make_unique<MappingQEulerian<dim, TrilinosWrappers::MPI::Vector>>(
+      fe.degree, dof_handler, reference_shift);
+
+    for (auto &b : bodies)
+      b.second.kernel->initialize(*mapping, fe, quadrature);
+
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        quadrature_point_states.initialize(cell, quadrature.size());
+
+    build_node_table();
+    // Couplings' prepare() may need the node table and the mapping.
+    for (const auto &c : couplings)
+      if (c->active)
+        c->prepare(*this, AffineConstraints<double>());
+    rebuild_pattern();
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::rebuild_pattern()
+  {
+    coupled_dofs = locally_relevant_dofs;
+    for (const auto &c : couplings)
+      if (c->active)
+        c->add_coupled_dofs(*this, coupled_dofs);
+    coupled_dofs.compress();
+
+    // The pattern does not depend on which dofs are constrained (deployment
+    // releases constraints step by step); rows of other ranks' dofs that
+    // this rank touches are writable (couplings across partitions).
+    TrilinosWrappers::SparsityPattern sp(locally_owned_dofs, locally_owned_dofs, coupled_dofs,
+                                         mpi_communicator);
+    DoFTools::make_sparsity_pattern(dof_handler, sp, AffineConstraints<double>(), true,
+                                    Utilities::MPI::this_mpi_process(mpi_communicator));
+    for (const auto &c : couplings)
+      if (c->active)
+        c->add_sparsity_entries(*this, sp);
+    sp.compress();
+    system_matrix.reinit(sp);
+    system_rhs.reinit(locally_owned_dofs, coupled_dofs, mpi_communicator, true);
+    residual.reinit(locally_owned_dofs, coupled_dofs, mpi_communicator, true);
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::commit_couplings()
+  {
+    for (const auto &c : couplings)
+      if (c->active)
+        c->commit_step(*this);
+  }
+
+  template <int dim>
+  const Coupling<dim> *
+  SolidSystem<dim>::find_coupling(const std::string &name) const
+  {
+    for (const auto &c : couplings)
+      if (c->name == name)
+        return c.get();
+    return nullptr;
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::set_coupling_active(const std::string &name, const bool active)
+  {
+    Coupling<dim> *coupling = nullptr;
+    std::string    names;
+    for (const auto &c : couplings)
+      {
+        names += (names.empty() ? "" : ", ") + c->name;
+        if (c->name == name)
+          coupling = c.get();
+      }
+    AssertThrow(coupling != nullptr,
+                ExcMessage("There is no coupling '" + name + "'; the couplings are: " +
+                           (names.empty() ? std::string("none") : names) + "."));
+    if (coupling->active == active)
+      return;
+    coupling->active = active;
+    if (active)
+      {
+        coupling->activate(*this);
+        coupling->prepare(*this, AffineConstraints<double>());
+      }
+    rebuild_pattern();
+  }
+
+  template <int dim>
+  typename SolidSystem<dim>::Snapshot
+  SolidSystem<dim>::snapshot() const
+  {
+    Snapshot s;
+    s.solution               = solution;
+    s.reference_shift        = reference_shift;
+    s.prestress_displacement = prestress_displacement;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto &state : quadrature_point_states.get_data(cell))
+          s.prestress_deformation_gradients.push_back(state->prestress_deformation_gradient);
+    for (const auto &b : bodies)
+      s.kernel_states[b.first] = b.second.kernel->save_state();
+    for (const auto &c : couplings)
+      s.coupling_states.push_back(c->save_state());
+    return s;
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::restore(const Snapshot &s)
+  {
+    solution               = s.solution;
+    reference_shift        = s.reference_shift;
+    prestress_displacement = s.prestress_displacement;
+    std::size_t k = 0;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto &state : quadrature_point_states.get_data(cell))
+          state->prestress_deformation_gradient = s.prestress_deformation_gradients.at(k++);
+    for (auto &b : bodies)
+      b.second.kernel->restore_state(s.kernel_states.at(b.first));
+    for (unsigned int i = 0; i < couplings.size(); ++i)
+      couplings[i]->restore_state(s.coupling_states.at(i));
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::build_node_table()
+  {
+    nodes.clear();
+    const FiniteElement<dim> &base = fe.base_element(0);
+    const Quadrature<dim>     support(base.get_unit_support_points());
+    const MappingQ1<dim> mesh_mapping;
+    FEValues<dim>        fe_values(mesh_mapping, fe, support, update_quadrature_points);
+    std::unordered_map<types::global_dof_index, unsigned int> node_of_dof;
+    std::vector<types::global_dof_index>                     dofs(fe.dofs_per_cell);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial())
+        {
+          fe_values.reinit(cell);
+          cell->get_dof_indices(dofs);
+          std::vector<Node<dim>> cell_nodes(base.dofs_per_cell);
+          for (unsigned int i = 0; i < fe.dofs_per_cell; ++i)
+            {
+              const auto ci                       = fe.system_to_component_index(i);
+              cell_nodes[ci.second].dofs[ci.first] = dofs[i];
+            }
+          for (unsigned int k = 0; k < base.dofs_per_cell; ++k)
+            {
+              Node<dim> &n = cell_nodes[k];
+              if (node_of_dof.count(n.dofs[0]))
+                continue;
+              n.mesh_position = fe_values.quadrature_point(k);
+              n.body          = cell->material_id();
+              n.owned         = locally_owned_dofs.is_element(n.dofs[0]);
+              node_of_dof[n.dofs[0]] = nodes.size();
+              nodes.push_back(n);
+            }
+        }
+  }
+
+  template <int dim>
+  Point<dim>
+  SolidSystem<dim>::reference_position(const Node<dim> &n) const
+  {
+    Point<dim> X = n.mesh_position;
+    for (unsigned int d = 0; d < dim; ++d)
+      X[d] += reference_shift[n.dofs[d]];
+    return X;
+  }
+
+  template <int dim>
+  Point<dim>
+  SolidSystem<dim>::current_position(const Node<dim> &n) const
+  {
+    Point<dim> x = reference_position(n);
+    for (unsigned int d = 0; d < dim; ++d)
+      x[d] += solution[n.dofs[d]];
+    return x;
+  }
+
+  template <int dim>
+  double
+  SolidSystem<dim>::max_displacement() const
+  {
+    double m = 0.;
+    for (const auto &n : nodes)
+      if (n.owned)
+        {
+          Tensor<1, dim> u;
+          for (unsigned int d = 0; d < dim; ++d)
+            u[d] = solution[n.dofs[d]];
+          m = std::max(m, u.norm());
+        }
+    return Utilities::MPI::max(m, mpi_communicator);
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::set_solution(const TrilinosWrappers::MPI::Vector &owned_u)
+  {
+    solution = owned_u;
+  }
+
+  template <int dim>
+  bool
+  SolidSystem<dim>::assemble(const std::vector<BoundaryLoad> &loads,
+                             const std::vector<double> &      load_values,
+                             const AffineConstraints<double> &constraints,
+                             const AffineConstraints<double> &zero_constraints,
+                             const bool                       assemble_matrix)
+  {
+    if (assemble_matrix)
+      system_matrix = 0.;
+    bool pattern_changed = false;
+    for (const auto &c : couplings)
+      if (c->active)
+        pattern_changed = c->prepare(*this, constraints) || pattern_changed;
+    if (Utilities::MPI::logical_or(pattern_changed, mpi_communicator))
+      rebuild_pattern();
+
+    system_rhs = 0.;
+    residual   = 0.;
+    double element_forces_squared = 0.;
+
+    const unsigned int                   n = fe.dofs_per_cell;
+    FullMatrix<double>                   cell_matrix(n, n);
+    Vector<double>                       cell_residual(n), cell_rhs(n), local_u(n), local_spring_u(n);
+    std::vector<types::global_dof_index> dofs(n);
+    FEFaceValues<dim> fe_face_values(*mapping, fe, face_quadrature,
+                                     update_values | update_gradients | update_normal_vectors |
+                                       update_JxW_values);
+
+    AssertThrow(load_values.size() == loads.size(), ExcInternalError());
+    bool ok = true;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell_matrix   = 0.;
+          cell_residual = 0.;
+          cell->get_dof_indices(dofs);
+          cell->get_dof_values(solution, local_u);
+          const auto states = std::as_const(quadrature_point_states).get_data(cell);
+
+          Body<dim> &b = bodies.at(cell->material_id());
+          CellContext<dim> ctx;
+          ctx.cell               = cell;
+          ctx.local_displacement = &local_u;
+          ctx.states             = &states;
+          ctx.law                = b.law.get();
+          ctx.law_ad             = b.law_ad.get();
+          if (!b.kernel->assemble(ctx, assemble_matrix ? &cell_matrix : nullptr, cell_residual))
+            {
+              ok = false;
+              continue;
+            }
+          element_forces_squared += cell_residual.norm_sqr();
+
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary())
+              for (unsigned int l = 0; l < loads.size(); ++l)
+                if (loads[l].boundary_ids.count(cell->face(f)->boundary_id()) &&
+                    load_values[l] != 0.)
+                  {
+                    fe_face_values.reinit(cell, f);
+                    if (loads[l].type == BoundaryLoad::Type::follower_pressure)
+                      assemble_follower_pressure(fe_face_values, local_u, load_values[l],
+                                                 assemble_matrix ? &cell_matrix : nullptr,
+                                                 cell_residual);
+                    else if (loads[l].type == BoundaryLoad::Type::robin_spring)
+                      {
+                        cell->get_dof_values(prestress_displacement, local_spring_u);
+                        local_spring_u += local_u;
+                        assemble_robin_spring(fe_face_values, local_spring_u, load_values[l],
+                                            assemble_matrix ? &cell_matrix : nullptr,
+                                            cell_residual);
+                      }
+                    else
+                      assemble_dead_traction(fe_face_values,
+                                             Tensor<1, dim>(load_values[l] * loads[l].direction),
+                                             cell_residual);
+                  }
+
+          for (unsigned int i = 0; i < n; ++i)
+            cell_rhs[i] = -cell_residual[i];
+          if (assemble_matrix)
+            constraints.distribute_local_to_global(cell_matrix, cell_rhs, dofs, system_matrix,
+                                                   system_rhs);
+          else
+            constraints.distribute_local_to_global(cell_rhs, dofs, system_rhs);
+          zero_constraints.distribute_local_to_global(cell_residual, dofs, residual);
+        }
+
+    for (const auto &c : couplings)
+      if (c->active && !c->assemble(*this, constraints, zero_constraints, assemble_matrix ? &system_matrix : nullptr,
+                       system_rhs, residual))
+        ok = false;
+
+    if (assemble_matrix)
+      system_matrix.compress(VectorOperation::add);
+    system_rhs.compress(VectorOperation::add);
+    residual.compress(VectorOperation::add);
+    internal_force_norm_ = std::sqrt(Utilities::MPI::sum(element_forces_squared, mpi_communicator));
+    return Utilities::MPI::min(ok ? 1 : 0, mpi_communicator) == 1;
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::fold_prestress(const std::set<types::material_id> &prestressed)
+  {
+    FEValues<dim>  fe_values(*mapping, fe, quadrature, update_gradients);
+    Vector<double> local_u(fe.dofs_per_cell);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && prestressed.count(cell->material_id()))
+        {
+          fe_values.reinit(cell);
+          cell->get_dof_values(solution, local_u);
+          const auto states = quadrature_point_states.get_data(cell);
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            {
+              Tensor<2, dim> F_u = displacement_gradient(fe_values, local_u, q);
+              for (unsigned int d = 0; d < dim; ++d)
+                F_u[d][d] += 1.;
+              states[q]->prestress_deformation_gradient =
+                F_u * states[q]->prestress_deformation_gradient;
+            }
+        }
+    TrilinosWrappers::MPI::Vector u(locally_owned_dofs, mpi_communicator);
+    TrilinosWrappers::MPI::Vector offset(locally_owned_dofs, mpi_communicator);
+    u      = solution;
+    offset = prestress_displacement;
+    for (const auto &node : nodes)
+      if (node.owned && prestressed.count(node.body))
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            // Assignments only, values from the ghosted vectors (see
+            // change_reference_configuration()).
+            offset[node.dofs[d]] = prestress_displacement[node.dofs[d]] + solution[node.dofs[d]];
+            u[node.dofs[d]]      = 0.;
+          }
+    u.compress(VectorOperation::insert);
+    offset.compress(VectorOperation::insert);
+    solution               = u;
+    prestress_displacement = offset;
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::change_reference_configuration(
+    const types::material_id                              body_id,
+    const std::function<Point<dim>(const Point<dim> &)> &new_reference)
+  {
+    change_reference_configuration(body_id, [&](const Node<dim> &, const Point<dim> &X) {
+      return new_reference(X);
+    });
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::change_reference_configuration(
+    const types::material_id                                                  body_id,
+    const std::function<Point<dim>(const Node<dim> &, const Point<dim> &)> &new_reference)
+  {
+    TrilinosWrappers::MPI::Vector u(locally_owned_dofs, mpi_communicator);
+    TrilinosWrappers::MPI::Vector shift(locally_owned_dofs, mpi_communicator);
+    u     = solution;
+    shift = reference_shift;
+    for (const auto &node : nodes)
+      if (node.owned && node.body == body_id)
+        {
+          const Point<dim>     X     = reference_position(node);
+          const Tensor<1, dim> delta = new_reference(node, X) - X;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              // Assignments only (values read from the ghosted vectors): a
+              // '+=' after an insert makes TrilinosWrappers call the
+              // collective GlobalAssemble on the ranks that write only, which
+              // deadlocks when a rank owns no node of the body.
+              shift[node.dofs[d]] = reference_shift[node.dofs[d]] + delta[d];
+              u[node.dofs[d]]     = solution[node.dofs[d]] - delta[d];
+            }
+        }
+    u.compress(VectorOperation::insert);
+    shift.compress(VectorOperation::insert);
+    solution        = u;
+    reference_shift = shift;
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::set_material_fields(
+    const types::material_id body_id,
+    const std::function<void(const Point<dim> &, MaterialPointFields<dim> &)> &provider)
+  {
+    FEValues<dim> fe_values(*mapping, fe, quadrature, update_quadrature_points);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->material_id() == body_id)
+        {
+          fe_values.reinit(cell);
+          const auto states = quadrature_point_states.get_data(cell);
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            provider(fe_values.quadrature_point(q), states[q]->fields);
+        }
+  }
+
+  template class SolidSystem<3>;
+} // namespace evar

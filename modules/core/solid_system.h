@@ -1,0 +1,250 @@
+#pragma once
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/quadrature_point_data.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q_eulerian.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_sparsity_pattern.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <modules/core/boundary_load.h>
+#include <modules/core/coupling.h>
+#include <modules/core/cell_kernel.h>
+#include <modules/core/material_law.h>
+#include <modules/core/quadrature_point_state.h>
+
+#include <any>
+#include <array>
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace evar
+{
+  using namespace dealii;
+
+  /**
+   * A body of the multibody model: a set of cells with one material id, a
+   * constitutive law and an element technology (ARCHITECTURE "one model,
+   * several bodies").
+   */
+  template <int dim>
+  struct Body
+  {
+    std::string                       name;
+    types::material_id                id = 0;
+    std::string                       law_name;
+    std::string                       kernel_name;
+    std::unique_ptr<MaterialLaw<dim>> law;
+    /** The same law with the AD number type (optional; AD-tangent kernels need it). */
+    std::unique_ptr<MaterialLaw<dim, ADNumber>> law_ad;
+    std::unique_ptr<CellKernel<dim>>  kernel;
+  };
+
+  /**
+   * A mesh node (support point of the vector-valued FE_Q): its dofs, its
+   * position in the mesh, its body. Positions: stress-free reference
+   * X_ref = X_mesh + shift, current x = X_ref + u (dof-wise, from the
+   * vectors, so every rank computes the same numbers for the same node).
+   */
+  template <int dim>
+  struct Node
+  {
+    std::array<types::global_dof_index, dim> dofs;
+    Point<dim>                               mesh_position;
+    types::material_id                       body  = 0;
+    bool                                     owned = false;
+  };
+
+  /**
+   * The discretised multibody system: one parallel::distributed
+   * triangulation holding every body, one vector-valued DoFHandler, the
+   * reference-configuration mapping, quadrature-point states, Trilinos
+   * matrix and vectors, and the assembly of R(u) and dR/du from the body
+   * kernels, boundary loads and couplings.
+   *
+   * The stress-free reference configuration is the mesh moved by a shift
+   * field (MappingQEulerian); changing it (METHOD 4.2, 4.6) moves the shift
+   * and subtracts the same from u, so the current configuration stays.
+   */
+  template <int dim>
+  class SolidSystem
+  {
+  public:
+    SolidSystem(const MPI_Comm comm, const unsigned int degree);
+
+    /** Register a body before setup(). */
+    void
+    add_body(Body<dim> body);
+
+    /** Distribute dofs, build node table, vectors, sparsity and states. */
+    void
+    setup();
+
+    /**
+     * Assemble at the current solution with the loads given and their
+     * magnitudes (@p load_values, one per load, MPa or MPa/mm): system_rhs = -R with @p constraints applied (inhomogeneities
+     * enter through the matrix), residual = R with constrained rows zeroed.
+     * Returns false if any element on any rank inverted.
+     */
+    bool
+    assemble(const std::vector<BoundaryLoad> &loads,
+             const std::vector<double> &      load_values,
+             const AffineConstraints<double> &constraints,
+             const AffineConstraints<double> &zero_constraints,
+             const bool                       assemble_matrix);
+
+    /**
+     * MULF (METHOD 4.1): F_p <- (I + Grad u) F_p on @p bodies, the springs'
+     * prestress displacement += u there, then u = 0 there.
+     */
+    void
+    fold_prestress(const std::set<types::material_id> &bodies);
+
+    /**
+     * Change the stress-free reference configuration of @p body by the map
+     * X_ref -> new_reference(X_ref, node) while the current configuration
+     * stays where it is.
+     */
+    void
+    change_reference_configuration(
+      const types::material_id                                  body,
+      const std::function<Point<dim>(const Point<dim> &)> &     new_reference);
+
+    /** The same with a map that also sees the node (its dofs identify it). */
+    void
+    change_reference_configuration(
+      const types::material_id                                                  body,
+      const std::function<Point<dim>(const Node<dim> &, const Point<dim> &)> &new_reference);
+
+    /**
+     * Rebuild the sparsity pattern, matrix and writable rhs/residual vectors
+     * from the cells and every coupling's entries and dofs (setup() and
+     * assemble() call it; call it after adding couplings to a set-up system).
+     */
+    void
+    rebuild_pattern();
+
+    /** Every active coupling's commit_step() (after a converged step). */
+    void
+    commit_couplings();
+
+    /**
+     * Switch coupling @p name on or off (collective; the sparsity pattern is
+     * rebuilt when the set of active couplings changes). Switching on calls
+     * the coupling's activate() with the current state. Throws naming the
+     * couplings if there is none of that name.
+     */
+    void
+    set_coupling_active(const std::string &name, const bool active);
+
+    /** The coupling called @p name, or null. */
+    const Coupling<dim> *
+    find_coupling(const std::string &name) const;
+
+    /**
+     * Everything a failed Newton step may have changed and a cutback must
+     * restore: displacement, reference shift, the springs' prestress offset,
+     * the prestress deformation gradient at every quadrature point, the
+     * element kernels' state (enhanced parameters) and the couplings' state
+     * (history). An in-memory copy on this rank.
+     */
+    struct Snapshot
+    {
+      TrilinosWrappers::MPI::Vector            solution, reference_shift, prestress_displacement;
+      std::vector<Tensor<2, dim>>              prestress_deformation_gradients;
+      std::map<types::material_id, std::any>   kernel_states;
+      std::vector<std::any>                    coupling_states;
+    };
+
+    Snapshot
+    snapshot() const;
+
+    /** Go back to @p snapshot (collective). */
+    void
+    restore(const Snapshot &snapshot);
+
+    /** Set u from an owned (non-ghosted) vector and update ghosts. */
+    void
+    set_solution(const TrilinosWrappers::MPI::Vector &owned_u);
+
+    /** Set the material fields at every quadrature point of @p body. */
+    void
+    set_material_fields(
+      const types::material_id body,
+      const std::function<void(const Point<dim> &X_ref, MaterialPointFields<dim> &)> &provider);
+
+    Point<dim>
+    reference_position(const Node<dim> &node) const;
+    Point<dim>
+    current_position(const Node<dim> &node) const;
+
+    /** Largest |u| over all nodes of all ranks (mm). */
+    double
+    max_displacement() const;
+
+    const Mapping<dim> &
+    reference_mapping() const
+    {
+      return *mapping;
+    }
+
+    const Body<dim> &
+    body(const types::material_id id) const;
+
+    MPI_Comm                                  mpi_communicator;
+    parallel::distributed::Triangulation<dim> triangulation;
+    FESystem<dim>                             fe;
+    DoFHandler<dim>                           dof_handler;
+    QGauss<dim>                               quadrature;
+    QGauss<dim - 1>                           face_quadrature;
+    IndexSet                                  locally_owned_dofs, locally_relevant_dofs;
+    /** locally_relevant_dofs and every dof a coupling reads or writes. */
+    IndexSet                                  coupled_dofs;
+
+    std::vector<Node<dim>> nodes; // locally relevant nodes
+
+    TrilinosWrappers::MPI::Vector  solution;        // u, ghosted
+    TrilinosWrappers::MPI::Vector  reference_shift; // X_ref - X_mesh, ghosted
+    /**
+     * Displacement folded away by MULF (ghosted): Robin springs act on
+     * u + this, so the tissue support carries its share of the prestress
+     * load after u is reset (METHOD 4.1 with (E2)).
+     */
+    TrilinosWrappers::MPI::Vector  prestress_displacement;
+    TrilinosWrappers::SparseMatrix system_matrix;
+    TrilinosWrappers::MPI::Vector  system_rhs; // -R (constraints applied); writable at coupled_dofs
+    TrilinosWrappers::MPI::Vector  residual;   // R, constrained rows zero; writable at coupled_dofs
+    /**
+     * The force level of the state at the last assembly (N): the norm of the
+     * element force vectors before assembly, sqrt(sum_cells |r_e|^2). Forces
+     * that balance between neighbouring cells (the stress of a prestressed
+     * body) count, so it also measures the round-off of the assembled
+     * residual; Newton's residual test scales with it.
+     */
+    double
+    internal_force_norm() const
+    {
+      return internal_force_norm_;
+    }
+
+    CellDataStorage<typename Triangulation<dim>::cell_iterator, QuadraturePointState<dim>>
+      quadrature_point_states;
+
+    std::vector<std::unique_ptr<Coupling<dim>>> couplings;
+
+  private:
+    void
+    build_node_table();
+
+    std::map<types::material_id, Body<dim>>       bodies;
+    double                                        internal_force_norm_ = 0.;
+    std::unique_ptr<MappingQEulerian<dim, TrilinosWrappers::MPI::Vector>> mapping;
+  };
+} // namespace evar

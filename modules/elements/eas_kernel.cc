@@ -1,0 +1,345 @@
+// Enhanced assumed strain hexahedron at finite strain (Simo & Armero 1992)
+// for thin and bending-dominated bodies (stent; METHOD section 5).
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/cell_id.h>
+#include <deal.II/lac/lapack_full_matrix.h>
+
+#include <modules/core/cell_kernel.h>
+#include <modules/elements/static_condensation.h>
+#include <modules/core/tensor_utilities.h>
+
+#include <array>
+#include <map>
+
+namespace evar
+{
+  /**
+   * Q1/E9 enhanced deformation gradient element (Simo & Armero 1992,
+   * "Geometrically non-linear enhanced strain mixed methods and the method
+   * of incompatible modes", IJNME 33). The displacement gradient of the
+   * trilinear field is enhanced by 9 modes per cell,
+   * \f[ F_e = I + \mathrm{Grad}\,u + \tilde H, \qquad
+   *     \tilde H_{aL} = \frac{j_0}{j(\xi)} \sum_{k=1}^{3} \alpha_{ak}\,\xi_k\,
+   *                     (J_0^{-1})_{kL}, \f]
+   * with \f$\xi\in[-1,1]^3\f$ the cell coordinates, J(xi) = dX/dxi the
+   * Jacobian of the reference (X_ref) mapping, j = det J, J_0, j_0 their
+   * values at the cell centre, and alpha (3 x 3, units mm) the cell's
+   * enhanced parameters. These are the gradients of Wilson's incompatible
+   * modes (1 - xi_k^2)/2 per displacement component, so the element bends
+   * without parasitic shear; the factor j_0/j and J_0 at the centre make
+   * \f$\int_{\Omega_e}\tilde H\,dV = 0\f$ for every alpha (2x2x2 Gauss:
+   * \f$\sum_q w_q \xi_{k,q} = 0\f$), so the patch test is passed on
+   * distorted meshes. The total F = F_e F_p (prestress F_p, METHOD 4.1).
+   *
+   * Energy \f$\Pi_e(u,\alpha) = \int \Psi(F_e F_p)\,J_p^{-1}\,dV_X\f$;
+   * with \f$P_e = \tau F_e^{-T}\f$ (= F S F_p^T):
+   * \f[ R_{u,i} = \int P_e : (e_a \otimes \mathrm{Grad} N_i)\,J_p^{-1}dV_X, \quad
+   *     R_{\alpha,ak} = \int P_e : \partial\tilde H/\partial\alpha_{ak}\,J_p^{-1}dV_X. \f]
+   * Condensation: each assemble() first solves R_alpha(u, alpha) = 0 at the
+   * given u by a local Newton iteration (tangent K_aa by Sacado forward AD
+   * over alpha), starting from the alpha stored for the cell; then one AD
+   * pass over (u, alpha) gives K_uu, K_ua, K_au, K_aa and the cell returns
+   * R = R_u(u, alpha(u)) and K = K_uu - K_ua K_aa^{-1} K_au, the exact
+   * tangent of the condensed residual (implicit function theorem).
+   * alpha is kept per cell (by CellId) across Newton iterations and load
+   * steps only as the starting value of the local iteration: a cutback
+   * restores u but not alpha, which is harmless because alpha is
+   * re-converged to R_alpha = 0 at every assemble from whatever start
+   * (after a failed local iteration the stored alpha is reset to zero).
+   * If the local iteration fails (no convergence in 25 steps, or det F_e
+   * <= 0 at a point) assemble() returns false and the solver cuts the step
+   * back as for an inverted element.
+   *
+   * Limits: Q1 (Finite element degree = 1) and 2x2x2 Gauss only. At large
+   * compressive strain this variant can show the known hourglass
+   * instability of enhanced elements (Wriggers & Reese 1996). Like every
+   * 8-node element that passes the patch test it locks on trapezoidal
+   * elements in thin bending (MacNeal 1987): in the cantilever of
+   * tests/unit/eas_cantilever_bending.cc (trapezoidal case) at L/h = 50, element
+   * edges through the thickness tilted by 45 deg, it gives 3.6 % of the beam
+   * deflection (plain Q1 1.9 %); rectangular elements give 99.8 %. Thin
+   * bodies on distorted meshes need the solid-shell (ANS) kernel. The MULF
+   * fold (SolidSystem::fold_prestress) moves I + Grad u, not the enhanced
+   * F_e, into F_p; the hold iterations of the prestress stage absorb the
+   * difference, but MULF is meant for the vessel (F-bar), not EAS bodies.
+   */
+  template <int dim>
+  class EASKernel : public CellKernel<dim>
+  {
+    static constexpr unsigned int n_modes = dim * dim;
+
+  public:
+    std::any
+    save_state() const override
+    {
+      return alphas;
+    }
+
+    void
+    restore_state(const std::any &state) override
+    {
+      alphas = std::any_cast<const decltype(alphas) &>(state);
+    }
+
+    void
+    initialize(const Mapping<dim> &      mapping,
+               const FiniteElement<dim> &fe,
+               const Quadrature<dim> &   quadrature) override
+    {
+      AssertThrow(fe.degree == 1,
+                  ExcMessage("Element technology 'EAS' is defined for Q1 (Finite element "
+                             "degree = 1); use 'displacement' for higher degrees."));
+      AssertThrow(quadrature.size() == Utilities::fixed_power<dim>(2u),
+                  ExcMessage("Element technology 'EAS' needs the 2x2x2 Gauss rule of Q1."));
+      fe_values = std::make_unique<FEValues<dim>>(mapping, fe, quadrature,
+                                                  update_gradients | update_JxW_values |
+                                                    update_jacobians);
+      fe_center = std::make_unique<FEValues<dim>>(mapping, fe, QMidpoint<dim>(),
+                                                  update_jacobians | update_inverse_jacobians);
+      component.resize(fe.dofs_per_cell);
+      for (unsigned int i = 0; i < fe.dofs_per_cell; ++i)
+        component[i] = fe.system_to_component_index(i).first;
+      xi.resize(quadrature.size());
+      for (unsigned int q = 0; q < quadrature.size(); ++q)
+        for (unsigned int k = 0; k < dim; ++k)
+          xi[q][k] = 2. * quadrature.point(q)[k] - 1.;
+    }
+
+    bool
+    assemble(const CellContext<dim> &ctx, FullMatrix<double> *K, Vector<double> &R) override
+    {
+      AssertThrow(ctx.law_ad != nullptr, ExcMessage("EAS needs the AD instance of the body's law."));
+      const unsigned int n = component.size();
+      std::vector<double> u(n);
+      for (unsigned int i = 0; i < n; ++i)
+        u[i] = (*ctx.local_displacement)[i];
+      std::array<double, n_modes> &stored = stored_alpha(ctx);
+      std::array<double, n_modes>  alpha  = stored;
+      if (!solve_local(ctx, u, alpha))
+        {
+          stored.fill(0.); // the next attempt (after cutback) starts from zero
+          return false;
+        }
+      stored = alpha;
+
+      if (K == nullptr)
+        {
+          std::vector<double>         r(n, 0.);
+          std::array<double, n_modes> r_a;
+          std::array<double, n_modes> a = alpha;
+          if (!residual<double>(ctx, *ctx.law, u, a, r, r_a))
+            return false;
+          for (unsigned int i = 0; i < n; ++i)
+            R[i] += r[i];
+          return true;
+        }
+
+      const unsigned int                  m = n + n_modes;
+      std::vector<ADNumber>               u_ad(n), r(n, ADNumber(0.));
+      std::array<ADNumber, n_modes>       a_ad, r_a;
+      for (unsigned int i = 0; i < n; ++i)
+        u_ad[i] = ADNumber(m, i, u[i]);
+      for (unsigned int k = 0; k < n_modes; ++k)
+        a_ad[k] = ADNumber(m, n + k, alpha[k]);
+      if (!residual<ADNumber>(ctx, *ctx.law_ad, u_ad, a_ad, r, r_a))
+        return false;
+
+      // K = K_uu - K_ua K_aa^{-1} K_au.
+      add_condensed(r, r_a, n, n_modes, R, *K);
+      return true;
+    }
+
+    /** Cauchy stress sigma = tau / det F with the enhanced F = F_e F_p. */
+    void
+    point_results(const CellContext<dim> &ctx, std::vector<PointResult<dim>> &results) override
+    {
+      const unsigned int n = component.size();
+      std::vector<double> u(n);
+      for (unsigned int i = 0; i < n; ++i)
+        u[i] = (*ctx.local_displacement)[i];
+      std::array<double, n_modes> alpha = stored_alpha(ctx);
+      const bool                  ok    = solve_local(ctx, u, alpha);
+      if (!ok)
+        alpha.fill(0.);
+      fe_values->reinit(ctx.cell);
+      fe_center->reinit(ctx.cell);
+      results.resize(fe_values->n_quadrature_points);
+      for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
+        {
+          const auto &                  state = *(*ctx.states)[q];
+          results[q] = point_result(*ctx.law,
+                                    Tensor<2, dim>(enhanced_gradient<double>(u, alpha, q) *
+                                                   state.prestress_deformation_gradient),
+                                    state.fields);
+        }
+    }
+
+  private:
+    std::array<double, n_modes> &
+    stored_alpha(const CellContext<dim> &ctx)
+    {
+      const auto it = alphas.find(ctx.cell->id());
+      if (it != alphas.end())
+        return it->second;
+      std::array<double, n_modes> zero;
+      zero.fill(0.);
+      return alphas.emplace(ctx.cell->id(), zero).first->second;
+    }
+
+    /**
+     * Local Newton on R_alpha(u, alpha) = 0 at fixed u; alpha in/out. The
+     * increment is measured against the cell size (alpha / h ~ enhanced
+     * strain): below 1e-10 one more step is taken (quadratic convergence
+     * takes it to round-off) so the condensed residual is a function of u
+     * to round-off, which the finite-difference test of the tangent needs.
+     * Returns false on an inverted point or no convergence in 25 steps.
+     */
+    bool
+    solve_local(const CellContext<dim> &ctx, const std::vector<double> &u, std::array<double, n_modes> &alpha)
+    {
+      const unsigned int    n = u.size();
+      std::vector<ADNumber> u_ad(n), r(n, ADNumber(0.));
+      for (unsigned int i = 0; i < n; ++i)
+        u_ad[i] = u[i];
+      const double h = ctx.cell->diameter();
+      bool         converged = false;
+      for (unsigned int it = 0; it < 25; ++it)
+        {
+          std::array<ADNumber, n_modes> a_ad, r_a;
+          for (unsigned int k = 0; k < n_modes; ++k)
+            a_ad[k] = ADNumber(n_modes, k, alpha[k]);
+          for (auto &x : r)
+            x = 0.;
+          if (!residual<ADNumber>(ctx, *ctx.law_ad, u_ad, a_ad, r, r_a))
+            return false;
+          LAPACKFullMatrix<double> K_aa(n_modes, n_modes);
+          Vector<double>           rhs(n_modes);
+          double                   r_norm = 0.;
+          for (unsigned int k = 0; k < n_modes; ++k)
+            {
+              rhs[k] = -r_a[k].val();
+              r_norm = std::max(r_norm, std::abs(rhs[k]));
+              for (unsigned int l = 0; l < n_modes; ++l)
+                K_aa(k, l) = r_a[k].fastAccessDx(l);
+            }
+          if (r_norm == 0.)
+            return true; // e.g. homogeneous deformation at alpha = 0
+          K_aa.compute_lu_factorization();
+          K_aa.solve(rhs);
+          double da = 0.;
+          for (unsigned int k = 0; k < n_modes; ++k)
+            {
+              AssertThrow(std::isfinite(rhs[k]), ExcMessage("EAS: local solve for alpha produced NaN."));
+              alpha[k] += rhs[k];
+              da = std::max(da, std::abs(rhs[k]));
+            }
+          if (converged)
+            return true;
+          if (da <= 1e-10 * h)
+            converged = true;
+        }
+      return converged;
+    }
+
+    /** F_e = I + Grad u + H~(alpha) at quadrature point q (fe_values, fe_center reinit'ed). */
+    template <typename Number>
+    Tensor<2, dim, Number>
+    enhanced_gradient(const std::vector<Number> &u, const std::array<Number, n_modes> &alpha,
+                      const unsigned int q) const
+    {
+      Tensor<2, dim, Number> F;
+      for (unsigned int d = 0; d < dim; ++d)
+        F[d][d] = 1.;
+      for (unsigned int i = 0; i < component.size(); ++i)
+        {
+          const Tensor<1, dim> g = fe_values->shape_grad_component(i, q, component[i]);
+          for (unsigned int k = 0; k < dim; ++k)
+            F[component[i]][k] += u[i] * g[k];
+        }
+      for (unsigned int a = 0; a < dim; ++a)
+        for (unsigned int k = 0; k < dim; ++k)
+          {
+            const Tensor<1, dim> m = mode_gradient(q, k);
+            for (unsigned int L = 0; L < dim; ++L)
+              F[a][L] += alpha[a * dim + k] * m[L];
+          }
+      return F;
+    }
+
+    /** dH~_{aL}/dalpha_{ak} = j0/j xi_k (J0^{-1})_{kL}, for any a. */
+    Tensor<1, dim>
+    mode_gradient(const unsigned int q, const unsigned int k) const
+    {
+      const double j0 = fe_center->jacobian(0).determinant();
+      const double j  = fe_values->jacobian(q).determinant();
+      Tensor<1, dim> m;
+      for (unsigned int L = 0; L < dim; ++L)
+        m[L] = j0 / j * xi[q][k] * fe_center->inverse_jacobian(0)[k][L];
+      return m;
+    }
+
+    template <typename Number>
+    bool
+    residual(const CellContext<dim> &                ctx,
+             const MaterialLaw<dim, Number> &        law,
+             const std::vector<Number> &             u,
+             const std::array<Number, n_modes> &     alpha,
+             std::vector<Number> &                   r,
+             std::array<Number, n_modes> &           r_a)
+    {
+      fe_values->reinit(ctx.cell);
+      fe_center->reinit(ctx.cell);
+      for (auto &x : r_a)
+        x = 0.;
+      const unsigned int n = component.size();
+      for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
+        {
+          const auto &                 state = *(*ctx.states)[q];
+          const Tensor<2, dim, Number> F_e   = enhanced_gradient(u, alpha, q);
+          if (!(determinant(F_e) > 0.))
+            return false;
+          Tensor<2, dim, Number> F_p;
+          for (unsigned int a = 0; a < dim; ++a)
+            for (unsigned int b = 0; b < dim; ++b)
+              F_p[a][b] = state.prestress_deformation_gradient[a][b];
+          const Tensor<2, dim, Number>          F   = F_e * F_p;
+          const SymmetricTensor<2, dim, Number> C   = symmetrize(transpose(F) * F);
+          const SymmetricTensor<2, dim, Number> S   = law.second_piola_kirchhoff(C, state.fields);
+          const Tensor<2, dim, Number>          P   = F * Tensor<2, dim, Number>(S) * transpose(F_p);
+          const double dV = fe_values->JxW(q) / determinant(state.prestress_deformation_gradient);
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              const unsigned int   a = component[i];
+              const Tensor<1, dim> G = fe_values->shape_grad_component(i, q, a);
+              Number               ri = 0.;
+              for (unsigned int L = 0; L < dim; ++L)
+                ri += P[a][L] * G[L];
+              r[i] += ri * dV;
+            }
+          for (unsigned int k = 0; k < dim; ++k)
+            {
+              const Tensor<1, dim> m = mode_gradient(q, k);
+              for (unsigned int a = 0; a < dim; ++a)
+                {
+                  Number ra = 0.;
+                  for (unsigned int L = 0; L < dim; ++L)
+                    ra += P[a][L] * m[L];
+                  r_a[a * dim + k] += ra * dV;
+                }
+            }
+        }
+      return true;
+    }
+
+    std::unique_ptr<FEValues<dim>>                  fe_values, fe_center;
+    std::vector<unsigned int>                       component;
+    std::vector<Point<dim>>                         xi;
+    std::map<CellId, std::array<double, n_modes>>   alphas;
+  };
+
+  EVAR_REGISTER_CELL_KERNEL(EASKernel,
+                            "EAS",
+                            "Q1/E9 enhanced deformation gradient hexahedron (Simo-Armero 1992) for "
+                            "thin and bending-dominated bodies (stent).")
+} // namespace evar

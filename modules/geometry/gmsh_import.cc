@@ -1,0 +1,151 @@
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/grid/grid_in.h>
+
+#include <modules/core/geometry_ids.h>
+#include <modules/geometry/gmsh_import.h>
+#include <modules/geometry/hounsfield_field.h>
+
+#include <fstream>
+
+namespace evar
+{
+  namespace
+  {
+    std::string
+    resolve(const std::string &file, const std::string &base)
+    {
+      if (file.empty() || file[0] == '/' || base.empty())
+        return file;
+      return base + "/" + file;
+    }
+
+    void
+    require_file(const std::string &file, const std::string &parameter)
+    {
+      std::ifstream in(file);
+      AssertThrow(!file.empty() && in,
+                  ExcMessage("Gmsh vessel: the file '" + file + "' named by parameter '" +
+                             parameter + "' does not exist or cannot be read."));
+    }
+  } // namespace
+
+  void
+  GmshImport::declare_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Gmsh vessel");
+    {
+      prm.declare_entry("Mesh file", "", Patterns::FileName(),
+                        "Gmsh .msh file (format 2 or 4) of the vessel, hexahedral, units mm.");
+      prm.declare_entry("Centreline file", "", Patterns::FileName(),
+                        "Vessel centreline CSV, lines x,y,z (mm), proximal first.");
+      prm.declare_entry("Hounsfield file", "", Patterns::FileName(),
+                        "Hounsfield field CSV, lines x,y,z,hu (mm, HU), nearest-sample "
+                        "interpolation. Empty: constant 'Background Hounsfield value'.");
+      prm.declare_entry("Background Hounsfield value", "40", Patterns::Double(),
+                        "Hounsfield value used when no field file is given. Units: HU.");
+      prm.declare_entry("Proximal landing zone", "",
+                        Patterns::List(Patterns::Double(0.), 0, 2),
+                        "Arc-length range 'begin, end' (mm, along the centreline from its "
+                        "first point) of the proximal landing zone; its begin is the proximal "
+                        "landing position of the SG (start of C_T). Empty: unknown.");
+      prm.declare_entry("Distal landing zone", "", Patterns::List(Patterns::Double(0.), 0, 2),
+                        "Arc-length range 'begin, end' (mm) of the distal landing zone. Empty: "
+                        "unknown.");
+      prm.declare_entry("Body map", "1:wall, 2:ilt",
+                        Patterns::Map(Patterns::Integer(0), Patterns::Selection("wall|ilt")),
+                        "Gmsh physical volume tag : evar body name.");
+      prm.declare_entry("Boundary map", "11:lumen, 12:abluminal, 13:inlet, 14:outlet",
+                        Patterns::Map(Patterns::Integer(0),
+                                      Patterns::Selection("lumen|abluminal|inlet|outlet")),
+                        "Gmsh physical surface tag : evar boundary name.");
+    }
+    prm.leave_subsection();
+  }
+
+  void
+  GmshImport::parse_parameters(ParameterHandler &prm, const std::string &base)
+  {
+    prm.enter_subsection("Gmsh vessel");
+    {
+      mesh_file             = resolve(prm.get("Mesh file"), base);
+      centreline_file       = resolve(prm.get("Centreline file"), base);
+      hounsfield_file       = resolve(prm.get("Hounsfield file"), base);
+      background_hounsfield = prm.get_double("Background Hounsfield value");
+      for (const auto &[name, range] :
+           {std::make_pair(std::string("Proximal landing zone"), &regions.proximal_landing),
+            std::make_pair(std::string("Distal landing zone"), &regions.distal_landing)})
+        {
+          const auto v = Utilities::string_to_double(Utilities::split_string_list(prm.get(name)));
+          AssertThrow(v.empty() || (v.size() == 2 && v[0] <= v[1]),
+                      ExcMessage("Gmsh vessel: parameter '" + name +
+                                 "' must be empty or 'begin, end' with begin <= end."));
+          if (v.size() == 2)
+            *range = {v[0], v[1]};
+        }
+      body_map.clear();
+      boundary_map.clear();
+      for (const auto &[tag, name] :
+           Patterns::Tools::Convert<std::map<unsigned int, std::string>>::to_value(prm.get("Body map")))
+        body_map[tag] = body_id_from_name(name);
+      for (const auto &[tag, name] : Patterns::Tools::Convert<std::map<unsigned int, std::string>>::to_value(
+             prm.get("Boundary map")))
+        boundary_map[tag] = boundary_id_from_name(name);
+    }
+    prm.leave_subsection();
+  }
+
+  VesselGeometry
+  GmshImport::build() const
+  {
+    require_file(mesh_file, "Mesh file");
+    require_file(centreline_file, "Centreline file");
+    if (!hounsfield_file.empty())
+      require_file(hounsfield_file, "Hounsfield file");
+
+    Triangulation<3> serial;
+    {
+      GridIn<3> grid_in;
+      grid_in.attach_triangulation(serial);
+      std::ifstream in(mesh_file);
+      grid_in.read_msh(in);
+    }
+    VesselGeometry geo;
+    geo.mesh = coarse_mesh_from_triangulation(serial);
+    for (auto &cell : geo.mesh.cells)
+      {
+        const auto it = body_map.find(cell.material_id);
+        AssertThrow(it != body_map.end(),
+                    ExcMessage("Gmsh vessel '" + mesh_file + "': physical volume " +
+                               std::to_string(cell.material_id) +
+                               " is not in the parameter 'Body map'."));
+        cell.material_id = it->second;
+      }
+    for (auto &face : geo.mesh.boundary_faces)
+      {
+        AssertThrow(face.boundary_id != 0,
+                    ExcMessage("Gmsh vessel '" + mesh_file +
+                               "': a boundary face belongs to no physical surface (tag 0); every "
+                               "boundary face needs one listed in 'Boundary map'."));
+        const auto it = boundary_map.find(face.boundary_id);
+        AssertThrow(it != boundary_map.end(),
+                    ExcMessage("Gmsh vessel '" + mesh_file + "': physical surface " +
+                               std::to_string(face.boundary_id) +
+                               " is not in the parameter 'Boundary map'."));
+        face.boundary_id = it->second;
+      }
+    geo.centreline = Centreline::read_csv(centreline_file);
+    geo.regions    = regions;
+    for (const auto *r : {&regions.proximal_landing, &regions.distal_landing})
+      AssertThrow(!r->valid() || r->end <= geo.centreline.length() + 1e-9,
+                  ExcMessage("Gmsh vessel: a landing zone ends at " + std::to_string(r->end) +
+                             " mm, beyond the centreline's length of " +
+                             std::to_string(geo.centreline.length()) + " mm ('" +
+                             centreline_file + "')."));
+    if (hounsfield_file.empty())
+      geo.hounsfield = std::make_shared<Functions::ConstantFunction<3>>(background_hounsfield);
+    else
+      geo.hounsfield = std::make_shared<CsvHounsfieldField>(hounsfield_file);
+    return geo;
+  }
+} // namespace evar

@@ -1,0 +1,174 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/lac/solver_control.h>
+
+#include <modules/solver/newton_solver.h>
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+
+namespace evar
+{
+  void
+  NewtonParameters::declare_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Nonlinear solver");
+    prm.declare_entry("Maximum iterations", "20", Patterns::Integer(1),
+                      "Newton iterations per step before the step counts as failed and is cut "
+                      "back. Range: >= 1.");
+    prm.declare_entry("Relative residual tolerance", "1e-9", Patterns::Double(0., 1.),
+                      "Convergence: |R| <= tol |R|_ref, |R|_ref the largest of: the residual norms "
+                      "of the step's iterations and of the earlier steps of the same stage, and the "
+                      "force level of the current state (the norm of the element force vectors "
+                      "before assembly), so that a step starting near equilibrium under load (a "
+                      "stage after MULF) is not driven into round-off. Dimensionless. Range: (0, 1).");
+    prm.declare_entry("Relative increment tolerance", "1e-9", Patterns::Double(0., 1.),
+                      "Convergence also needs |du| <= tol |du|_ref, |du|_ref the largest "
+                      "increment of the step or of any earlier step of the same stage. With the "
+                      "increment converged, a residual below 1000 x the residual tolerance that no "
+                      "longer halves counts as converged (round-off floor of near-incompressible "
+                      "bodies). Dimensionless. Range: (0, 1).");
+    prm.declare_entry("Absolute residual tolerance", "1e-12", Patterns::Double(0.),
+                      "A residual norm below this counts as converged regardless of the relative "
+                      "tests (unloaded steps). Units: N. Range: >= 0.");
+    prm.declare_entry("Maximum cutbacks", "5", Patterns::Integer(0, 30),
+                      "How often a failed step is halved before the run stops. Range: 0..30.");
+    prm.leave_subsection();
+  }
+
+  void
+  NewtonParameters::parse_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Nonlinear solver");
+    max_iterations      = prm.get_integer("Maximum iterations");
+    residual_tolerance  = prm.get_double("Relative residual tolerance");
+    increment_tolerance = prm.get_double("Relative increment tolerance");
+    absolute_tolerance  = prm.get_double("Absolute residual tolerance");
+    max_cutbacks        = prm.get_integer("Maximum cutbacks");
+    prm.leave_subsection();
+  }
+
+  NewtonSolver::NewtonSolver(const NewtonParameters &  parameters,
+                             LinearSolver &            linear_solver,
+                             TimerOutput &             timer,
+                             const ConditionalOStream &pcout,
+                             const bool                verbose)
+    : parameters(parameters)
+    , linear_solver(linear_solver)
+    , timer(timer)
+    , pcout(pcout)
+    , verbose(verbose)
+  {}
+
+  StepRecord
+  NewtonSolver::solve(SolidSystem<3> &                                 s,
+                      const std::map<types::global_dof_index, double> &targets,
+                      const std::vector<BoundaryLoad> &                loads,
+                      const std::vector<double> &                      load_values,
+                      ConvergenceScales &                              scales) const
+  {
+    const MPI_Comm            comm = s.mpi_communicator;
+    AffineConstraints<double> zero_constraints(s.locally_relevant_dofs);
+    for (const auto &c : targets)
+      zero_constraints.add_line(c.first);
+    zero_constraints.close();
+
+    StepRecord                    r;
+    TrilinosWrappers::MPI::Vector du(s.locally_owned_dofs, comm);
+    TrilinosWrappers::MPI::Vector u(s.locally_owned_dofs, comm);
+    // A step that starts near equilibrium (a MULF hold step, a tiny load
+    // increment) must not demand a residual below round-off: the reference
+    // is also never smaller than the largest residual of the stage so far.
+    double residual_ref = scales.residual, increment_ref = scales.increment, last_increment = 0.;
+
+    for (unsigned int it = 0;; ++it)
+      {
+        AffineConstraints<double> constraints(s.locally_relevant_dofs);
+        double                    gap = 0.;
+        for (const auto &c : targets)
+          {
+            constraints.add_line(c.first);
+            const double g = c.second - s.solution[c.first];
+            constraints.set_inhomogeneity(c.first, g);
+            gap = std::max(gap, std::abs(g));
+          }
+        constraints.close();
+        gap = Utilities::MPI::max(gap, comm);
+
+        bool ok;
+        {
+          TimerOutput::Scope ts(timer, "assembly");
+          ok = s.assemble(loads, load_values, constraints, zero_constraints, true);
+        }
+        if (!ok)
+          throw NewtonFailure("an element inverted (det F <= 0) in Newton iteration " + std::to_string(it));
+        const double res = s.residual.l2_norm();
+        if (!std::isfinite(res))
+          throw NewtonFailure("the residual is not a number in Newton iteration " + std::to_string(it));
+        residual_ref = std::max(residual_ref, res);
+        r.residual_history.push_back(res);
+        r.residual = res;
+
+        // Round-off floor: near-incompressible bodies carry internal forces of
+        // order K * volume strain, so |R| can stall at eps times those, above
+        // the relative tolerance. Once the increment has converged, a residual
+        // below 1000 x the tolerance that no longer halves counts as converged.
+        const double previous_res = r.residual_history.size() > 1 ?
+                                      r.residual_history[r.residual_history.size() - 2] :
+                                      std::numeric_limits<double>::max();
+        // The force level of the state also sets the scale: a step that starts
+        // in equilibrium under load (a stage after MULF at the same pressure)
+        // converges relative to the forces it carries, not to round-off.
+        const double force_ref = std::max(residual_ref, s.internal_force_norm());
+        const bool   stalled_at_round_off =
+          res <= 1e3 * parameters.residual_tolerance * force_ref && res > 0.5 * previous_res;
+        const bool residual_ok =
+          res <= std::max(parameters.residual_tolerance * force_ref, parameters.absolute_tolerance) ||
+          stalled_at_round_off;
+        // Before any increment: converged only if the state is already in
+        // equilibrium to the tolerance relative to the forces it carries.
+        const bool increment_ok =
+          (it == 0) ? res <= std::max(parameters.absolute_tolerance,
+                                      parameters.residual_tolerance * s.internal_force_norm()) :
+                      (last_increment <= parameters.increment_tolerance * increment_ref ||
+                       (stalled_at_round_off &&
+                        last_increment <= parameters.increment_tolerance * scales.previous_increment));
+        const bool constraints_ok = gap <= 1e-14 * (1. + s.max_displacement());
+        if (verbose)
+          pcout << "    it " << std::setw(2) << it << "  |R| " << std::scientific << std::setprecision(3) << res
+                << "  |R|/|R|ref " << (residual_ref > 0 ? res / residual_ref : 0.) << "  |du| " << last_increment
+                << "  f_e " << s.internal_force_norm() << std::defaultfloat << std::endl;
+        if (residual_ok && increment_ok && constraints_ok)
+          {
+            r.newton_iterations = it;
+            scales.residual     = std::max(scales.residual, residual_ref);
+            scales.increment    = std::max(scales.increment, increment_ref);
+            return r;
+          }
+        if (it == parameters.max_iterations)
+          throw NewtonFailure("Newton did not converge in " + std::to_string(parameters.max_iterations) +
+                              " iterations (|R| = " + std::to_string(res) + ")");
+
+        du = 0.;
+        try
+          {
+            TimerOutput::Scope    ts(timer, "linear solve");
+            const LinearSolveInfo info = linear_solver.solve(s, s.system_matrix, du, s.system_rhs);
+            r.linear_iterations.push_back(info.iterations);
+          }
+        catch (const SolverControl::NoConvergence &e)
+          {
+            throw NewtonFailure("the linear solver did not converge (" + std::to_string(e.last_step) +
+                                " iterations, residual " + std::to_string(e.last_residual) + ")");
+          }
+        constraints.distribute(du);
+        last_increment = du.l2_norm();
+        if (!std::isfinite(last_increment))
+          throw NewtonFailure("the Newton increment is not a number");
+        increment_ref = std::max(increment_ref, last_increment);
+        u             = s.solution;
+        u += du;
+        s.set_solution(u);
+      }
+  }
+} // namespace evar

@@ -1,0 +1,744 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+
+#include <modules/core/cell_kernel.h>
+#include <modules/core/coupling.h>
+#include <modules/core/material_field_provider.h>
+#include <modules/core/parameter_tools.h>
+#include <modules/solver/simulation.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+
+namespace evar
+{
+  namespace
+  {
+    void
+    parse_text_or_file(ParameterHandler &prm, const std::string &source, const bool is_text,
+                       const bool skip_undefined)
+    {
+      if (!is_text)
+        {
+          if (skip_undefined)
+            {
+              std::ifstream in(source);
+              AssertThrow(in.good(), ExcMessage("Cannot open the parameter file '" + source +
+                                                "': check the path (relative to the current directory)."));
+              prm.parse_input(source, "", true, false);
+            }
+          else
+            parse_parameter_file(prm, source);
+        }
+      else
+        {
+          try
+            {
+              prm.parse_input_from_string(source, "", skip_undefined);
+            }
+          catch (const ExceptionBase &e)
+            {
+              std::ostringstream msg;
+              e.print_info(msg);
+              AssertThrow(false, ExcMessage("Invalid parameters:\n" + msg.str()));
+            }
+        }
+    }
+
+    void
+    check_unique(const std::vector<std::string> &names, const std::string &entry)
+    {
+      std::set<std::string> seen;
+      for (const auto &n : names)
+        AssertThrow(seen.insert(n).second,
+                    ExcMessage("'" + entry + "' names '" + n + "' twice: names must be unique."));
+    }
+  } // namespace
+
+  void
+  ParameterLists::declare_parameters(ParameterHandler &prm)
+  {
+    prm.declare_entry("Bodies", "body", Patterns::List(Patterns::Anything()),
+                      "Names of the bodies; each has a subsection 'Body <name>'.");
+    prm.declare_entry("Loads", "", Patterns::List(Patterns::Anything()),
+                      "Names of the boundary loads; each has a subsection 'Load <name>'.");
+    prm.declare_entry("Stages", "load", Patterns::List(Patterns::Anything()),
+                      "Names of the stages, run in this order; each has a subsection 'Stage <name>'.");
+    prm.declare_entry("Couplings", "", Patterns::List(Patterns::Anything()),
+                      "Names of the couplings between bodies (mortar tying, contact); each has a "
+                      "subsection 'Coupling <name>'.");
+    prm.declare_entry("Step observers", "history, solution", Patterns::List(Patterns::Anything()),
+                      StepObserverList::documentation(
+                        "What each converged step writes, in this order; each observer reads "
+                        "subsection 'Step observer <name>'. Registered:"));
+  }
+
+  ParameterLists
+  ParameterLists::read(const std::string &source, const bool is_text)
+  {
+    ParameterLists l;
+    {
+      ParameterHandler first;
+      declare_parameters(first);
+      parse_text_or_file(first, source, is_text, true);
+      l.bodies    = get_names(first, "Bodies");
+      l.loads     = get_names(first, "Loads");
+      l.stages    = get_names(first, "Stages");
+      l.couplings = get_names(first, "Couplings");
+      l.observers = get_names(first, "Step observers");
+    }
+    check_unique(l.bodies, "Bodies");
+    check_unique(l.loads, "Loads");
+    check_unique(l.stages, "Stages");
+    check_unique(l.couplings, "Couplings");
+    check_unique(l.observers, "Step observers");
+    // The types decide which parameters each stage and coupling declares.
+    ParameterHandler second;
+    for (const auto &name : l.stages)
+      {
+        second.enter_subsection("Stage " + name);
+        second.declare_entry("Type", "equilibrium", Patterns::Anything());
+        second.leave_subsection();
+      }
+    for (const auto &name : l.couplings)
+      {
+        second.enter_subsection("Coupling " + name);
+        second.declare_entry("Type", "", Patterns::Anything());
+        second.leave_subsection();
+      }
+    parse_text_or_file(second, source, is_text, true);
+    for (const auto &name : l.stages)
+      {
+        second.enter_subsection("Stage " + name);
+        l.stage_types[name] = second.get("Type");
+        second.leave_subsection();
+        AssertThrow(StageList::has(l.stage_types[name]),
+                    ExcMessage("Stage " + name + "/Type: unknown stage type '" + l.stage_types[name] +
+                               "'. Registered: " + StageList::documentation("")));
+      }
+    for (const auto &name : l.couplings)
+      {
+        second.enter_subsection("Coupling " + name);
+        l.coupling_types[name] = second.get("Type");
+        second.leave_subsection();
+        AssertThrow(CouplingList::has(l.coupling_types[name]),
+                    ExcMessage("Coupling " + name + "/Type: unknown coupling type '" + l.coupling_types[name] +
+                               "'. Registered: " + CouplingList::documentation("")));
+      }
+    return l;
+  }
+
+  ParameterLists
+  ParameterLists::examples()
+  {
+    ParameterLists l;
+    l.bodies = {"body"};
+    l.loads  = {"pressure"};
+    for (const auto &type : StageList::names())
+      {
+        l.stages.push_back(type);
+        l.stage_types[type] = type;
+      }
+    for (const auto &type : CouplingList::names())
+      {
+        l.couplings.push_back(type);
+        l.coupling_types[type] = type;
+      }
+    l.observers = StepObserverList::names();
+    return l;
+  }
+
+  void
+  OutputParameters::declare_parameters(ParameterHandler &prm)
+  {
+    prm.declare_entry("Output directory", "output", Patterns::Anything(),
+                      "Directory of solution.pvd, the .pvtu/.vtu files and history.csv "
+                      "(relative to the current directory); created if missing.");
+    prm.declare_entry("Output interval", "1", Patterns::Integer(0),
+                      "Write fields every this many converged steps (0: never; the last step of "
+                      "each stage is always written unless 0). Range: >= 0.");
+    prm.declare_entry("Verbose", "true", Patterns::Bool(), "Print a line per Newton iteration (rank 0).");
+  }
+
+  void
+  OutputParameters::parse_parameters(ParameterHandler &prm)
+  {
+    directory = prm.get("Output directory");
+    interval  = prm.get_integer("Output interval");
+    verbose   = prm.get_bool("Verbose");
+  }
+
+  void
+  StageSettings::declare_parameters(ParameterHandler &prm)
+  {
+    prm.declare_entry("End time", "1.0", Patterns::Double(),
+                      "Pseudo-time at the end of the stage; the stage starts where the one "
+                      "before ended (the first at 0). Loads are functions of this time.");
+    prm.declare_entry("Number of steps", "1", Patterns::Integer(1, 100000),
+                      "Equal pseudo-time steps of the stage (before cutbacks). Range: 1..100000.");
+    prm.declare_entry("Active couplings", "all", Patterns::Anything(),
+                      "Names of the couplings that act in this stage ('all': every coupling; "
+                      "'none': no coupling). An inactive coupling adds nothing; one that is "
+                      "switched on starts from the state of that moment.");
+    prm.declare_entry("Load values", "", Patterns::Anything(),
+                      "'load name: expression' pairs separated by ';': the load's magnitude in this "
+                      "stage as a function of the stage's pseudo-time xi in [0, 1] and of t, in the "
+                      "load's Unit. The value at the stage end holds in the following stages until "
+                      "another stage sets the load; a load no stage has set follows its own 'Value'.");
+    prm.declare_entry("Held bodies", "", Patterns::List(Patterns::Anything()),
+                      "Bodies whose every displacement dof keeps, through the stage, the value it "
+                      "has at the stage start (e.g. the stent-graft during vessel prestressing).");
+  }
+
+  void
+  StageSettings::parse_parameters(ParameterHandler &prm, const std::string &stage_name)
+  {
+    name     = stage_name;
+    type     = prm.get("Type");
+    end_time = prm.get_double("End time");
+    n_steps  = prm.get_integer("Number of steps");
+    const std::string couplings = Utilities::trim(prm.get("Active couplings"));
+    active_couplings.reset();
+    if (couplings == "none")
+      active_couplings = std::set<std::string>();
+    else if (couplings != "all")
+      {
+        const auto l = Utilities::split_string_list(couplings);
+        active_couplings = std::set<std::string>(l.begin(), l.end());
+      }
+    load_values.clear();
+    for (const auto &pair : Utilities::split_string_list(prm.get("Load values"), ';'))
+      {
+        const auto colon = pair.find(':');
+        AssertThrow(colon != std::string::npos,
+                    ExcMessage("Stage " + stage_name + "/Load values: expected 'load name: expression', got '" +
+                               pair + "'."));
+        const std::string load = Utilities::trim(pair.substr(0, colon));
+        AssertThrow(load_values.count(load) == 0,
+                    ExcMessage("Stage " + stage_name + "/Load values: load '" + load + "' is set twice."));
+        load_values[load] = Utilities::trim(pair.substr(colon + 1));
+      }
+    held_bodies = get_names(prm, "Held bodies");
+  }
+
+  Simulation::Simulation(const MPI_Comm comm, const std::string &source, const bool is_text)
+    : mpi_communicator(comm)
+    , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
+    , timer(comm, pcout, TimerOutput::never, TimerOutput::wall_times)
+  {
+    lists = ParameterLists::read(source, is_text);
+    AssertThrow(!lists.bodies.empty(), ExcMessage("'Bodies' is empty: name at least one body."));
+    declare_parameters(prm, lists);
+    parse_text_or_file(prm, source, is_text, false);
+
+    output.parse_parameters(prm);
+    mesh.parse_parameters(prm);
+    dirichlet.parse_parameters(prm);
+    linear_solver.parse_parameters(prm);
+    newton_parameters.parse_parameters(prm);
+
+    for (const auto &name : lists.loads)
+      {
+        prm.enter_subsection("Load " + name);
+        loads.emplace_back();
+        loads.back().parse_parameters(prm, name);
+        prm.leave_subsection();
+      }
+
+    for (const auto &name : lists.bodies)
+      {
+        prm.enter_subsection("Body " + name);
+        body_ids[name] = prm.get_integer("Material id");
+        prm.leave_subsection();
+      }
+
+    stage_load_functions.resize(loads.size());
+    double previous_end = 0.;
+    for (const auto &name : lists.stages)
+      {
+        prm.enter_subsection("Stage " + name);
+        StageSettings settings;
+        settings.parse_parameters(prm, name);
+        auto stage = StageList::create(settings.type);
+        stage->set_settings(settings);
+        stage->parse_parameters(prm);
+        prm.leave_subsection();
+        AssertThrow(settings.end_time > previous_end,
+                    ExcMessage("Stage " + name + "/End time (" + std::to_string(settings.end_time) +
+                               ") must be larger than the end time of the stage before (" +
+                               std::to_string(previous_end) + "): pseudo-time runs forward."));
+        if (settings.active_couplings)
+          for (const auto &c : *settings.active_couplings)
+            AssertThrow(std::find(lists.couplings.begin(), lists.couplings.end(), c) != lists.couplings.end(),
+                        ExcMessage("Stage " + name + "/Active couplings: '" + c +
+                                   "' is not one of the 'Couplings'."));
+        for (const auto &b : settings.held_bodies)
+          AssertThrow(body_ids.count(b),
+                      ExcMessage("Stage " + name + "/Held bodies: '" + b + "' is not one of the 'Bodies'."));
+        for (const auto &lv : settings.load_values)
+          {
+            const auto it = std::find(lists.loads.begin(), lists.loads.end(), lv.first);
+            AssertThrow(it != lists.loads.end(), ExcMessage("Stage " + name + "/Load values: '" + lv.first +
+                                                            "' is not one of the 'Loads'."));
+            auto f = std::make_shared<FunctionParser<2>>(1);
+            try
+              {
+                f->initialize("xi,t", lv.second, {});
+              }
+            catch (...)
+              {
+                AssertThrow(false, ExcMessage("Stage " + name + "/Load values: the expression '" + lv.second +
+                                              "' of load '" + lv.first + "' does not parse (variables: xi, t)."));
+              }
+            stage_load_functions[it - lists.loads.begin()][stage_list.size()] = f;
+          }
+        previous_end = settings.end_time;
+        stage_list.push_back(std::move(stage));
+      }
+    std::vector<const Stage *> before;
+    for (const auto &s : stage_list)
+      {
+        s->check_prerequisites(before);
+        before.push_back(s.get());
+      }
+
+    for (const auto &name : lists.observers)
+      {
+        auto observer = StepObserverList::create(name);
+        prm.enter_subsection("Step observer " + name);
+        observer->parse_parameters(prm);
+        prm.leave_subsection();
+        observers.push_back(std::move(observer));
+      }
+    held_load_values.resize(loads.size());
+    current_load_values.assign(loads.size(), 0.);
+  }
+
+  Simulation::~Simulation() = default;
+
+  void
+  Simulation::declare_parameters(ParameterHandler &prm, const ParameterLists &lists)
+  {
+    ParameterLists::declare_parameters(prm);
+    OutputParameters::declare_parameters(prm);
+    prm.declare_entry("Finite element degree", "1", Patterns::Integer(1, 3),
+                      "Polynomial degree of the FE_Q displacement. Range: 1..3.");
+    MeshGenerator::declare_parameters(prm);
+    DirichletConditions::declare_parameters(prm);
+    LinearSolver::declare_parameters(prm);
+    NewtonParameters::declare_parameters(prm);
+
+    for (const auto &name : lists.couplings)
+      {
+        prm.enter_subsection("Coupling " + name);
+        prm.declare_entry("Type", lists.coupling_types.at(name), Patterns::Selection(CouplingList::pattern()),
+                          CouplingList::documentation("The kind of coupling. Registered:"));
+        CouplingList::declare_parameters(lists.coupling_types.at(name), prm);
+        prm.leave_subsection();
+      }
+    for (const auto &b : lists.bodies)
+      {
+        prm.enter_subsection("Body " + b);
+        prm.declare_entry("Material id", "0", Patterns::Integer(0, 254),
+                          "Material id of the body's cells in the mesh. Range: 0..254.");
+        prm.declare_entry("Material law", "neo-Hooke", Patterns::Selection(MaterialLawList::pattern()),
+                          MaterialLawList::documentation(
+                            "Constitutive law of the body (its parameters: subsection of the same name). "
+                            "Registered:"));
+        prm.declare_entry("Element technology", "displacement", Patterns::Selection(CellKernelList::pattern()),
+                          CellKernelList::documentation(
+                            "Element kernel of the body's cells (its parameters: subsection of the same "
+                            "name). Registered:"));
+        prm.declare_entry("Field providers", "", Patterns::List(Patterns::Anything()),
+                          MaterialFieldProviderList::documentation(
+                            "Material field providers applied in this order at set-up (fibres, diameter, "
+                            "blend weight, ILT depth, Hounsfield; METHOD section 3); each reads subsection "
+                            "'Field provider <name>'. Registered:"));
+        MaterialFieldProviderFactory::declare_parameters(prm);
+        MaterialLawFactory<3>::declare_parameters(prm);
+        CellKernelFactory<3>::declare_parameters(prm);
+        prm.leave_subsection();
+      }
+    for (const auto &l : lists.loads)
+      {
+        prm.enter_subsection("Load " + l);
+        BoundaryLoad::declare_parameters(prm);
+        prm.leave_subsection();
+      }
+    for (const auto &s : lists.stages)
+      {
+        prm.enter_subsection("Stage " + s);
+        prm.declare_entry("Type", lists.stage_types.at(s), Patterns::Selection(StageList::pattern()),
+                          StageList::documentation("The kind of stage. Registered:"));
+        StageSettings::declare_parameters(prm);
+        StageList::declare_parameters(lists.stage_types.at(s), prm);
+        prm.leave_subsection();
+      }
+    for (const auto &name : StepObserverList::names())
+      {
+        prm.enter_subsection("Step observer " + name);
+        StepObserverList::declare_parameters(name, prm);
+        prm.leave_subsection();
+      }
+  }
+
+  void
+  Simulation::setup()
+  {
+    if (is_set_up)
+      return;
+    TimerOutput::Scope t(timer, "setup");
+    const unsigned int degree = prm.get_integer("Finite element degree");
+    solid                     = std::make_unique<SolidSystem<3>>(mpi_communicator, degree);
+    if (mesh_builder)
+      mesh_builder(solid->triangulation);
+    else
+      mesh.create(solid->triangulation);
+    for (const auto &name : lists.bodies)
+      {
+        prm.enter_subsection("Body " + name);
+        Body<3> b;
+        b.name        = name;
+        b.id          = prm.get_integer("Material id");
+        b.law_name    = prm.get("Material law");
+        b.kernel_name = prm.get("Element technology");
+        b.law         = MaterialLawFactory<3>::create(b.law_name, prm);
+        b.law_ad      = MaterialLawFactory<3>::create_ad(b.law_name, prm);
+        b.kernel      = CellKernelFactory<3>::create(b.kernel_name, prm);
+        prm.leave_subsection();
+        solid->add_body(std::move(b));
+      }
+    // A coupling that the first stage does not use is set up when a stage
+    // switches it on, with the state of that moment.
+    for (const auto &name : lists.couplings)
+      {
+        prm.enter_subsection("Coupling " + name);
+        auto coupling = CouplingList::create(lists.coupling_types.at(name));
+        coupling->parse_parameters(prm);
+        prm.leave_subsection();
+        coupling->name = name;
+        const auto &first = stage_list.empty() ? std::nullopt : stage_list.front()->settings().active_couplings;
+        coupling->active  = !first || first->count(name) > 0;
+        solid->couplings.push_back(std::move(coupling));
+      }
+    solid->setup();
+    for (const auto &name : lists.bodies)
+      {
+        prm.enter_subsection("Body " + name);
+        const auto providers = get_names(prm, "Field providers");
+        if (!providers.empty())
+          {
+            const auto provider = MaterialFieldProviderFactory::create(providers, prm);
+            solid->set_material_fields(prm.get_integer("Material id"),
+                                       [&](const Point<3> &X, MaterialPointFields<3> &f) { provider->fill(X, f); });
+          }
+        prm.leave_subsection();
+      }
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      std::filesystem::create_directories(output.directory);
+    MPI_Barrier(mpi_communicator);
+    pcout << "evar: " << solid->triangulation.n_global_active_cells() << " cells, " << solid->dof_handler.n_dofs()
+          << " dofs, " << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI ranks" << std::endl;
+    for (auto &s : stage_list)
+      s->initialize_simulator(*this);
+    for (auto &o : observers)
+      {
+        o->initialize_simulator(*this);
+        o->initialize();
+      }
+    is_set_up = true;
+  }
+
+  std::vector<double>
+  Simulation::load_values(const Stage &, const double t, const double xi) const
+  {
+    std::vector<double> values(loads.size());
+    for (unsigned int l = 0; l < loads.size(); ++l)
+      {
+        const auto it = stage_load_functions[l].find(current_stage);
+        if (it != stage_load_functions[l].end())
+          values[l] = loads[l].unit_factor * it->second->value(Point<2>(xi, t));
+        else if (held_load_values[l])
+          values[l] = *held_load_values[l];
+        else
+          values[l] = loads[l].value(t);
+      }
+    return values;
+  }
+
+  std::map<types::global_dof_index, double>
+  Simulation::constraint_targets(Stage &stage, const double t, const double xi) const
+  {
+    SolidSystem<3> &                          s = *solid;
+    std::map<types::global_dof_index, double> targets = held_targets;
+    dirichlet.collect(t, s.reference_mapping(), s.dof_handler, targets);
+    stage.add_constraints(xi, targets);
+    if (constraint_provider)
+      constraint_provider(t, targets);
+    return targets;
+  }
+
+  StepRecord
+  Simulation::solve(Stage &stage, const double t, const double xi)
+  {
+    const NewtonSolver newton(newton_parameters, linear_solver, timer, pcout, output.verbose);
+    const auto         targets = constraint_targets(stage, t, xi);
+    const auto         values  = load_values(stage, t, xi);
+    StepRecord         r       = newton.solve(*solid, targets, loads, values, scales);
+    r.time                     = t;
+    r.xi                       = xi;
+    current_load_values        = values;
+    return r;
+  }
+
+  void
+  Simulation::converged_step(Stage &stage, StepRecord &r, const double xi)
+  {
+    r.wall_time        = wall_timer.wall_time();
+    r.max_displacement = solid->max_displacement();
+    records.push_back(r);
+    solid->commit_couplings();
+    for (const auto &c : solid->couplings)
+      if (c->active)
+        {
+          const std::string line = c->report(*solid);
+          if (!line.empty())
+            pcout << "    " << c->name << ": " << line << std::endl;
+        }
+    stage.after_step(xi);
+    for (const auto &o : observers)
+      o->after_step(r);
+    for (const auto &callback : step_callbacks)
+      callback(r);
+  }
+
+  void
+  Simulation::run_stage(const unsigned int index)
+  {
+    setup();
+    AssertThrow(index == next_stage,
+                ExcMessage("Stages run in order, each once: stage " + std::to_string(index) +
+                           " was asked for, stage " + std::to_string(next_stage) + " is next."));
+    ++next_stage;
+    current_stage             = index;
+    Stage &              stage = *stage_list[index];
+    const StageSettings &set   = stage.settings();
+    SolidSystem<3> &     s     = *solid;
+
+    // Couplings of the stage; held bodies; the stage's own reference scales.
+    for (const auto &c : s.couplings)
+      s.set_coupling_active(c->name, !set.active_couplings || set.active_couplings->count(c->name) > 0);
+    held_targets.clear();
+    for (const auto &b : set.held_bodies)
+      for (const auto &node : s.nodes)
+        if (node.body == body_ids.at(b))
+          for (unsigned int d = 0; d < 3; ++d)
+            held_targets[node.dofs[d]] = s.solution[node.dofs[d]];
+    const double carried_increment = std::max(scales.increment, scales.previous_increment);
+    scales                         = ConvergenceScales();
+    scales.previous_increment      = carried_increment;
+
+    const double t_begin    = current_time;
+    const double dt_nominal = (set.end_time - t_begin) / set.n_steps;
+    double       dt         = dt_nominal;
+    unsigned int step       = 0;
+    const auto   xi_of      = [&](const double t) { return std::min(1., (t - t_begin) / (set.end_time - t_begin)); };
+
+    pcout << "Stage '" << set.name << "' (" << set.type << "): t = " << t_begin << " -> " << set.end_time << " in "
+          << set.n_steps << " steps" << std::endl;
+    stage.start();
+    for (const auto &o : observers)
+      o->stage_start(stage);
+    const double eps      = 1e-12 * std::max(1., std::abs(set.end_time));
+    unsigned int cutbacks = 0;
+    while (current_time < set.end_time - eps)
+      {
+        const double t_new   = std::min(current_time + dt, set.end_time);
+        const double xi_new  = (t_new >= set.end_time - eps) ? 1. : xi_of(t_new);
+        const auto   saved   = s.snapshot();
+        const auto   mine    = stage.save_state();
+        pcout << "  step " << step + 1 << "  t = " << t_new << std::endl;
+        try
+          {
+            stage.before_step(xi_new);
+            StepRecord r = solve(stage, t_new, xi_new);
+            r.stage      = set.name;
+            r.step       = ++step;
+            r.cutbacks   = cutbacks;
+            current_time = t_new;
+            converged_step(stage, r, xi_new);
+            cutbacks = 0;
+            dt       = std::min(dt_nominal, 2. * dt);
+          }
+        catch (const NewtonFailure &failure)
+          {
+            s.restore(saved);
+            stage.restore_state(mine);
+            ++cutbacks;
+            AssertThrow(cutbacks <= newton_parameters.max_cutbacks,
+                        ExcMessage("Stage '" + set.name + "': the step to t = " + std::to_string(t_new) +
+                                   " failed: " + failure.what() + ", after " +
+                                   std::to_string(newton_parameters.max_cutbacks) + " cutbacks (step " +
+                                   std::to_string(dt) + "). The last converged state (t = " +
+                                   std::to_string(current_time) + ") is in '" + output.directory +
+                                   "'. Try more steps, a smaller load, or check the boundary conditions."));
+            dt *= 0.5;
+            pcout << "  cutback " << cutbacks << ": " << failure.what() << "; step halved to " << dt << std::endl;
+          }
+      }
+    stage.end();
+    // Loads this stage set hold their final value from now on.
+    for (unsigned int l = 0; l < loads.size(); ++l)
+      if (stage_load_functions[l].count(index))
+        held_load_values[l] = current_load_values[l];
+    for (const auto &o : observers)
+      o->stage_end(stage);
+    held_targets.clear();
+  }
+
+  void
+  Simulation::run()
+  {
+    setup();
+    while (next_stage < stage_list.size())
+      run_stage(next_stage);
+    for (const auto &o : observers)
+      o->finish();
+    if (output.verbose)
+      timer.print_wall_time_statistics(mpi_communicator);
+  }
+
+  // SimulatorAccess: the narrow view of the Simulation.
+
+  void
+  SimulatorAccess::initialize_simulator(Simulation &s)
+  {
+    simulation = &s;
+  }
+
+  const SolidSystem<3> &
+  SimulatorAccess::get_system() const
+  {
+    return *simulation->solid;
+  }
+
+  MPI_Comm
+  SimulatorAccess::get_mpi_communicator() const
+  {
+    return simulation->mpi_communicator;
+  }
+
+  const ConditionalOStream &
+  SimulatorAccess::get_pcout() const
+  {
+    return simulation->pcout;
+  }
+
+  const std::string &
+  SimulatorAccess::get_output_directory() const
+  {
+    return simulation->output.directory;
+  }
+
+  unsigned int
+  SimulatorAccess::get_output_interval() const
+  {
+    return simulation->output.interval;
+  }
+
+  double
+  SimulatorAccess::get_time() const
+  {
+    return simulation->current_time;
+  }
+
+  const std::vector<StepRecord> &
+  SimulatorAccess::get_history() const
+  {
+    return simulation->records;
+  }
+
+  const std::vector<BoundaryLoad> &
+  SimulatorAccess::get_loads() const
+  {
+    return simulation->loads;
+  }
+
+  double
+  SimulatorAccess::get_load_value(const unsigned int index) const
+  {
+    return simulation->current_load_values.at(index);
+  }
+
+  types::material_id
+  SimulatorAccess::get_body_id(const std::string &name) const
+  {
+    const auto it = simulation->body_ids.find(name);
+    AssertThrow(it != simulation->body_ids.end(), ExcMessage("'" + name + "' is not one of the 'Bodies'."));
+    return it->second;
+  }
+
+  const std::vector<std::string> &
+  SimulatorAccess::get_body_names() const
+  {
+    return simulation->lists.bodies;
+  }
+
+  std::shared_ptr<const ModelGeometry>
+  SimulatorAccess::get_model_geometry() const
+  {
+    return simulation->model_geometry();
+  }
+
+  std::vector<const Stage *>
+  SimulatorAccess::get_stages() const
+  {
+    std::vector<const Stage *> s;
+    for (const auto &stage : simulation->stage_list)
+      s.push_back(stage.get());
+    return s;
+  }
+
+  unsigned int
+  SimulatorAccess::get_current_stage_index() const
+  {
+    return simulation->current_stage;
+  }
+
+  const Coupling<3> *
+  SimulatorAccess::find_coupling(const std::string &name) const
+  {
+    return simulation->solid->find_coupling(name);
+  }
+
+  void
+  SimulatorAccess::change_reference_configuration(
+    const types::material_id                                                body,
+    const std::function<Point<3>(const Node<3> &, const Point<3> &)> &new_reference) const
+  {
+    simulation->solid->change_reference_configuration(body, new_reference);
+  }
+
+  void
+  SimulatorAccess::fold_prestress(const std::set<types::material_id> &bodies) const
+  {
+    simulation->solid->fold_prestress(bodies);
+    simulation->solid->commit_couplings(); // the fold moved the prestressed bodies back
+  }
+
+  StepRecord
+  SimulatorAccess::solve_held_step(const std::string &label) const
+  {
+    Simulation &sim   = *simulation;
+    Stage &     stage = *sim.stage_list[sim.current_stage];
+    StepRecord  r     = sim.solve(stage, sim.current_time, 1.);
+    r.stage           = label;
+    r.hold            = true;
+    r.step            = sim.records.empty() ? 1 : sim.records.back().step + 1;
+    sim.converged_step(stage, r, 1.);
+    return r;
+  }
+} // namespace evar

@@ -1,0 +1,193 @@
+#pragma once
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
+
+#include <modules/core/boundary_load.h>
+#include <modules/core/dirichlet_conditions.h>
+#include <modules/core/solid_system.h>
+#include <modules/geometry/mesh_generator.h>
+#include <modules/solver/linear_solver.h>
+#include <modules/solver/newton_solver.h>
+#include <modules/solver/stage.h>
+#include <modules/solver/step_observer.h>
+#include <modules/solver/step_record.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace evar
+{
+  using namespace dealii;
+
+  /**
+   * The names a parameter file lists, read in a first pass because they
+   * decide what else is declared: bodies, loads, stages (with their types),
+   * couplings (with their types), step observers.
+   */
+  struct ParameterLists
+  {
+    std::vector<std::string>           bodies, loads, stages, couplings, observers;
+    std::map<std::string, std::string> stage_types, coupling_types;
+
+    /** Read from a file or from text (first pass: every other entry ignored). */
+    static ParameterLists
+    read(const std::string &source, const bool is_text);
+
+    /** One of each: a body, a load, a stage of every type, a coupling of every type, every observer. */
+    static ParameterLists
+    examples();
+
+    static void
+    declare_parameters(ParameterHandler &prm);
+  };
+
+  /** Output and screen settings (top level of the parameter file). */
+  struct OutputParameters
+  {
+    std::string  directory = "output";
+    unsigned int interval  = 1;
+    bool         verbose   = true;
+
+    static void
+    declare_parameters(ParameterHandler &prm);
+    void
+    parse_parameters(ParameterHandler &prm);
+  };
+
+  /**
+   * The staged quasi-static finite-strain run: builds mesh, bodies,
+   * couplings, stages and step observers from a parameter file and drives
+   * the stages (each a Stage plugin) with the NewtonSolver and step cutback.
+   * Used by apps/evar and by the tests.
+   */
+  class Simulation
+  {
+    // First, so that they are constructed before the timer that refers to them.
+    MPI_Comm           mpi_communicator;
+    ConditionalOStream pcout;
+
+  public:
+    /**
+     * Two-pass set-up from a parameter file (or text): first the lists of
+     * bodies, loads, stages, couplings and observers and the types of the
+     * stages and couplings, then everything strictly.
+     */
+    Simulation(const MPI_Comm comm, const std::string &parameter_file_or_text, const bool is_text = false);
+
+    ~Simulation();
+
+    /** Declare every parameter for the given lists. */
+    static void
+    declare_parameters(ParameterHandler &prm, const ParameterLists &lists);
+
+    /** Mesh, bodies, dofs, states, observers; called by run() if not done before. */
+    void
+    setup();
+
+    /** Run every stage; throws std::runtime_error when a step fails after the last cutback. */
+    void
+    run();
+
+    /** Run stage @p index (set-up first); stages run in order, each once. */
+    void
+    run_stage(const unsigned int index);
+
+    SolidSystem<3> &
+    system()
+    {
+      return *solid;
+    }
+    const std::vector<StepRecord> &
+    history() const
+    {
+      return records;
+    }
+    unsigned int
+    n_stages() const
+    {
+      return stage_list.size();
+    }
+    const Stage &
+    stage(const unsigned int index) const
+    {
+      return *stage_list.at(index);
+    }
+    ParameterHandler &
+    parameters()
+    {
+      return prm;
+    }
+    /** The EVAR model geometry (Mesh/Type = EVAR model), else null. */
+    std::shared_ptr<const ModelGeometry>
+    model_geometry() const
+    {
+      return mesh.model_geometry();
+    }
+
+    std::vector<BoundaryLoad> loads;
+    LinearSolver              linear_solver;
+
+    /** Test hook: extra prescribed displacements per dof at pseudo-time t. */
+    std::function<void(double t, std::map<types::global_dof_index, double> &)> constraint_provider;
+
+    /** Builds the mesh instead of subsection "Mesh" when set (before setup()). */
+    std::function<void(Triangulation<3> &)> mesh_builder;
+
+    /** Test hook: called after each converged step, after the step observers. */
+    std::vector<std::function<void(const StepRecord &)>> step_callbacks;
+
+    TimerOutput timer;
+
+  private:
+    friend class SimulatorAccess;
+
+    /** Magnitudes of the loads at pseudo-time t in the stage (its 'Load values' or the held ones). */
+    std::vector<double>
+    load_values(const Stage &stage, const double t, const double xi) const;
+
+    /** Targets of every prescribed dof at t: Dirichlet, held bodies, the stage, the test hook. */
+    std::map<types::global_dof_index, double>
+    constraint_targets(Stage &stage, const double t, const double xi) const;
+
+    /** One Newton solve at t with the current stage's loads and constraints. */
+    StepRecord
+    solve(Stage &stage, const double t, const double xi);
+
+    /** Book-keeping of a converged step: record, couplings, stage, observers. */
+    void
+    converged_step(Stage &stage, StepRecord &r, const double xi);
+
+    ParameterHandler                           prm;
+    ParameterLists                             lists;
+    OutputParameters                           output;
+    NewtonParameters                           newton_parameters;
+    MeshGenerator                              mesh;
+    DirichletConditions                        dirichlet;
+    std::map<std::string, types::material_id>  body_ids;
+    std::vector<std::unique_ptr<Stage>>        stage_list;
+    std::vector<std::unique_ptr<StepObserver>> observers;
+    std::unique_ptr<SolidSystem<3>>            solid;
+
+    /** Per load: the stage expressions of 'Load values' (xi, t), by stage index. */
+    std::vector<std::map<unsigned int, std::shared_ptr<FunctionParser<2>>>> stage_load_functions;
+    /** Per load: the value a stage set at its end, held until another stage sets it. */
+    std::vector<std::optional<double>> held_load_values;
+    /** Per load: its value in the last converged step. */
+    std::vector<double> current_load_values;
+
+    double                             current_time  = 0.;
+    unsigned int                       current_stage = 0;
+    unsigned int                       next_stage    = 0;
+    std::map<types::global_dof_index, double> held_targets;
+    ConvergenceScales                  scales;
+    std::vector<StepRecord>            records;
+    Timer                              wall_timer;
+    bool                               is_set_up = false;
+  };
+} // namespace evar

@@ -1,0 +1,162 @@
+#pragma once
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <modules/core/plugins.h>
+#include <modules/solver/simulator_access.h>
+
+#include <any>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace evar
+{
+  using namespace dealii;
+
+  /**
+   * What every stage has (declared and parsed by the Simulation in each
+   * subsection 'Stage <name>', beside the plugin's own parameters):
+   * pseudo-time interval, steps, which couplings act, load values set by
+   * the stage, bodies held in place.
+   */
+  struct StageSettings
+  {
+    std::string  name;
+    std::string  type;
+    double       end_time = 1.;
+    unsigned int n_steps  = 1;
+    /** Names of the couplings that act in the stage; unset: every coupling. */
+    std::optional<std::set<std::string>> active_couplings;
+    /** Load name -> its magnitude in the stage, an expression in xi and t (in the load's unit). */
+    std::map<std::string, std::string> load_values;
+    /** Bodies whose every dof keeps the value it has at the stage start. */
+    std::vector<std::string> held_bodies;
+
+    static void
+    declare_parameters(ParameterHandler &prm);
+    void
+    parse_parameters(ParameterHandler &prm, const std::string &name);
+  };
+
+  /**
+   * A stage of the quasi-static run (METHOD section 4; ARCHITECTURE "stages
+   * are data"): a plugin selected with `set Type = <name>` in a subsection
+   * `Stage <instance name>`. The Simulation drives every stage the same way:
+   * pseudo-time t runs from where the stage before ended to 'End time' in
+   * 'Number of steps' steps (halved on failure); the stage's own pseudo-time
+   * is xi = (t - t_begin) / (t_end - t_begin) in [0, 1]. Hooks, in order:
+   *
+   *  - check_prerequisites(): once before the run, with the stages before
+   *    this one (a stage that needs another throws naming it);
+   *  - start(): at the stage start, seeing the state at that moment;
+   *  - per step: save_state() (with the system's snapshot), before_step(xi)
+   *    (set the stage's targets for xi, e.g. change a reference
+   *    configuration), add_constraints(xi) (prescribed displacements), the
+   *    Newton solve, then after_step(xi) on success or restore_state() on a
+   *    cutback (the Simulation restores the system: displacement, reference
+   *    configuration, prestress, enhanced parameters, coupling history; the
+   *    stage restores what it owns, e.g. its morphing state);
+   *  - end(): at the stage end (may solve held steps, e.g. the MULF hold).
+   *
+   * Each stage has its own convergence reference scales.
+   */
+  class Stage : public SimulatorAccess
+  {
+  public:
+    virtual ~Stage() = default;
+
+    /** Name of this kind of plugin (modules/core/plugins.h). */
+    static std::string
+    plugin_kind()
+    {
+      return "stage";
+    }
+
+    /** The stage type's own parameters, in the stage's subsection (plugins hide this). */
+    static void
+    declare_parameters(ParameterHandler &prm)
+    {
+      (void)prm;
+    }
+
+    virtual void
+    parse_parameters(ParameterHandler &prm)
+    {
+      (void)prm;
+    }
+
+    /** Throws (naming the parameter or the missing stage) if the run order cannot work. */
+    virtual void
+    check_prerequisites(const std::vector<const Stage *> &stages_before) const
+    {
+      (void)stages_before;
+    }
+
+    virtual void
+    start()
+    {}
+
+    virtual std::any
+    save_state() const
+    {
+      return {};
+    }
+
+    virtual void
+    restore_state(const std::any &state)
+    {
+      (void)state;
+    }
+
+    virtual void
+    before_step(const double xi)
+    {
+      (void)xi;
+    }
+
+    virtual void
+    add_constraints(const double xi, std::map<types::global_dof_index, double> &targets)
+    {
+      (void)xi;
+      (void)targets;
+    }
+
+    virtual void
+    after_step(const double xi)
+    {
+      (void)xi;
+    }
+
+    virtual void
+    end()
+    {}
+
+    const StageSettings &
+    settings() const
+    {
+      return settings_;
+    }
+
+    /** Set by the Simulation after parsing. */
+    void
+    set_settings(const StageSettings &s)
+    {
+      settings_ = s;
+    }
+
+  private:
+    StageSettings settings_;
+  };
+
+  /** The registry of stage types (modules/core/plugins.h). */
+  using StageList = plugins::PluginList<Stage>;
+} // namespace evar
+
+/** Register the stage class @p Class under @p name (bottom of its .cc). */
+#define EVAR_REGISTER_STAGE(Class, name, description) \
+  EVAR_REGISTER_PLUGIN(::evar::StageList, ::evar::Stage, Class, name, description)
