@@ -64,6 +64,46 @@ foreach(_t ${_mpi_tests})
   endforeach()
 endforeach()
 
+# compare_results (tests/tools/compare_results.cc): named quantities of a
+# case's CSV output against a reference file; no deal.II, no python.
+add_executable(compare_results ${CMAKE_CURRENT_SOURCE_DIR}/tools/compare_results.cc)
+target_compile_options(compare_results PRIVATE -Wall -Wextra)
+set_target_properties(compare_results PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+# compare_results passes on tools/self_test/pass.results (every selector and
+# tolerance once) and must fail, with the cause, on each broken reference in
+# tests/tools/self_test/ (a wrong value must never pass silently).
+add_test(NAME compare_results_self_test
+  COMMAND $<TARGET_FILE:compare_results> ${CMAKE_CURRENT_SOURCE_DIR}/tools/self_test/pass.results
+          ${CMAKE_CURRENT_SOURCE_DIR}/tools/self_test)
+set_tests_properties(compare_results_self_test PROPERTIES LABELS "regression")
+function(evar_add_compare_results_failure name patterns)
+  add_test(NAME compare_results_detects_${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh "${patterns}"
+            $<TARGET_FILE:compare_results> ${CMAKE_CURRENT_SOURCE_DIR}/tools/self_test/fail_${name}.results
+            ${CMAKE_CURRENT_SOURCE_DIR}/tools/self_test)
+  set_tests_properties(compare_results_detects_${name} PROPERTIES LABELS "regression")
+endfunction()
+evar_add_compare_results_failure(wrong_value
+  "FAIL +sample.csv.step=3, stage=inflate.\\.max_displacement: expected 3.5000001, got 3.5;1 of 2 comparisons FAILED")
+evar_add_compare_results_failure(wrong_count "FAIL +sample.csv.count stage=prestress hold.: expected 3, got 2")
+evar_add_compare_results_failure(missing_column "no column 'max_displacment' in sample.csv")
+evar_add_compare_results_failure(missing_row "no row with stage=inflate,step=7 in sample.csv")
+evar_add_compare_results_failure(row_beyond_end "no row 6 in sample.csv .5 rows")
+evar_add_compare_results_failure(ambiguous_row "3 rows with stage=inflate in sample.csv")
+evar_add_compare_results_failure(missing_file "cannot open .*no_such_output.csv")
+evar_add_compare_results_failure(not_a_number "column 'stage' holds 'inflate', not a number")
+evar_add_compare_results_failure(nan "FAIL +nan.csv.last.\\.value: expected 1, got nan")
+evar_add_compare_results_failure(no_why "fail_no_why.results:3: no 'why' field")
+evar_add_compare_results_failure(no_tolerance "fail_no_tolerance.results:3: no tolerance")
+evar_add_compare_results_failure(unknown_field "fail_unknown_field.results:3: unknown field 'colum'")
+evar_add_compare_results_failure(no_comparison "has no comparison: it would check nothing")
+add_test(NAME compare_results_detects_missing_reference
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh "cannot open the reference file .*no_such.results"
+          $<TARGET_FILE:compare_results> ${CMAKE_CURRENT_SOURCE_DIR}/tools/self_test/no_such.results)
+set_tests_properties(compare_results_detects_missing_reference PROPERTIES LABELS "regression")
+
 # A case: an application run on a parameter file with N ranks, in its own
 # output directory. Extra arguments after LABELS are the labels.
 function(evar_add_case name app prm np)
