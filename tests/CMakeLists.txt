@@ -3,7 +3,9 @@
 #   tests/mpi/<name>.cc   GoogleTest executable, run on 1 and 2 ranks as
 #                         <name>.mpirun=1 and <name>.mpirun=2       label: mpi
 #                         (<name>_heavy.cc: label heavy instead)
-#   verification and regression cases: evar_add_case() below.
+#   verification and regression cases: evar_add_case() below; their named
+#                         results in reference/<case>.results, compared by
+#                         tools/compare_results.cc (see README.md)
 # Default run (scripts/test.sh): every label except "heavy".
 
 # deal.II's configuration does not export mpiexec; find it here.
@@ -105,16 +107,40 @@ add_test(NAME compare_results_detects_missing_reference
 set_tests_properties(compare_results_detects_missing_reference PROPERTIES LABELS "regression")
 
 # A case: an application run on a parameter file with N ranks, in its own
-# output directory. Extra arguments after LABELS are the labels.
+# output directory build/tests/cases/<name>.mpirun=<N>. Extra arguments after
+# np are the labels. Three tests (see tests/README.md):
+#   <name>.mpirun=<N>.clean    empties the output directory (fixture setup:
+#                              the run never leaves stale output to compare)
+#   <name>.mpirun=<N>          the run; passes on exit status 0. Fixture
+#                              <name>.mpirun=<N>: further checks of its
+#                              output set FIXTURES_REQUIRED to it.
+#   <name>.mpirun=<N>.results  compare_results on tests/reference/<name>.mpirun=<N>.results
+#                              (present for every case; without it the case
+#                              checks only the exit status and configuring warns).
+file(GLOB _evar_reference_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.results)
 function(evar_add_case name app prm np)
-  set(_dir ${CMAKE_BINARY_DIR}/tests/cases/${name}.mpirun=${np})
+  set(_case ${name}.mpirun=${np})
+  set(_dir ${CMAKE_BINARY_DIR}/tests/cases/${_case})
   file(MAKE_DIRECTORY ${_dir})
-  add_test(NAME ${name}.mpirun=${np}
+  add_test(NAME ${_case}.clean
+    COMMAND ${CMAKE_COMMAND} -DDIRECTORY=${_dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/empty_directory.cmake)
+  set_tests_properties(${_case}.clean PROPERTIES LABELS "${ARGN}" FIXTURES_SETUP ${_case}.clean)
+  add_test(NAME ${_case}
     COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
             $<TARGET_FILE:${app}> ${prm}
     WORKING_DIRECTORY ${_dir})
-  set_tests_properties(${name}.mpirun=${np} PROPERTIES LABELS "${ARGN}"
-    ENVIRONMENT "${EVAR_MPI_ENV}" PROCESSORS ${np} TIMEOUT 900)
+  set_tests_properties(${_case} PROPERTIES LABELS "${ARGN}"
+    ENVIRONMENT "${EVAR_MPI_ENV}" PROCESSORS ${np} TIMEOUT 900
+    FIXTURES_REQUIRED ${_case}.clean FIXTURES_SETUP ${_case})
+  set(_reference ${CMAKE_CURRENT_SOURCE_DIR}/reference/${_case}.results)
+  if(_reference IN_LIST _evar_reference_files)
+    add_test(NAME ${_case}.results
+      COMMAND $<TARGET_FILE:compare_results> ${_reference} ${_dir})
+    set_tests_properties(${_case}.results PROPERTIES LABELS "${ARGN}" FIXTURES_REQUIRED ${_case} TIMEOUT 60)
+  else()
+    message(AUTHOR_WARNING "Case ${_case} has no tests/reference/${_case}.results: it checks only the exit "
+      "status. See tests/README.md.")
+  endif()
 endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cases.cmake OPTIONAL)
