@@ -3,7 +3,9 @@
 #   tests/mpi/<name>.cc   GoogleTest executable, run on 1 and 2 ranks as
 #                         <name>.mpirun=1 and <name>.mpirun=2       label: mpi
 #                         (<name>_heavy.cc: label heavy instead)
-#   verification and regression cases: evar_add_case() below.
+#   verification and regression cases: evar_add_case() below; their named
+#                         results in reference/<case>.results, compared by
+#                         tools/compare_results.cc (see README.md)
 # Default run (scripts/test.sh): every label except "heavy".
 
 # deal.II's configuration does not export mpiexec; find it here.
@@ -64,17 +66,81 @@ foreach(_t ${_mpi_tests})
   endforeach()
 endforeach()
 
+# compare_results (tests/tools/compare_results.cc): named quantities of a
+# case's CSV output against a reference file; no deal.II, no python.
+add_executable(compare_results ${CMAKE_CURRENT_SOURCE_DIR}/tools/compare_results.cc)
+target_compile_options(compare_results PRIVATE -Wall -Wextra)
+set_target_properties(compare_results PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+# compare_results passes on tools/self_test/pass.results (every selector and
+# tolerance once) and must fail, with the cause, on each broken reference in
+# tests/tools/self_test/ (a wrong value must never pass silently).
+add_test(NAME compare_results_self_test
+  COMMAND $<TARGET_FILE:compare_results> ${CMAKE_CURRENT_SOURCE_DIR}/tools/self_test/pass.results
+          ${CMAKE_CURRENT_SOURCE_DIR}/tools/self_test)
+set_tests_properties(compare_results_self_test PROPERTIES LABELS "regression")
+function(evar_add_compare_results_failure name patterns)
+  add_test(NAME compare_results_detects_${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh "${patterns}"
+            $<TARGET_FILE:compare_results> ${CMAKE_CURRENT_SOURCE_DIR}/tools/self_test/fail_${name}.results
+            ${CMAKE_CURRENT_SOURCE_DIR}/tools/self_test)
+  set_tests_properties(compare_results_detects_${name} PROPERTIES LABELS "regression")
+endfunction()
+evar_add_compare_results_failure(wrong_value
+  "FAIL +sample.csv.step=3, stage=inflate.\\.max_displacement: expected 3.5000001, got 3.5;1 of 2 comparisons FAILED")
+evar_add_compare_results_failure(wrong_count "FAIL +sample.csv.count stage=prestress hold.: expected 3, got 2")
+evar_add_compare_results_failure(missing_column "no column 'max_displacment' in sample.csv")
+evar_add_compare_results_failure(missing_row "no row with stage=inflate,step=7 in sample.csv")
+evar_add_compare_results_failure(row_beyond_end "no row 6 in sample.csv .5 rows")
+evar_add_compare_results_failure(ambiguous_row "3 rows with stage=inflate in sample.csv")
+evar_add_compare_results_failure(missing_file "cannot open .*no_such_output.csv")
+evar_add_compare_results_failure(not_a_number "column 'stage' holds 'inflate', not a number")
+evar_add_compare_results_failure(nan "FAIL +nan.csv.last.\\.value: expected 1, got nan")
+evar_add_compare_results_failure(no_why "fail_no_why.results:3: no 'why' field")
+evar_add_compare_results_failure(no_tolerance "fail_no_tolerance.results:3: no tolerance")
+evar_add_compare_results_failure(unknown_field "fail_unknown_field.results:3: unknown field 'colum'")
+evar_add_compare_results_failure(no_comparison "has no comparison: it would check nothing")
+add_test(NAME compare_results_detects_missing_reference
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh "cannot open the reference file .*no_such.results"
+          $<TARGET_FILE:compare_results> ${CMAKE_CURRENT_SOURCE_DIR}/tools/self_test/no_such.results)
+set_tests_properties(compare_results_detects_missing_reference PROPERTIES LABELS "regression")
+
 # A case: an application run on a parameter file with N ranks, in its own
-# output directory. Extra arguments after LABELS are the labels.
+# output directory build/tests/cases/<name>.mpirun=<N>. Extra arguments after
+# np are the labels. Three tests (see tests/README.md):
+#   <name>.mpirun=<N>.clean    empties the output directory (fixture setup:
+#                              the run never leaves stale output to compare)
+#   <name>.mpirun=<N>          the run; passes on exit status 0. Fixture
+#                              <name>.mpirun=<N>: further checks of its
+#                              output set FIXTURES_REQUIRED to it.
+#   <name>.mpirun=<N>.results  compare_results on tests/reference/<name>.mpirun=<N>.results
+#                              (present for every case; without it the case
+#                              checks only the exit status and configuring warns).
+file(GLOB _evar_reference_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.results)
 function(evar_add_case name app prm np)
-  set(_dir ${CMAKE_BINARY_DIR}/tests/cases/${name}.mpirun=${np})
+  set(_case ${name}.mpirun=${np})
+  set(_dir ${CMAKE_BINARY_DIR}/tests/cases/${_case})
   file(MAKE_DIRECTORY ${_dir})
-  add_test(NAME ${name}.mpirun=${np}
+  add_test(NAME ${_case}.clean
+    COMMAND ${CMAKE_COMMAND} -DDIRECTORY=${_dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/empty_directory.cmake)
+  set_tests_properties(${_case}.clean PROPERTIES LABELS "${ARGN}" FIXTURES_SETUP ${_case}.clean)
+  add_test(NAME ${_case}
     COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
             $<TARGET_FILE:${app}> ${prm}
     WORKING_DIRECTORY ${_dir})
-  set_tests_properties(${name}.mpirun=${np} PROPERTIES LABELS "${ARGN}"
-    ENVIRONMENT "${EVAR_MPI_ENV}" PROCESSORS ${np} TIMEOUT 900)
+  set_tests_properties(${_case} PROPERTIES LABELS "${ARGN}"
+    ENVIRONMENT "${EVAR_MPI_ENV}" PROCESSORS ${np} TIMEOUT 900
+    FIXTURES_REQUIRED ${_case}.clean FIXTURES_SETUP ${_case})
+  set(_reference ${CMAKE_CURRENT_SOURCE_DIR}/reference/${_case}.results)
+  if(_reference IN_LIST _evar_reference_files)
+    add_test(NAME ${_case}.results
+      COMMAND $<TARGET_FILE:compare_results> ${_reference} ${_dir})
+    set_tests_properties(${_case}.results PROPERTIES LABELS "${ARGN}" FIXTURES_REQUIRED ${_case} TIMEOUT 60)
+  else()
+    message(AUTHOR_WARNING "Case ${_case} has no tests/reference/${_case}.results: it checks only the exit "
+      "status. See tests/README.md.")
+  endif()
 endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cases.cmake OPTIONAL)
