@@ -852,12 +852,27 @@ namespace evar
       return Utilities::MPI::max(g, comm);
     }
 
+    void
+    MortarCoupling::add_results(const SolidSystem<3> &system, std::vector<std::pair<std::string, double>> &results) const
+    {
+      const MPI_Comm comm = system.mpi_communicator;
+      if (type == Type::tying)
+        return;
+      unsigned int n_slip = 0;
+      for (const auto &cp : contact_points)
+        n_slip += cp.slip ? 1 : 0;
+      results.emplace_back("active_nodes", Utilities::MPI::sum(contact_points.size(), comm));
+      results.emplace_back("slipping_nodes", Utilities::MPI::sum(n_slip, comm));
+      results.emplace_back("max_penetration", max_penetration(comm));
+      results.emplace_back("normal_force", normal_force({}, comm));
+    }
+
     std::string
     MortarCoupling::report(const SolidSystem<3> &system) const
     {
       const MPI_Comm comm = system.mpi_communicator;
       std::ostringstream out;
-      out << std::setprecision(4);
+      out << std::setprecision(10);
       if (type == Type::tying)
         {
           out << "tying, " << Utilities::MPI::sum(tying_points.size(), comm) << " mortar points";

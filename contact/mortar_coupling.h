@@ -151,6 +151,14 @@ namespace evar
       /** contact: '<name>_traction' (vector) and '<name>_gap', '_pressure', '_slip'. */
       void
       output_fields(const SolidSystem<3> &system, std::vector<OutputField> &fields) const override;
+      double
+      normal_force(const SolidSystem<3> &system, const std::set<types::boundary_id> &slave_ids) const override
+      {
+        return normal_force(slave_ids, system.mpi_communicator);
+      }
+      /** contact: active and slipping slave nodes, largest penetration, normal force. */
+      void
+      add_results(const SolidSystem<3> &system, std::vector<std::pair<std::string, double>> &results) const override;
 
       /**
        * Contact: sum over all ranks of int p_n dA over slave faces with these

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/index_set.h>
+#include <deal.II/base/types.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
@@ -10,6 +11,8 @@
 #include <modules/core/plugins.h>
 
 #include <any>
+#include <set>
+#include <utility>
 #include <memory>
 #include <string>
 #include <vector>
@@ -146,6 +149,32 @@ namespace evar
     {
       (void)system;
       (void)fields;
+    }
+
+    /**
+     * Normal contact force (N) over the slave faces with boundary ids
+     * @p slave_ids (every slave face if empty) at the last assembly, summed
+     * over all ranks (METHOD section 6: fixation force); 0 for couplings that
+     * carry no contact force. Collective.
+     */
+    virtual double
+    normal_force(const SolidSystem<dim> &system, const std::set<types::boundary_id> &slave_ids) const
+    {
+      (void)system;
+      (void)slave_ids;
+      return 0.;
+    }
+
+    /**
+     * Named results of the last converged step (columns of results.csv, e.g.
+     * active and slipping nodes, largest penetration), summed or maximised
+     * over all ranks. Collective.
+     */
+    virtual void
+    add_results(const SolidSystem<dim> &system, std::vector<std::pair<std::string, double>> &results) const
+    {
+      (void)system;
+      (void)results;
     }
 
     /** The instance name (from its subsection 'Coupling <name>'). */

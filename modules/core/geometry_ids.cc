@@ -34,6 +34,8 @@ namespace evar
       {
         case lumen:
           return "lumen";
+        case lumen_covered:
+          return "lumen_covered";
         case abluminal:
           return "abluminal";
         case inlet:
@@ -75,7 +77,7 @@ namespace evar
   boundary_id_from_name(const std::string &name)
   {
     using namespace BoundaryIds;
-    for (const auto id : {lumen, abluminal, inlet, outlet, graft_luminal, graft_outer,
+    for (const auto id : {lumen, lumen_covered, abluminal, inlet, outlet, graft_luminal, graft_outer,
                           graft_end, stent_exterior, stent_interior, stent_lateral})
       if (boundary_name(id) == name)
         return id;
@@ -106,7 +108,9 @@ namespace evar
         for (unsigned int k = 0; k < max_limbs; ++k)
           outer.insert(graft_outer_limb(k));
         return std::vector<std::pair<std::string, std::set<dealii::types::boundary_id>>>{
-          {"vessel lumen", {lumen}},
+          {"vessel lumen", {lumen, lumen_covered}},
+          {"vessel lumen uncovered", {lumen}},
+          {"vessel lumen covered", {lumen_covered}},
           {"vessel abluminal", {abluminal}},
           {"vessel inlet", {inlet}},
           {"vessel outlet", {outlet}},
@@ -170,6 +174,8 @@ namespace evar
         doc += "  '" + s.first + "': ";
         if (s.first == "graft outer")
           doc += "11 and 100..199 (the limb regions)";
+        else if (s.first == "vessel lumen")
+          doc += "1 and 5 (uncovered and covered by the SG after the pressure switch)";
         else
           doc += std::to_string(*s.second.begin());
         doc += "\n";

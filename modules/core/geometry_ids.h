@@ -38,8 +38,17 @@ namespace evar
 
   namespace BoundaryIds
   {
-    /** Vessel luminal surface (pressure (E1), contact master (E4)). */
+    /**
+     * Vessel luminal surface (pressure (E1), contact master (E4)). From the
+     * pressure switch on (METHOD 4.4) the part covered by the placed SG has
+     * id lumen_covered instead.
+     */
     constexpr dealii::types::boundary_id lumen = 1;
+    /**
+     * Vessel luminal surface covered by the SG (set by the pressure switch
+     * stage: zero pressure, the sac is excluded; still a contact master).
+     */
+    constexpr dealii::types::boundary_id lumen_covered = 5;
     /** Vessel abluminal surface (Robin springs k_ex, (E2)). */
     constexpr dealii::types::boundary_id abluminal = 2;
     /** Vessel proximal cut face (Robin springs k_io, (E2)). */
@@ -99,7 +108,8 @@ namespace evar
    * The boundary ids of a surface list as written in a parameter file: a
    * comma-separated list whose items are boundary ids (numbers) or surface
    * names of the evar geometry:
-   * 'vessel lumen' (1), 'vessel abluminal' (2), 'vessel inlet' (3),
+   * 'vessel lumen' (1 and 5), 'vessel lumen uncovered' (1), 'vessel lumen
+   * covered' (5), 'vessel abluminal' (2), 'vessel inlet' (3),
    * 'vessel outlet' (4), 'graft luminal' (10), 'graft outer' (11 and every
    * limb region 100..199), 'graft outer under limb k' (k = 1 most proximal:
    * 99 + k), 'graft ends' (12), 'stent exterior' (20), 'stent interior'

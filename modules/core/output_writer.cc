@@ -1,7 +1,10 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <modules/core/geometry_ids.h>
 #include <modules/core/output_writer.h>
+
+#include <algorithm>
 #include <modules/core/solid_system.h>
 #include <modules/core/tensor_utilities.h>
 
@@ -16,7 +19,7 @@ namespace evar
   {}
 
   std::string
-  OutputWriter::write(const SolidSystem<3> &system, const double time)
+  OutputWriter::write(const SolidSystem<3> &system, const double time, const std::string &series)
   {
     const MPI_Comm comm = system.mpi_communicator;
     if (Utilities::MPI::this_mpi_process(comm) == 0)
@@ -28,6 +31,8 @@ namespace evar
     Vector<float> vm(n_cells), e_max(n_cells), detF(n_cells), body(n_cells), rank(n_cells);
     // Material fields (METHOD section 3), cell averages.
     Vector<float> diameter(n_cells), blend(n_cells), depth(n_cells), hu(n_cells);
+    // Vessel cells with a lumen face covered by the SG (after the pressure switch, METHOD 4.4).
+    Vector<float> covered(n_cells);
     std::vector<Vector<float>> fibre(3, Vector<float>(n_cells));
     const char *names[6] = {"cauchy_xx", "cauchy_yy", "cauchy_zz", "cauchy_xy", "cauchy_xz", "cauchy_yz"};
     const unsigned int idx[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
@@ -45,6 +50,7 @@ namespace evar
           ctx.local_displacement = &local_u;
           ctx.states             = &states;
           ctx.law                = b.law.get();
+          ctx.law_ad             = b.law_ad.get(); // EAS and solid-shell solve their local problem with it
           b.kernel->point_results(ctx, results);
           SymmetricTensor<2, 3> sigma, E;
           double                J = 0.;
@@ -69,6 +75,9 @@ namespace evar
           e_max[c] = eigenvalues(E)[0];
           detF[c]  = J;
           body[c]  = cell->material_id();
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == BoundaryIds::lumen_covered)
+              covered[c] = 1.;
           rank[c]  = cell->subdomain_id();
         }
 
@@ -89,6 +98,7 @@ namespace evar
     data_out.add_data_vector(blend, "blend_weight", DataOut<3>::type_cell_data);
     data_out.add_data_vector(depth, "ilt_relative_depth", DataOut<3>::type_cell_data);
     data_out.add_data_vector(hu, "hounsfield", DataOut<3>::type_cell_data);
+    data_out.add_data_vector(covered, "covered_lumen", DataOut<3>::type_cell_data);
     const char *fibre_names[3] = {"fibre_1_x", "fibre_1_y", "fibre_1_z"};
     for (unsigned int d = 0; d < 3; ++d)
       data_out.add_data_vector(fibre[d], fibre_names[d], DataOut<3>::type_cell_data);
@@ -108,10 +118,19 @@ namespace evar
     const std::string pvtu = data_out.write_vtu_with_pvtu_record(
       directory + "/", base_name, records.size(), comm, 4, 8);
     records.emplace_back(time, pvtu);
+    if (!series.empty())
+      series_records[series].emplace_back(time, pvtu);
     if (Utilities::MPI::this_mpi_process(comm) == 0)
       {
         std::ofstream pvd(directory + "/" + base_name + ".pvd");
         DataOutBase::write_pvd_record(pvd, records);
+        if (!series.empty())
+          {
+            std::string name = series;
+            std::replace(name.begin(), name.end(), ' ', '_');
+            std::ofstream stage_pvd(directory + "/" + base_name + "_" + name + ".pvd");
+            DataOutBase::write_pvd_record(stage_pvd, series_records[series]);
+          }
       }
     return pvtu;
   }

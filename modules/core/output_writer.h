@@ -1,5 +1,7 @@
 #pragma once
 
+#include <map>
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <string>
@@ -28,14 +30,19 @@ namespace evar
   public:
     OutputWriter(const std::string &directory, const std::string &base_name = "solution");
 
-    /** Write step @p time (pseudo-time); returns the .pvtu name. */
+    /**
+     * Write step @p time (pseudo-time); returns the .pvtu name. Every step is
+     * listed in <base name>.pvd; with a @p series name also in
+     * <base name>_<series>.pvd (one series per stage; spaces become '_').
+     */
     std::string
-    write(const SolidSystem<3> &system, const double time);
+    write(const SolidSystem<3> &system, const double time, const std::string &series = "");
 
     const std::string directory;
     const std::string base_name;
 
   private:
-    std::vector<std::pair<double, std::string>> records;
+    std::vector<std::pair<double, std::string>>                        records;
+    std::map<std::string, std::vector<std::pair<double, std::string>>> series_records;
   };
 } // namespace evar

@@ -244,6 +244,36 @@ namespace evar
   }
 
   template <int dim>
+  void
+  SolidSystem<dim>::relabel_boundary_faces(
+    const std::function<types::boundary_id(const typename DoFHandler<dim>::active_cell_iterator &,
+                                           const unsigned int,
+                                           const types::boundary_id)> &new_id)
+  {
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial())
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary())
+            cell->face(f)->set_boundary_id(new_id(cell, f, cell->face(f)->boundary_id()));
+  }
+
+  template <int dim>
+  Point<dim>
+  SolidSystem<dim>::current_face_centre(const typename DoFHandler<dim>::active_cell_iterator &cell,
+                                        const unsigned int                                    f) const
+  {
+    const auto face = cell->face(f);
+    Point<dim> c;
+    for (const unsigned int v : face->vertex_indices())
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          const auto dof = face->vertex_dof_index(v, d);
+          c[d] += (face->vertex(v)[d] + reference_shift[dof] + solution[dof]) / face->n_vertices();
+        }
+    return c;
+  }
+
+  template <int dim>
   double
   SolidSystem<dim>::max_displacement() const
   {
@@ -297,6 +327,7 @@ namespace evar
 
     AssertThrow(load_values.size() == loads.size(), ExcInternalError());
     bool ok = true;
+    inverted_bodies_.clear();
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -316,6 +347,7 @@ namespace evar
           if (!b.kernel->assemble(ctx, assemble_matrix ? &cell_matrix : nullptr, cell_residual))
             {
               ok = false;
+              inverted_bodies_.insert(cell->material_id());
               continue;
             }
           element_forces_squared += cell_residual.norm_sqr();
@@ -365,7 +397,20 @@ namespace evar
     system_rhs.compress(VectorOperation::add);
     residual.compress(VectorOperation::add);
     internal_force_norm_ = std::sqrt(Utilities::MPI::sum(element_forces_squared, mpi_communicator));
-    return Utilities::MPI::min(ok ? 1 : 0, mpi_communicator) == 1;
+    const bool all_ok = Utilities::MPI::min(ok ? 1 : 0, mpi_communicator) == 1;
+    if (!all_ok)
+      {
+        // Which bodies inverted, on any rank (for the message of the cutback).
+        std::vector<unsigned int> mine(256, 0), all(256, 0);
+        for (const auto b : inverted_bodies_)
+          mine[b] = 1;
+        Utilities::MPI::max(mine, mpi_communicator, all);
+        inverted_bodies_.clear();
+        for (unsigned int b = 0; b < 256; ++b)
+          if (all[b])
+            inverted_bodies_.insert(b);
+      }
+    return all_ok;
   }
 
   template <int dim>
@@ -448,6 +493,25 @@ namespace evar
     shift.compress(VectorOperation::insert);
     solution        = u;
     reference_shift = shift;
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::displace_current_configuration(
+    const types::material_id                                                      body_id,
+    const std::function<Tensor<1, dim>(const Node<dim> &, const Point<dim> &)> &displacement)
+  {
+    TrilinosWrappers::MPI::Vector u(locally_owned_dofs, mpi_communicator);
+    u = solution;
+    for (const auto &node : nodes)
+      if (node.owned && node.body == body_id)
+        {
+          const Tensor<1, dim> delta = displacement(node, current_position(node));
+          for (unsigned int d = 0; d < dim; ++d)
+            u[node.dofs[d]] = solution[node.dofs[d]] + delta[d]; // assignment: see above
+        }
+    u.compress(VectorOperation::insert);
+    solution = u;
   }
 
   template <int dim>

@@ -124,6 +124,16 @@ namespace evar
       const std::function<Point<dim>(const Node<dim> &, const Point<dim> &)> &new_reference);
 
     /**
+     * Move the current configuration of @p body by displacement(node, x)
+     * at its current node positions x (u += displacement; the reference
+     * stays): a predictor for a step whose loads move the body.
+     */
+    void
+    displace_current_configuration(
+      const types::material_id                                                      body,
+      const std::function<Tensor<1, dim>(const Node<dim> &, const Point<dim> &)> &displacement);
+
+    /**
      * Rebuild the sparsity pattern, matrix and writable rhs/residual vectors
      * from the cells and every coupling's entries and dofs (setup() and
      * assemble() call it; call it after adding couplings to a set-up system).
@@ -185,6 +195,23 @@ namespace evar
     Point<dim>
     current_position(const Node<dim> &node) const;
 
+    /**
+     * Give boundary faces new ids: for every boundary face of every locally
+     * owned or ghost cell, @p new_id(cell, face, current id) (return the
+     * current id to keep it). Every rank must decide a face the same way (from
+     * the face's geometry), so that ghosts agree with owners; loads and
+     * couplings see the new ids from the next assembly on. Not collective.
+     */
+    void
+    relabel_boundary_faces(
+      const std::function<types::boundary_id(const typename DoFHandler<dim>::active_cell_iterator &,
+                                             const unsigned int,
+                                             const types::boundary_id)> &new_id);
+
+    /** Centre of a face in the current configuration (mean of its vertices' x = X_ref + u). */
+    Point<dim>
+    current_face_centre(const typename DoFHandler<dim>::active_cell_iterator &cell, const unsigned int face) const;
+
     /** Largest |u| over all nodes of all ranks (mm). */
     double
     max_displacement() const;
@@ -221,6 +248,13 @@ namespace evar
     TrilinosWrappers::SparseMatrix system_matrix;
     TrilinosWrappers::MPI::Vector  system_rhs; // -R (constraints applied); writable at coupled_dofs
     TrilinosWrappers::MPI::Vector  residual;   // R, constrained rows zero; writable at coupled_dofs
+    /** Bodies in which an element inverted at the last assembly (same on every rank). */
+    const std::set<types::material_id> &
+    inverted_bodies() const
+    {
+      return inverted_bodies_;
+    }
+
     /**
      * The force level of the state at the last assembly (N): the norm of the
      * element force vectors before assembly, sqrt(sum_cells |r_e|^2). Forces
@@ -245,6 +279,7 @@ namespace evar
 
     std::map<types::material_id, Body<dim>>       bodies;
     double                                        internal_force_norm_ = 0.;
+    std::set<types::material_id>                  inverted_bodies_;
     std::unique_ptr<MappingQEulerian<dim, TrilinosWrappers::MPI::Vector>> mapping;
   };
 } // namespace evar
