@@ -33,6 +33,16 @@ namespace evar
                       "tests (unloaded steps). Units: N. Range: >= 0.");
     prm.declare_entry("Maximum cutbacks", "5", Patterns::Integer(0, 30),
                       "How often a failed step is halved before the run stops. Range: 0..30.");
+    prm.declare_entry("Maximum step halvings", "5", Patterns::Integer(0, 30),
+                      "Step-length control within a Newton iteration: an iterate that inverts an "
+                      "element, gives NaN or a residual above 'Residual growth limit' times the "
+                      "previous one is replaced by the previous iterate plus half the increment, "
+                      "this many times at most before the step fails (and is cut back). 0: off. "
+                      "Range: 0..30.");
+    prm.declare_entry("Residual growth limit", "100", Patterns::Double(1.),
+                      "See 'Maximum step halvings'; not applied to an increment that closes a gap of "
+                      "prescribed dofs (a morphing or Dirichlet target moved), whose residual grows by "
+                      "design. Dimensionless. Range: >= 1.");
     prm.leave_subsection();
   }
 
@@ -44,7 +54,9 @@ namespace evar
     residual_tolerance  = prm.get_double("Relative residual tolerance");
     increment_tolerance = prm.get_double("Relative increment tolerance");
     absolute_tolerance  = prm.get_double("Absolute residual tolerance");
-    max_cutbacks        = prm.get_integer("Maximum cutbacks");
+    max_cutbacks          = prm.get_integer("Maximum cutbacks");
+    max_step_halvings     = prm.get_integer("Maximum step halvings");
+    residual_growth_limit = prm.get_double("Residual growth limit");
     prm.leave_subsection();
   }
 
@@ -80,6 +92,11 @@ namespace evar
     // increment) must not demand a residual below round-off: the reference
     // is also never smaller than the largest residual of the stage so far.
     double residual_ref = scales.residual, increment_ref = scales.increment, last_increment = 0.;
+    // Step-length control: the last accepted iterate, the increment from it, its fraction.
+    TrilinosWrappers::MPI::Vector u_accepted(s.locally_owned_dofs, comm);
+    double                        alpha = 1., accepted_res = 0.;
+    unsigned int                  halvings = 0;
+    bool                          increment_moves_constraints = false;
 
     for (unsigned int it = 0;; ++it)
       {
@@ -100,11 +117,47 @@ namespace evar
           TimerOutput::Scope ts(timer, "assembly");
           ok = s.assemble(loads, load_values, constraints, zero_constraints, true);
         }
+        const double res = ok ? s.residual.l2_norm() : 0.;
+        // The residual-growth test only for increments that do not move
+        // prescribed dofs: an increment that closes a Dirichlet gap (a
+        // morphing target) raises the residual by design.
+        const bool grew = !increment_moves_constraints && res > parameters.residual_growth_limit * accepted_res;
+        if (it > 0 && (!ok || !std::isfinite(res) || grew) && halvings < parameters.max_step_halvings)
+          {
+            // Not acceptable: go back along the increment.
+            alpha *= 0.5;
+            ++halvings;
+            u = u_accepted;
+            u.add(alpha, du);
+            s.set_solution(u);
+            if (verbose)
+              {
+                std::string what = "residual grew";
+                if (!ok)
+                  {
+                    what = "element inverted in";
+                    for (const auto b : s.inverted_bodies())
+                      what += " " + s.body(b).name;
+                  }
+                pcout << "    it " << std::setw(2) << it << "  " << what << ": increment halved to " << alpha
+                      << std::endl;
+              }
+            --it;
+            continue;
+          }
         if (!ok)
-          throw NewtonFailure("an element inverted (det F <= 0) in Newton iteration " + std::to_string(it));
-        const double res = s.residual.l2_norm();
+          {
+            std::string bodies;
+            for (const auto b : s.inverted_bodies())
+              bodies += (bodies.empty() ? "" : ", ") + s.body(b).name;
+            throw NewtonFailure("an element inverted (det F <= 0) in Newton iteration " + std::to_string(it) +
+                                " (in body " + bodies + ")");
+          }
         if (!std::isfinite(res))
           throw NewtonFailure("the residual is not a number in Newton iteration " + std::to_string(it));
+        alpha        = 1.;
+        halvings     = 0;
+        accepted_res = res;
         residual_ref = std::max(residual_ref, res);
         r.residual_history.push_back(res);
         r.residual = res;
@@ -162,11 +215,13 @@ namespace evar
                                 " iterations, residual " + std::to_string(e.last_residual) + ")");
           }
         constraints.distribute(du);
-        last_increment = du.l2_norm();
+        increment_moves_constraints = gap > 1e-14 * (1. + s.max_displacement());
+        last_increment              = du.l2_norm();
         if (!std::isfinite(last_increment))
           throw NewtonFailure("the Newton increment is not a number");
         increment_ref = std::max(increment_ref, last_increment);
-        u             = s.solution;
+        u_accepted    = s.solution;
+        u             = u_accepted;
         u += du;
         s.set_solution(u);
       }

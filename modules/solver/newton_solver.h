@@ -33,6 +33,10 @@ namespace evar
     double       absolute_tolerance  = 1e-12;
     /** How often a failed step is halved before the run stops (used by the stage loop). */
     unsigned int max_cutbacks = 5;
+    /** Step-length control: halvings of a Newton increment that inverts an element or explodes. */
+    unsigned int max_step_halvings = 5;
+    /** A Newton iterate whose residual exceeds this times the previous one is halved back. */
+    double residual_growth_limit = 100.;
 
     static void
     declare_parameters(ParameterHandler &prm);
@@ -74,6 +78,12 @@ namespace evar
    * increment may also be measured against the earlier stages' increments. Throws
    * NewtonFailure on divergence, NaN, an inverted element, a failed linear
    * solve or too many iterations.
+   *
+   * Step-length control: an iterate that inverts an element, gives NaN or a
+   * residual more than 'Residual growth limit' times the previous one is
+   * not accepted; the increment is halved (up to 'Maximum step halvings'
+   * times) before the step counts as failed. A converging Newton iteration
+   * never triggers it, so its iterations are unchanged.
    */
   class NewtonSolver
   {
