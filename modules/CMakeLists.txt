@@ -22,12 +22,14 @@ evar_add_library(modules
   geometry/mesh_statistics.cc
   geometry/model_geometry.cc
   geometry/stent_graft_mesh.cc
+  geometry/straight_tube_vessel.cc
   geometry/synthetic_aaa.cc
   solver/equilibrium_stage.cc
   solver/history_observer.cc
   solver/linear_solver.cc
   solver/newton_solver.cc
   solver/prestress_stage.cc
+  solver/results_observer.cc
   solver/simulation.cc
   solver/solution_observer.cc
 )

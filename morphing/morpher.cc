@@ -20,16 +20,6 @@ namespace evar
   void
   MorpherParameters::declare_parameters(ParameterHandler &prm)
   {
-    prm.declare_entry("Number of curve points",
-                      "160",
-                      Patterns::Integer(3),
-                      "Number of points n_C of the initial and target control "
-                      "curves (both resampled equally in arc length). "
-                      "Dimensionless, >= 3. The slab map (E9) is rigid per "
-                      "slab, so in a bend an element of axial size l stays "
-                      "valid only if l/ds > 1/(eps_r - 1) roughly (ds = "
-                      "curve length/(n_C - 1)): choose n_C so that ds is at "
-                      "most (eps_r - 1) times the body's axial element size.");
     prm.declare_entry(
       "Self-intersection tolerance",
       "1.5",
@@ -78,7 +68,6 @@ namespace evar
   void
   MorpherParameters::parse_parameters(ParameterHandler &prm)
   {
-    n_curve_points              = prm.get_integer("Number of curve points");
     self_intersection_tolerance = prm.get_double("Self-intersection tolerance");
     AssertThrow(self_intersection_tolerance > 1.,
                 ExcMessage("'Self-intersection tolerance' eps_r (E11) must be "

@@ -22,11 +22,6 @@ namespace evar
    */
   struct MorpherParameters
   {
-    /**
-     * n_C: points of C_I and C_T when an application builds them. Keep
-     * ds <= (eps_r - 1) x the body's axial element size (rigid slabs, E9).
-     */
-    unsigned int n_curve_points = 160;
     /** eps_r > 1 of (E11). */
     double self_intersection_tolerance = 1.5;
     /** Upper bound of smoothing sweeps of the guard (E12). */

@@ -68,6 +68,16 @@ namespace evar
     ArcLineCurve::declare_parameters(prm);
     prm.leave_subsection();
     prm.enter_subsection("Morphing");
+    prm.declare_entry("Number of curve points",
+                      "160",
+                      Patterns::Integer(3),
+                      "Number of points n_C of the initial and target control "
+                      "curves (both resampled equally in arc length). "
+                      "Dimensionless, >= 3. The slab map (E9) is rigid per "
+                      "slab, so in a bend an element of axial size l stays "
+                      "valid only if l/ds > 1/(eps_r - 1) roughly (ds = "
+                      "curve length/(n_C - 1)): choose n_C so that ds is at "
+                      "most (eps_r - 1) times the body's axial element size.");
     MorpherParameters::declare_parameters(prm);
     prm.leave_subsection();
     prm.enter_subsection("Schedule");
@@ -126,6 +136,7 @@ namespace evar
                            "the tube length (" +
                            std::to_string(length) + " mm)."));
     prm.enter_subsection("Morphing");
+    n_curve_points = prm.get_integer("Number of curve points");
     morpher.parse_parameters(prm);
     prm.leave_subsection();
     prm.enter_subsection("Schedule");
@@ -300,7 +311,7 @@ namespace evar
     const auto &p   = parameters_;
     const auto  dir = std::filesystem::path(p.output_directory);
     std::filesystem::create_directories(dir);
-    const unsigned int n_C     = p.morpher.n_curve_points;
+    const unsigned int n_C     = p.n_curve_points;
     Morpher            morpher = make_morpher(n_C);
 
     const unsigned int            n_v = tube_.n_vertices();

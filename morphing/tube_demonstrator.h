@@ -37,6 +37,8 @@ namespace evar
     unsigned int marker_stride    = 4;
 
     MorpherParameters             morpher;
+    /** n_C of C_I and C_T (subsection Morphing, "Number of curve points"). */
+    unsigned int n_curve_points = 160;
     MorphingSchedule              schedule;
     std::shared_ptr<ArcLineCurve> target;
 

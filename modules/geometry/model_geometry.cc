@@ -67,13 +67,15 @@ namespace evar
   {
     prm.enter_subsection("Geometry");
     {
-      prm.declare_entry("Vessel source", "synthetic", Patterns::Selection("synthetic|gmsh|none"),
-                        "Where the vessel comes from: the synthetic AAA generator, a Gmsh "
+      prm.declare_entry("Vessel source", "synthetic", Patterns::Selection("synthetic|tube|gmsh|none"),
+                        "Where the vessel comes from: the synthetic AAA generator (subsection "
+                        "'Synthetic AAA'), a straight tube (subsection 'Tube vessel'), a Gmsh "
                         "import, or no vessel.");
       prm.declare_entry("Stent-graft", "true", Patterns::Bool(), "Whether to build the SG bodies.");
     }
     prm.leave_subsection();
     SyntheticAAA::declare_parameters(prm);
+    StraightTubeVessel::declare_parameters(prm);
     GmshImport::declare_parameters(prm);
     StentGraftMesh::declare_parameters(prm);
   }
@@ -92,10 +94,18 @@ namespace evar
         calc_threshold = prm.get_double("Calcification threshold");
         prm.leave_subsection();
       }
+    else if (vessel_source == "tube")
+      tube.parse_parameters(prm);
     else if (vessel_source == "gmsh")
       gmsh.parse_parameters(prm, base);
     if (with_stent_graft)
       stent_graft.parse_parameters(prm);
+    if (vessel_source == "tube" && with_stent_graft)
+      AssertThrow(stent_graft.length() <= tube.length_available_for_stent_graft(),
+                  ExcMessage("Stent-graft: parameter 'Length' (" + std::to_string(stent_graft.length()) +
+                             " mm) is longer than the tube vessel from the origin to its outlet (" +
+                             std::to_string(tube.length_available_for_stent_graft()) +
+                             " mm = Tube vessel 'Length' - 'Inlet length')."));
     if (vessel_source == "synthetic" && with_stent_graft)
       {
         std::ostringstream msg;
@@ -127,6 +137,11 @@ namespace evar
     if (vessel_source == "synthetic")
       {
         geo.vessel     = synthetic.build();
+        geo.has_vessel = true;
+      }
+    else if (vessel_source == "tube")
+      {
+        geo.vessel     = tube.build();
         geo.has_vessel = true;
       }
     else if (vessel_source == "gmsh")

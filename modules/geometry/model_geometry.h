@@ -6,6 +6,7 @@
 #include <modules/geometry/gmsh_import.h>
 #include <modules/geometry/mesh_statistics.h>
 #include <modules/geometry/stent_graft_mesh.h>
+#include <modules/geometry/straight_tube_vessel.h>
 #include <modules/geometry/synthetic_aaa.h>
 
 namespace evar
@@ -46,7 +47,7 @@ namespace evar
 
   /**
    * Reads the geometry parameters and builds a ModelGeometry:
-   * "Vessel source" (synthetic | gmsh | none) and "Stent-graft" (true |
+   * "Vessel source" (synthetic | tube | gmsh | none) and "Stent-graft" (true |
    * false) in the subsection "Geometry", plus the subsections of
    * SyntheticAAA, GmshImport and StentGraftMesh. For a synthetic vessel it
    * checks that the SG fits: not longer than the vessel from the proximal
@@ -67,8 +68,9 @@ namespace evar
 
     std::string    vessel_source = "synthetic";
     bool           with_stent_graft = true;
-    SyntheticAAA   synthetic;
-    GmshImport     gmsh;
+    SyntheticAAA       synthetic;
+    StraightTubeVessel tube;
+    GmshImport         gmsh;
     StentGraftMesh stent_graft;
     double         calc_threshold = 130.;
   };

@@ -61,8 +61,12 @@ namespace evar
                         "Weight of the turning angle against arc length when distributing the "
                         "wire segments (0: equal arc length; 1: half of the segments follow the "
                         "turning angle, i.e. go to the crests). >= 0.");
-      prm.declare_entry("Control curve points", "42", Patterns::Integer(2),
-                        "Number n_C of points of the initial control curve C_I (METHOD 2).");
+      prm.declare_entry("Control curve points", "0", Patterns::Integer(0),
+                        "Number n_C of points of the control curves C_I and C_T of the morphing "
+                        "stages (METHOD 2, 4). 0: the resolution rule, two curve points per axial "
+                        "graft element, n_C = 2 ceil(L / 'Graft axial element size') + 1 (each slab "
+                        "is mapped rigidly, so a body in a bend needs l/ds >= 2 at eps_r = 1.5; "
+                        "morphing/README.md). Otherwise >= 2.");
     }
     prm.leave_subsection();
   }
@@ -87,6 +91,10 @@ namespace evar
       wire_elements    = prm.get_integer("Wire cross-section elements");
       crest_refinement = prm.get_double("Crest refinement");
       n_control        = prm.get_integer("Control curve points");
+      if (n_control == 0)
+        n_control = 2 * static_cast<unsigned int>(std::ceil(graft_length / graft_axial_size - 1e-9)) + 1;
+      AssertThrow(n_control >= 2,
+                  ExcMessage("Stent-graft: parameter 'Control curve points' must be 0 (resolution rule) or >= 2."));
     }
     prm.leave_subsection();
     validate();
@@ -149,8 +157,10 @@ namespace evar
   StentGraftMesh::build() const
   {
     StentGraftGeometry geo;
-    geo.limbs = limb_extents();
-    const double r = 0.5 * diameter;
+    geo.limbs            = limb_extents();
+    geo.nominal_diameter = diameter;
+    geo.graft_thickness  = graft_thickness;
+    const double r       = 0.5 * diameter;
 
     // Graft.
     CoarseMesh         graft;

@@ -27,6 +27,10 @@ namespace evar
     Centreline control_curve;
     /** Axial extent of every limb, k = 0 most proximal (the graft outer id graft_outer_limb(k)). */
     std::vector<LimbExtent> limbs;
+    /** Nominal diameter D = stent diameter = graft luminal diameter (mm). */
+    double nominal_diameter = 0.;
+    /** Modelled graft thickness (mm). */
+    double graft_thickness = 0.;
   };
 
   /**
@@ -91,6 +95,27 @@ namespace evar
       return diameter + 2. * graft_thickness;
     }
 
+    /** n_C of the control curves ('Control curve points' or the resolution rule). */
+    unsigned int
+    control_curve_points() const
+    {
+      return n_control;
+    }
+
+    /** Modelled graft thickness t (mm). */
+    double
+    graft_thickness_value() const
+    {
+      return graft_thickness;
+    }
+
+    /** Number of stent limbs. */
+    unsigned int
+    number_of_limbs() const
+    {
+      return n_limbs;
+    }
+
     /** Axial extents of the limbs (mm). */
     std::vector<LimbExtent>
     limb_extents() const;
@@ -99,7 +124,7 @@ namespace evar
     double       diameter = 25., graft_length = 102.5, graft_thickness = 0.1,
                  graft_axial_size = 0.5;
     unsigned int graft_circ = 84;
-    unsigned int n_limbs = 5, periods = 10, segments = 22, wire_elements = 2, n_control = 42;
+    unsigned int n_limbs = 5, periods = 10, segments = 22, wire_elements = 2, n_control = 0;
     double       limb_height = 16., wire_width = 0.33, wire_thickness = 0.33, end_offset = 0.5,
                  crest_refinement = 1.;
 

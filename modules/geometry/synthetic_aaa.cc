@@ -528,6 +528,7 @@ namespace evar
     geo.regions.iliac_straight   = {s0 + sac_length, length};
     geo.regions.proximal_landing = {inlet_length, s0};
     geo.regions.distal_landing   = {s0 + sac_length, s0 + sac_length + distal_landing};
+    geo.reference_diameter       = lumen_diameter;
 
     // Calcification spots: centres in ILT+wall of the ILT region.
     double ilt_begin = length, ilt_end = 0.;

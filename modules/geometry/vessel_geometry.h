@@ -53,5 +53,10 @@ namespace evar
     Centreline                         centreline;
     std::shared_ptr<const Function<3>> hounsfield;
     CentrelineRegions                  regions;
+    /**
+     * D_Ao, the healthy luminal diameter the oversizing D / D_Ao is measured
+     * against (METHOD 5: 22.5 mm for the synthetic AAA), mm; 0 if unknown.
+     */
+    double reference_diameter = 0.;
   };
 } // namespace evar

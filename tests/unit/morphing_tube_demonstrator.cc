@@ -207,7 +207,7 @@ TEST(TubeDemonstratorTest, MorphReproducesTheTubeAtStartAndKeepsElementsValid)
 {
   const auto       p = shipped_parameters();
   TubeDemonstrator demo(p);
-  Morpher          morpher = demo.make_morpher(p.morpher.n_curve_points);
+  Morpher          morpher = demo.make_morpher(p.n_curve_points);
   const auto      &X       = demo.tube().get_vertices();
   // xi = 0: the local coordinates (E9) rebuild every node (rounding of a
   // frame rotation of coordinates of size <= 1 mm: 1e-14).
