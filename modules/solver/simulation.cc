@@ -487,10 +487,24 @@ namespace evar
     const NewtonSolver newton(newton_parameters, linear_solver, timer, pcout, output.verbose);
     const auto         targets = constraint_targets(stage, t, xi);
     const auto         values  = load_values(stage, t, xi);
-    StepRecord         r       = newton.solve(*solid, targets, loads, values, scales);
-    r.time                     = t;
-    r.xi                       = xi;
-    current_load_values        = values;
+    if (fault_injection)
+      fault_injection(stage, t, false);
+    StepRecord r = newton.solve(*solid, targets, loads, values, scales);
+    if (fault_injection)
+      fault_injection(stage, t, true);
+    r.time              = t;
+    r.xi                = xi;
+    current_load_values = values;
+    // Prescribed dofs per body (owned dofs, summed over ranks).
+    std::map<types::material_id, unsigned int> count;
+    for (const auto &id : body_ids)
+      count[id.second] = 0;
+    for (const auto &n : solid->nodes)
+      if (n.owned)
+        for (unsigned int d = 0; d < 3; ++d)
+          count[n.body] += targets.count(n.dofs[d]);
+    for (const auto &c : count)
+      r.constrained_dofs[c.first] = Utilities::MPI::sum(c.second, mpi_communicator);
     return r;
   }
 
@@ -708,10 +722,51 @@ namespace evar
     return simulation->current_stage;
   }
 
+  std::vector<const Stage *>
+  SimulatorAccess::get_stages_before() const
+  {
+    const auto all = get_stages();
+    return std::vector<const Stage *>(all.begin(), all.begin() + simulation->current_stage);
+  }
+
   const Coupling<3> *
   SimulatorAccess::find_coupling(const std::string &name) const
   {
     return simulation->solid->find_coupling(name);
+  }
+
+  std::vector<std::string>
+  SimulatorAccess::get_coupling_names() const
+  {
+    return simulation->lists.couplings;
+  }
+
+  double
+  SimulatorAccess::get_result(const std::string &name, const double fallback) const
+  {
+    const auto it = simulation->published_results.find(name);
+    return it == simulation->published_results.end() ? fallback : it->second;
+  }
+
+  void
+  SimulatorAccess::set_result(const std::string &name, const double value) const
+  {
+    simulation->published_results[name] = value;
+  }
+
+  void
+  SimulatorAccess::set_coupling_active(const std::string &name, const bool active) const
+  {
+    simulation->solid->set_coupling_active(name, active);
+  }
+
+  void
+  SimulatorAccess::relabel_boundary_faces(
+    const std::function<types::boundary_id(const typename DoFHandler<3>::active_cell_iterator &,
+                                           const unsigned int,
+                                           const types::boundary_id)> &new_id) const
+  {
+    simulation->solid->relabel_boundary_faces(new_id);
   }
 
   void
@@ -720,6 +775,14 @@ namespace evar
     const std::function<Point<3>(const Node<3> &, const Point<3> &)> &new_reference) const
   {
     simulation->solid->change_reference_configuration(body, new_reference);
+  }
+
+  void
+  SimulatorAccess::displace_current_configuration(
+    const types::material_id                                                    body,
+    const std::function<Tensor<1, 3>(const Node<3> &, const Point<3> &)> &displacement) const
+  {
+    simulation->solid->displace_current_configuration(body, displacement);
   }
 
   void

@@ -139,6 +139,14 @@ namespace evar
     /** Builds the mesh instead of subsection "Mesh" when set (before setup()). */
     std::function<void(Triangulation<3> &)> mesh_builder;
 
+    /**
+     * Test hook (forcing failures): called for every attempt of a step, with
+     * the stage, the step's pseudo-time t and whether the Newton solve has
+     * run (true: it converged and nothing is recorded yet); throwing
+     * NewtonFailure makes the step fail there and be cut back.
+     */
+    std::function<void(const Stage &, double t, bool after_solve)> fault_injection;
+
     /** Test hook: called after each converged step, after the step observers. */
     std::vector<std::function<void(const StepRecord &)>> step_callbacks;
 
@@ -186,6 +194,7 @@ namespace evar
     unsigned int                       next_stage    = 0;
     std::map<types::global_dof_index, double> held_targets;
     ConvergenceScales                  scales;
+    std::map<std::string, double>      published_results;
     std::vector<StepRecord>            records;
     Timer                              wall_timer;
     bool                               is_set_up = false;

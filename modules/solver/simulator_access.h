@@ -92,9 +92,24 @@ namespace evar
     unsigned int
     get_current_stage_index() const;
 
+    /** The stages that ran before the running one, in run order. */
+    std::vector<const Stage *>
+    get_stages_before() const;
+
     /** The coupling called @p name, or null. */
     const Coupling<3> *
     find_coupling(const std::string &name) const;
+
+    /** Names of the couplings, in the order of 'Couplings'. */
+    std::vector<std::string>
+    get_coupling_names() const;
+
+    /**
+     * A result a stage published for the current step (e.g. "oversizing"),
+     * or @p fallback if none did. Results persist until overwritten.
+     */
+    double
+    get_result(const std::string &name, const double fallback) const;
     /** @} */
 
     /** @name Named operations */
@@ -108,6 +123,12 @@ namespace evar
       const types::material_id                                                body,
       const std::function<Point<3>(const Node<3> &, const Point<3> &)> &new_reference) const;
 
+    /** u += displacement(node, x) on body @p body (SolidSystem::displace_current_configuration). */
+    void
+    displace_current_configuration(
+      const types::material_id                                                    body,
+      const std::function<Tensor<1, 3>(const Node<3> &, const Point<3> &)> &displacement) const;
+
     /** MULF fold on @p bodies (SolidSystem::fold_prestress), then commit the couplings. */
     void
     fold_prestress(const std::set<types::material_id> &bodies) const;
@@ -119,6 +140,21 @@ namespace evar
      */
     StepRecord
     solve_held_step(const std::string &label) const;
+
+    /** Switch coupling @p name on or off (SolidSystem::set_coupling_active()). Collective. */
+    void
+    set_coupling_active(const std::string &name, const bool active) const;
+
+    /** New boundary ids of faces (SolidSystem::relabel_boundary_faces()). */
+    void
+    relabel_boundary_faces(
+      const std::function<types::boundary_id(const typename DoFHandler<3>::active_cell_iterator &,
+                                             const unsigned int,
+                                             const types::boundary_id)> &new_id) const;
+
+    /** Publish a named result for the observers (e.g. "oversizing"); same value on every rank. */
+    void
+    set_result(const std::string &name, const double value) const;
     /** @} */
 
   private:

@@ -12,7 +12,8 @@ namespace evar
    * Mises stress, Green-Lagrange strain, det F, material fields, coupling
    * fields) as solution.pvd with one .pvtu per output step: the initial
    * state, every 'Output interval' steps of a stage and its final state
-   * (nothing if the interval is 0).
+   * (nothing if the interval is 0); each stage's steps also as
+   * solution_<stage>.pvd.
    */
   class SolutionObserver : public StepObserver
   {
@@ -25,9 +26,10 @@ namespace evar
     }
 
     void
-    stage_start(const Stage &) override
+    stage_start(const Stage &stage) override
     {
       written_last = false;
+      series       = stage.settings().name;
     }
 
     void
@@ -51,12 +53,13 @@ namespace evar
     {
       if (get_output_interval() == 0)
         return;
-      writer->write(get_system(), get_time());
+      writer->write(get_system(), get_time(), series);
       written_last = true;
     }
 
     std::unique_ptr<OutputWriter> writer;
     bool                          written_last = false;
+    std::string                   series;
   };
 
   EVAR_REGISTER_STEP_OBSERVER(SolutionObserver,

@@ -153,6 +153,17 @@ namespace evar
     StageSettings settings_;
   };
 
+  /** The last stage of type @p StageType in @p stages (e.g. get_stages_before()), or null. */
+  template <typename StageType>
+  const StageType *
+  find_last_stage(const std::vector<const Stage *> &stages)
+  {
+    for (auto it = stages.rbegin(); it != stages.rend(); ++it)
+      if (const auto *s = dynamic_cast<const StageType *>(*it))
+        return s;
+    return nullptr;
+  }
+
   /** The registry of stage types (modules/core/plugins.h). */
   using StageList = plugins::PluginList<Stage>;
 } // namespace evar

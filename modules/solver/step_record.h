@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ namespace evar
     unsigned int cutbacks         = 0;
     /** max |u| over all nodes after the step (before a MULF fold), mm. */
     double       max_displacement = 0.;
+    /** Prescribed dofs of the step per body (material id), over all ranks. */
+    std::map<unsigned int, unsigned int> constrained_dofs;
     /** |R| of every Newton iteration. */
     std::vector<double> residual_history;
     /** Linear solver iterations of every Newton iteration. */
