@@ -5,30 +5,58 @@
 #include <modules/core/solid_system.h>
 #include <morphing/morpher.h>
 
+#include <functional>
 #include <map>
 #include <memory>
+#include <set>
 
 namespace evar
 {
   using namespace dealii;
 
   /**
-   * The morphing maps of METHOD section 2 applied to one body of the
-   * SolidSystem. A Morpher is set up from the body's locally relevant nodes
-   * (id = the node's x dof, position = its stress-free reference position).
+   * The morphing maps of METHOD section 2 applied to bodies of the
+   * SolidSystem, with one Morpher (one set of frames, one guarded target
+   * curve) over all their nodes. The Morpher is set up from the bodies'
+   * locally relevant nodes (id = the node's x dof) at the positions they
+   * have when the operator is built: their *current* positions x = X_ref + u
+   * (a map m that starts from where the body is, e.g. placement after
+   * predeformation) or their stress-free *reference* positions (a map M, e.g.
+   * predeformation and continuation, whose curve stays at C_I).
    * - map m (current configuration): add_dirichlet_targets() prescribes
    *   u = x_target - X_ref at every node still in a set A^j;
-   * - map M (reference configuration): apply_to_reference() moves the body's
-   *   stress-free reference to the morphed positions through the core's
-   *   reference-change mechanism (the current configuration stays and then
-   *   follows by equilibrium).
+   * - map M (reference configuration): apply_to_reference() moves the
+   *   bodies' stress-free reference to the morphed positions through the
+   *   core's reference-change mechanism (the current configuration stays and
+   *   then follows by equilibrium).
    * Each rank handles its locally relevant nodes; the targets depend only on
    * the curves and the node's own position, so results do not depend on the
-   * number of ranks.
+   * number of ranks. The constructor is collective (Morpher).
    */
   class MorphingOperator
   {
   public:
+    /** Which positions the Morpher starts from. */
+    enum class Positions
+    {
+      current,
+      reference
+    };
+
+    /** A reference change of one body: what SolidSystem::change_reference_configuration() takes. */
+    using ReferenceChange =
+      std::function<void(const types::material_id,
+                         const std::function<Point<3>(const Node<3> &, const Point<3> &)> &)>;
+
+    MorphingOperator(const SolidSystem<3> &             system,
+                     const std::set<types::material_id> &bodies,
+                     const Positions                     positions,
+                     const MorpherParameters &           parameters,
+                     const ControlCurve &                initial_curve,
+                     const ControlCurve &                target_curve,
+                     const MorphingSchedule &            schedule);
+
+    /** One body, starting from its reference positions, with a system this operator may change. */
     MorphingOperator(SolidSystem<3> &         system,
                      const types::material_id body,
                      const MorpherParameters &parameters,
@@ -40,9 +68,17 @@ namespace evar
     void
     add_dirichlet_targets(const double xi, std::map<types::global_dof_index, double> &targets);
 
-    /** Map M at pseudo-time xi: new stress-free reference of the body. */
+    /** Map M at pseudo-time xi: new stress-free reference of the bodies, through @p change. */
+    void
+    apply_to_reference(const double xi, const ReferenceChange &change);
+
+    /** Map M with the system given to the one-body constructor. */
     void
     apply_to_reference(const double xi);
+
+    /** Number of this rank's locally relevant nodes still in a set A^j. */
+    unsigned int
+    n_constrained_nodes() const;
 
     Morpher &
     morpher()
@@ -50,15 +86,22 @@ namespace evar
       return *morph;
     }
 
-    types::material_id
-    body() const
+    const Morpher &
+    morpher() const
     {
-      return body_id;
+      return *morph;
+    }
+
+    const std::set<types::material_id> &
+    bodies() const
+    {
+      return body_ids;
     }
 
   private:
-    SolidSystem<3> &         system;
-    const types::material_id body_id;
-    std::unique_ptr<Morpher> morph;
+    const SolidSystem<3> &             system;
+    SolidSystem<3> *                   mutable_system = nullptr;
+    const std::set<types::material_id> body_ids;
+    std::unique_ptr<Morpher>           morph;
   };
 } // namespace evar

@@ -1,0 +1,170 @@
+#include <deal.II/base/mpi.h>
+
+#include <modules/core/geometry_ids.h>
+#include <modules/core/parameter_tools.h>
+#include <morphing/placement_stage.h>
+#include <morphing/stent_graft_stage_tools.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace evar
+{
+  void
+  PlacementStage::declare_parameters(ParameterHandler &prm)
+  {
+    prm.declare_entry("Stent-graft bodies", "stent, graft", Patterns::List(Patterns::Anything()),
+                      "The bodies moved together by the map m (one Morpher).");
+    prm.declare_entry("Contact couplings", "", Patterns::List(Patterns::Anything()),
+                      "Couplings (graft outer against vessel lumen) switched on from the first step "
+                      "beyond xi = 1/2, the re-expansion; off before it in this stage.");
+    prm.declare_entry("Crimped diameter", "0", Patterns::Double(0.),
+                      "D0 (mm): the SG is crimped by (D - D0)/2 in radius before it moves onto C_T "
+                      "(METHOD 4.3). 0: the crimp that brings the SG's outer surface to 80 % of the "
+                      "narrowest lumen diameter over the landing span.");
+    prm.declare_entry("Proximal landing position", "-1", Patterns::Double(),
+                      "Arc length (mm) along the vessel centreline (from its first point) where the "
+                      "SG's proximal end lands; C_T is the centreline from there over the SG length. "
+                      "Negative: the start of the model's proximal landing zone.");
+    prm.declare_entry("Minimum clearance", "0.5", Patterns::Double(0.),
+                      "Smallest radial gap (mm) between the crimped SG and the lumen over the landing "
+                      "span; a smaller one stops the run before the first step. Range: >= 0.");
+    prm.enter_subsection("Morphing");
+    stent_graft::declare_morpher_parameters(prm);
+    prm.leave_subsection();
+  }
+
+  void
+  PlacementStage::parse_parameters(ParameterHandler &prm)
+  {
+    body_names        = get_names(prm, "Stent-graft bodies");
+    contact_names     = get_names(prm, "Contact couplings");
+    crimped_diameter  = prm.get_double("Crimped diameter");
+    landing           = prm.get_double("Proximal landing position");
+    minimum_clearance = prm.get_double("Minimum clearance");
+    prm.enter_subsection("Morphing");
+    morpher_parameters.parse_parameters(prm);
+    prm.leave_subsection();
+  }
+
+  void
+  PlacementStage::check_prerequisites(const std::vector<const Stage *> &) const
+  {}
+
+  void
+  PlacementStage::start()
+  {
+    const std::string name = "Stage " + settings().name;
+    const auto &      geo  = stent_graft::model_geometry(get_model_geometry(), settings().name);
+    const auto        couplings = get_coupling_names();
+    for (const auto &c : contact_names)
+      {
+        AssertThrow(std::find(couplings.begin(), couplings.end(), c) != couplings.end(),
+                    ExcMessage(name + "/Contact couplings: '" + c + "' is not one of the 'Couplings'."));
+        set_coupling_active(c, false);
+      }
+    contact_on = false;
+    diameter   = geo.stent_graft.nominal_diameter;
+    if (landing < 0.)
+      landing = stent_graft::default_landing_position(geo);
+    const ControlCurve c_i = stent_graft::initial_curve(geo);
+    c_t                    = stent_graft::target_curve(geo, landing, name + "/Proximal landing position");
+    const auto bodies =
+      stent_graft::body_ids(body_names, get_body_names(), [this](const std::string &n) { return get_body_id(n); },
+                            name + "/Stent-graft bodies");
+
+    // Largest SG radius about C_I per curve point (at the stage start), and the lumen about C_T.
+    MorphingOperator probe(get_system(), bodies, MorphingOperator::Positions::current, morpher_parameters, c_i, c_i,
+                           MorphingSchedule());
+    const std::vector<double> r_sg     = probe.morpher().max_radius();
+    const std::vector<double> r_lumen  = stent_graft::lumen_radius_along(get_system(), c_t, parse_surfaces("vessel lumen", name));
+    const double              r_sg_max = *std::max_element(r_sg.begin(), r_sg.end());
+    double                    r_lumen_min = std::numeric_limits<double>::infinity();
+    for (const double r : r_lumen)
+      r_lumen_min = std::min(r_lumen_min, r);
+    AssertThrow(std::isfinite(r_lumen_min),
+                ExcMessage(name + ": no vessel lumen node lies along C_T: check 'Proximal landing position'."));
+    if (crimped_diameter == 0.)
+      crimped_diameter = diameter - 2. * (r_sg_max - 0.8 * r_lumen_min);
+    AssertThrow(crimped_diameter > 0. && crimped_diameter < diameter,
+                ExcMessage(name + "/Crimped diameter: D0 = " + std::to_string(crimped_diameter) +
+                           " mm must lie between 0 and the nominal diameter D = " + std::to_string(diameter) +
+                           " mm."));
+    const double crimp = 0.5 * (diameter - crimped_diameter);
+    double       worst = std::numeric_limits<double>::infinity();
+    unsigned int where = 0;
+    for (unsigned int j = 0; j < r_sg.size(); ++j)
+      if (r_sg[j] > 0. && r_lumen[j] - (r_sg[j] - crimp) < worst)
+        {
+          worst = r_lumen[j] - (r_sg[j] - crimp);
+          where = j;
+        }
+    std::ostringstream msg;
+    msg << std::setprecision(6) << "D0 = " << crimped_diameter << " mm: smallest clearance between the crimped SG and "
+        << "the lumen " << worst << " mm at arc length " << c_t.arc_length(where) << " mm of C_T (lumen radius "
+        << r_lumen[where] << " mm, crimped SG radius " << r_sg[where] - crimp << " mm)";
+    get_pcout() << "  placement: C_T from arc length " << landing << " mm, " << c_t.n_points() << " points; "
+                << msg.str() << std::endl;
+    AssertThrow(worst >= minimum_clearance,
+                ExcMessage(name + "/Crimped diameter: the crimped SG does not clear the lumen over the landing span "
+                                  "by 'Minimum clearance' (" +
+                           std::to_string(minimum_clearance) + " mm): " + msg.str() + "."));
+
+    std::ostringstream constants;
+    constants << std::setprecision(17) << "D=" << diameter << ", D0=" << crimped_diameter;
+    morphing = std::make_unique<MorphingOperator>(
+      get_system(), bodies, MorphingOperator::Positions::current, morpher_parameters, c_i, c_t,
+      MorphingSchedule("min(2*xi, 1)", "xi < 0.5 ? -xi*(D - D0) : (xi - 1)*(D - D0)", "0", constants.str()));
+  }
+
+  std::any
+  PlacementStage::save_state() const
+  {
+    return std::make_pair(morphing->morpher().state(), contact_on);
+  }
+
+  void
+  PlacementStage::restore_state(const std::any &state)
+  {
+    const auto &s = std::any_cast<const std::pair<Morpher::State, bool> &>(state);
+    morphing->morpher().restore(s.first);
+    // A failed first step of the re-expansion: switch contact off again so
+    // that the retry switches it on from the state it starts from.
+    if (contact_on && !s.second)
+      for (const auto &c : contact_names)
+        set_coupling_active(c, false);
+    contact_on = s.second;
+  }
+
+  void
+  PlacementStage::before_step(const double xi)
+  {
+    if (!contact_on && xi > 0.5 + 1e-12)
+      {
+        for (const auto &c : contact_names)
+          set_coupling_active(c, true);
+        contact_on = true;
+      }
+  }
+
+  void
+  PlacementStage::add_constraints(const double xi, std::map<types::global_dof_index, double> &targets)
+  {
+    morphing->add_dirichlet_targets(xi, targets);
+  }
+
+  void
+  PlacementStage::end()
+  {
+    if (!contact_on)
+      for (const auto &c : contact_names)
+        set_coupling_active(c, true);
+  }
+
+  EVAR_REGISTER_STAGE(PlacementStage,
+                      "placement",
+                      "SG placement (METHOD 4.3): map m on the stent-graft, crimped to D0 while it moves from C_I "
+                      "onto C_T (xi < 1/2), re-expanded with contact (xi >= 1/2); every SG node prescribed.")
+} // namespace evar
