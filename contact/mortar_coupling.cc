@@ -623,6 +623,7 @@ namespace evar
       // Mortar integrals of every pair that overlaps, with derivatives by
       // the pair's coordinates.
       std::vector<PairIntegrals<PairAD>> integrals(pair_list.size());
+      unprojected_pairs = 0;
       for (unsigned int k = 0; k < pair_list.size(); ++k)
         {
           const SurfaceFace &s = slave_faces[pair_list[k].first];
@@ -645,13 +646,15 @@ namespace evar
             }
           catch (const std::exception &e)
             {
-              // Not collective: report, and let the system cut the step back.
-              std::cerr << "Mortar contact '" << name << "': no mortar segments for the slave face with "
-                        << "vertices " << s.x[0] << "; " << s.x[1] << "; " << s.x[2] << "; " << s.x[3]
-                        << " and the master face " << m.x[0] << "; " << m.x[1] << "; " << m.x[2] << "; "
-                        << m.x[3] << " (badly distorted faces in this Newton iterate?): " << e.what()
-                        << std::endl;
-              return false;
+              // A candidate pair whose integration points do not project
+              // along the slave normal onto the master face (faces far
+              // apart or at a steep angle, e.g. a crimped SG in a bent
+              // neck when contact is switched on) has no mortar segment:
+              // it does not touch. Faces that do touch project.
+              integrals[k]         = PairIntegrals<PairAD>();
+              integrals[k].overlap = false;
+              ++unprojected_pairs;
+              (void)e;
             }
         }
 
@@ -884,6 +887,9 @@ namespace evar
       out << "contact, " << Utilities::MPI::sum(contact_points.size(), comm) << " active points ("
           << Utilities::MPI::sum(n_slip, comm) << " slipping), max penetration "
           << max_penetration(comm) << " mm, normal force " << normal_force({}, comm) << " N";
+      const unsigned int n_unprojected = Utilities::MPI::sum(unprojected_pairs, comm);
+      if (n_unprojected > 0)
+        out << "; " << n_unprojected << " candidate pairs did not project (not touching)";
       return out.str();
     }
 
