@@ -133,7 +133,9 @@ namespace evar
             if (verbose)
               {
                 std::string what = "residual grew";
-                if (!ok)
+                if (!ok && s.inverted_bodies().empty())
+                  what = "a coupling could not be evaluated";
+                else if (!ok)
                   {
                     what = "element inverted in";
                     for (const auto b : s.inverted_bodies())
@@ -150,6 +152,9 @@ namespace evar
             std::string bodies;
             for (const auto b : s.inverted_bodies())
               bodies += (bodies.empty() ? "" : ", ") + s.body(b).name;
+            if (bodies.empty())
+              throw NewtonFailure("a coupling could not be evaluated in Newton iteration " + std::to_string(it) +
+                                  " (its message above names it)");
             throw NewtonFailure("an element inverted (det F <= 0) in Newton iteration " + std::to_string(it) +
                                 " (in body " + bodies + ")");
           }

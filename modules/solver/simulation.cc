@@ -191,6 +191,11 @@ namespace evar
     prm.declare_entry("Held bodies", "", Patterns::List(Patterns::Anything()),
                       "Bodies whose every displacement dof keeps, through the stage, the value it "
                       "has at the stage start (e.g. the stent-graft during vessel prestressing).");
+    prm.declare_entry("Residual growth limit", "0", Patterns::Double(0.),
+                      "The stage's own 'Nonlinear solver/Residual growth limit' (the step-length "
+                      "control of Newton); 0: that one. A thin free body (the graft in predeformation) "
+                      "needs a tight one (2); contact stages converge faster with a loose one. "
+                      "Dimensionless. Range: 0 or >= 1.");
   }
 
   void
@@ -221,7 +226,11 @@ namespace evar
                     ExcMessage("Stage " + stage_name + "/Load values: load '" + load + "' is set twice."));
         load_values[load] = Utilities::trim(pair.substr(colon + 1));
       }
-    held_bodies = get_names(prm, "Held bodies");
+    held_bodies           = get_names(prm, "Held bodies");
+    residual_growth_limit = prm.get_double("Residual growth limit");
+    AssertThrow(residual_growth_limit == 0. || residual_growth_limit >= 1.,
+                ExcMessage("Stage " + stage_name + "/Residual growth limit: 0 or at least 1, got " +
+                           prm.get("Residual growth limit") + "."));
   }
 
   Simulation::Simulation(const MPI_Comm comm, const std::string &source, const bool is_text)
@@ -484,7 +493,10 @@ namespace evar
   StepRecord
   Simulation::solve(Stage &stage, const double t, const double xi)
   {
-    const NewtonSolver newton(newton_parameters, linear_solver, timer, pcout, output.verbose);
+    NewtonParameters stage_newton = newton_parameters;
+    if (stage.settings().residual_growth_limit > 0.)
+      stage_newton.residual_growth_limit = stage.settings().residual_growth_limit;
+    const NewtonSolver newton(stage_newton, linear_solver, timer, pcout, output.verbose);
     const auto         targets = constraint_targets(stage, t, xi);
     const auto         values  = load_values(stage, t, xi);
     if (fault_injection)

@@ -36,6 +36,8 @@ namespace evar
     std::map<std::string, std::string> load_values;
     /** Bodies whose every dof keeps the value it has at the stage start. */
     std::vector<std::string> held_bodies;
+    /** The Newton step-length control of this stage; 0: 'Nonlinear solver/Residual growth limit'. */
+    double residual_growth_limit = 0.;
 
     static void
     declare_parameters(ParameterHandler &prm);
