@@ -145,3 +145,23 @@ endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cases.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/morphing_cases.cmake OPTIONAL)
+
+# The staged EVAR pipeline (tests/pipeline/evar_pipeline.cc): one ctest test
+# per gtest case, each under two minutes. The 1-rank six-stage run writes the
+# results and the stent diameter profile that the 2-rank run and the direct run
+# compare with; the cutback test after a solve writes the state that the one
+# before any change compares with.
+evar_add_gtest_executable(${CMAKE_CURRENT_SOURCE_DIR}/pipeline/evar_pipeline.cc)
+function(evar_add_pipeline_test name filter np)
+  add_test(NAME evar_pipeline.${name}.mpirun=${np}
+    COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe $<TARGET_FILE:evar_pipeline>
+            --gtest_filter=EvarPipeline.${filter}
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  set_tests_properties(evar_pipeline.${name}.mpirun=${np} PROPERTIES LABELS "mpi;pipeline"
+    ENVIRONMENT "${EVAR_MPI_ENV}" PROCESSORS ${np} TIMEOUT 600 ${ARGN})
+endfunction()
+evar_add_pipeline_test(six_stages SixStagesOnOneAndTwoRanks 1 FIXTURES_SETUP evar_pipeline_serial)
+evar_add_pipeline_test(six_stages SixStagesOnOneAndTwoRanks 2 FIXTURES_REQUIRED evar_pipeline_serial)
+evar_add_pipeline_test(direct ContinuationMatchesDirectRun 1 FIXTURES_REQUIRED evar_pipeline_serial)
+evar_add_pipeline_test(cutback_after CutbackAfterASolve 1 FIXTURES_SETUP evar_pipeline_cutback)
+evar_add_pipeline_test(cutback_before CutbackBeforeAnyChange 1 FIXTURES_REQUIRED evar_pipeline_cutback)

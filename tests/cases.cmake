@@ -16,6 +16,12 @@ evar_add_bad_input(misspelled_parameter "Outter radius;misspelled_parameter.prm;
 evar_add_bad_input(out_of_range "Maximum cutbacks;-3;out_of_range.prm")
 evar_add_bad_input(missing_mesh_file "does_not_exist.msh;Mesh/File name")
 evar_add_bad_input(inverting_load "cutback 3;inverted;after 3 cutbacks;last converged state")
+# The EVAR stages check their input before the first step (tests/bad_input/*.prm from prm/sg_in_tube.prm).
+evar_add_bad_input(landing_outside_vessel "Stage placement/Proximal landing position = 35;outside the vessel")
+evar_add_bad_input(crimp_does_not_clear
+  "Stage placement/Crimped diameter: the crimped SG does not clear the lumen;smallest clearance.*at arc length")
+evar_add_bad_input(oversizing_cuts_sac "Stage continuation/Final oversizing = 0.5;would cut the sac lumen or the ILT")
+evar_add_bad_input(deployment_before_placement "Stage deployment .deployment. needs a placement stage before it")
 add_test(NAME bad_input_missing_parameter_file
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh "no_such_case.prm;Cannot open"
           $<TARGET_FILE:evar> no_such_case.prm)
