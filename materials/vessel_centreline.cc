@@ -9,35 +9,15 @@
 namespace evar
 {
   VesselCentreline::VesselCentreline(std::vector<Point<3>> points_in, std::vector<double> diameters_in)
-    : points(std::move(points_in))
+    : curve(std::move(points_in), "Vessel centreline")
     , diameters(std::move(diameters_in))
   {
-    const unsigned int n = points.size();
-    AssertThrow(n >= 2,
-                ExcMessage("A vessel centreline needs at least two points, got " +
-                           std::to_string(n) + "."));
+    const unsigned int n = curve.n_points();
     AssertThrow(diameters.empty() || diameters.size() == n,
                 ExcMessage("Vessel centreline: " + std::to_string(diameters.size()) +
                            " diameters for " + std::to_string(n) + " points."));
     for (const double d : diameters)
       AssertThrow(d > 0., ExcMessage("Vessel centreline: every diameter must be > 0 mm."));
-    double length = 0.;
-    for (unsigned int j = 0; j + 1 < n; ++j)
-      length += points[j].distance(points[j + 1]);
-    for (unsigned int j = 0; j + 1 < n; ++j)
-      AssertThrow(points[j].distance(points[j + 1]) > 1e-12 * length,
-                  ExcMessage("Vessel centreline: points " + std::to_string(j) + " and " +
-                             std::to_string(j + 1) + " coincide."));
-    // (E6): central differences, one-sided at the ends.
-    vertex_tangents.resize(n);
-    for (unsigned int j = 0; j < n; ++j)
-      {
-        const Tensor<1, 3> d = points[std::min(j + 1, n - 1)] - points[j > 0 ? j - 1 : 0];
-        AssertThrow(d.norm() > 0.,
-                    ExcMessage("Vessel centreline: the tangent at point " + std::to_string(j) +
-                               " is undefined (the curve folds back onto itself)."));
-        vertex_tangents[j] = d / d.norm();
-      }
   }
 
   VesselCentreline
@@ -54,32 +34,21 @@ namespace evar
   VesselCentreline::Frame
   VesselCentreline::frame(const Point<3> &X) const
   {
-    Frame  f;
-    double best = std::numeric_limits<double>::max();
-    for (unsigned int k = 0; k + 1 < points.size(); ++k)
-      {
-        const Tensor<1, 3> d  = points[k + 1] - points[k];
-        const double       s  = std::clamp(((X - points[k]) * d) / d.norm_square(), 0., 1.);
-        const Point<3>     P  = points[k] + s * d;
-        const double       r2 = (X - P).norm_square();
-        if (r2 < best)
-          {
-            best            = r2;
-            f.nearest_point = P;
-            f.segment       = k;
-            f.s             = s;
-          }
-      }
-    f.distance = std::sqrt(best);
+    const Polyline::Projection p = curve.project(X);
+    Frame                      f;
+    f.nearest_point = p.point;
+    f.segment       = p.segment;
+    f.s             = p.fraction;
+    f.distance      = p.distance;
     const Tensor<1, 3> t =
-      (1. - f.s) * vertex_tangents[f.segment] + f.s * vertex_tangents[f.segment + 1];
+      (1. - f.s) * curve.tangent(f.segment) + f.s * curve.tangent(f.segment + 1);
     AssertThrow(t.norm() > 1e-12,
                 ExcMessage("Vessel centreline: tangent undefined on segment " +
                            std::to_string(f.segment) + " (the curve reverses direction)."));
     f.tangent              = t / t.norm();
     const Tensor<1, 3> r   = X - f.nearest_point;
     const Tensor<1, 3> r_p = r - (r * f.tangent) * f.tangent;
-    const double scale = std::max(1., points.front().distance(points.back()));
+    const double scale = std::max(1., curve.points().front().distance(curve.points().back()));
     AssertThrow(r_p.norm() > 1e-10 * scale,
                 ExcMessage("Point (" + std::to_string(X[0]) + ", " + std::to_string(X[1]) + ", " +
                            std::to_string(X[2]) +
@@ -106,6 +75,7 @@ namespace evar
     AssertThrow(length > 0., ExcMessage("Proximal length for d_AA must be > 0 mm."));
     // Trapezoidal mean of the piecewise-linear diameter over arc length [0, length].
     double integral = 0., s = 0.;
+    const auto &points = curve.points();
     for (unsigned int k = 0; k + 1 < points.size() && s < length; ++k)
       {
         const double h   = points[k].distance(points[k + 1]);

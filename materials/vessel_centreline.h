@@ -3,6 +3,8 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <modules/geometry/polyline.h>
+
 #include <string>
 #include <vector>
 
@@ -18,6 +20,8 @@ namespace evar
    * linearly interpolated along the segment and normalised, so the frame is
    * continuous across vertices), the radial direction e_r (X - P made
    * orthogonal to t) and the circumferential direction e_theta = t x e_r.
+   * The polyline, its tangents and the nearest-point search are those of
+   * Polyline (modules/geometry/polyline.h).
    */
   class VesselCentreline
   {
@@ -72,12 +76,11 @@ namespace evar
     const std::vector<Point<3>> &
     get_points() const
     {
-      return points;
+      return curve.points();
     }
 
   private:
-    std::vector<Point<3>>     points;
-    std::vector<double>       diameters;
-    std::vector<Tensor<1, 3>> vertex_tangents;
+    Polyline            curve;
+    std::vector<double> diameters;
   };
 } // namespace evar

@@ -21,6 +21,7 @@ evar_add_library(modules
   geometry/mesh_generator.cc
   geometry/mesh_statistics.cc
   geometry/model_geometry.cc
+  geometry/polyline.cc
   geometry/stent_graft_mesh.cc
   geometry/synthetic_aaa.cc
   solver/equilibrium_stage.cc

@@ -10,25 +10,8 @@
 namespace evar
 {
   ControlCurve::ControlCurve(std::vector<Point<3>> points)
-    : points_(std::move(points))
-  {
-    AssertThrow(points_.size() >= 2,
-                ExcMessage("A control curve needs at least two points; got " +
-                           std::to_string(points_.size()) + "."));
-    arc_length_.resize(points_.size());
-    arc_length_[0] = 0.;
-    for (unsigned int j = 1; j < points_.size(); ++j)
-      {
-        const double ds = points_[j].distance(points_[j - 1]);
-        AssertThrow(ds > 0.,
-                    ExcMessage(
-                      "Control curve: points " + std::to_string(j - 1) +
-                      " and " + std::to_string(j) +
-                      " are identical; the tangent (E6) is undefined "
-                      "there. Remove duplicate points from the curve."));
-        arc_length_[j] = arc_length_[j - 1] + ds;
-      }
-  }
+    : curve_(std::move(points), "Control curve")
+  {}
 
 
 
@@ -142,17 +125,7 @@ namespace evar
                 ExcMessage("Arc length " + std::to_string(s) +
                            " mm outside the control curve [0, " +
                            std::to_string(L) + "] mm."));
-    if (s <= 0.)
-      return points_.front();
-    if (s >= L)
-      return points_.back();
-    // First point with arc length > s; the segment is [k-1, k].
-    const auto it = std::upper_bound(arc_length_.begin(), arc_length_.end(), s);
-    const unsigned int k =
-      std::min<std::size_t>(it - arc_length_.begin(), points_.size() - 1);
-    const double a =
-      (s - arc_length_[k - 1]) / (arc_length_[k] - arc_length_[k - 1]);
-    return Point<3>((1. - a) * points_[k - 1] + a * points_[k]);
+    return curve_.point_at(s);
   }
 
 
@@ -170,25 +143,7 @@ namespace evar
                           const double       sub_length,
                           const unsigned int n_points) const
   {
-    AssertThrow(n_points >= 2,
-                ExcMessage("A control curve needs at least two points; " +
-                           std::to_string(n_points) + " requested."));
-    AssertThrow(sub_length > 0.,
-                ExcMessage("Sub-curve length must be positive (mm)."));
-    const double L   = length();
-    const double tol = 1e-12 * std::max(1., L);
-    AssertThrow(start >= -tol && start + sub_length <= L + tol,
-                ExcMessage("Sub-curve [" + std::to_string(start) + ", " +
-                           std::to_string(start + sub_length) +
-                           "] mm does not fit into the control curve of "
-                           "length " +
-                           std::to_string(L) +
-                           " mm. Check the landing position and the SG "
-                           "length."));
-    std::vector<Point<3>> p(n_points);
-    for (unsigned int k = 0; k < n_points; ++k)
-      p[k] = value(std::min(L, start + sub_length * k / (n_points - 1.)));
-    return ControlCurve(p);
+    return ControlCurve(curve_.equidistant_points(start, sub_length, n_points));
   }
 
 

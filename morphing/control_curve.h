@@ -3,6 +3,8 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <modules/geometry/polyline.h>
+
 #include <string>
 #include <vector>
 
@@ -17,7 +19,9 @@ namespace evar
    * undefined otherwise); the constructor checks it.
    *
    * The arc-length parameter s_j is the cumulative length of the polyline up
-   * to point j, s_0 = 0, s_{n_C-1} = length().
+   * to point j, s_0 = 0, s_{n_C-1} = length(). Points, arc lengths,
+   * tangents and interpolation are those of Polyline
+   * (modules/geometry/polyline.h), shared with the centrelines.
    */
   class ControlCurve
   {
@@ -26,7 +30,7 @@ namespace evar
 
     /**
      * A curve through @p points (at least two, no two identical consecutive
-     * points; an error names the offending index).
+     * points, no fold x^{j+1} = x^{j-1}; an error names the offending index).
      */
     explicit ControlCurve(std::vector<Point<3>> points);
 
@@ -45,42 +49,49 @@ namespace evar
     unsigned int
     n_points() const
     {
-      return points_.size();
+      return curve_.n_points();
     }
 
     /** The point x_C^j, mm. */
     const Point<3> &
     point(const unsigned int j) const
     {
-      return points_[j];
+      return curve_.point(j);
     }
 
     /** All points x_C^j, mm. */
     const std::vector<Point<3>> &
     points() const
     {
-      return points_;
+      return curve_.points();
     }
 
     /** Length of the polyline, mm. */
     double
     length() const
     {
-      return arc_length_.empty() ? 0. : arc_length_.back();
+      return curve_.length();
     }
 
     /** Arc-length parameter s_j of point j, mm. */
     double
     arc_length(const unsigned int j) const
     {
-      return arc_length_[j];
+      return curve_.arc_length(j);
     }
 
     /** All arc-length parameters s_j, mm. */
     const std::vector<double> &
     arc_lengths() const
     {
-      return arc_length_;
+      return curve_.arc_lengths();
+    }
+
+    /** The unit tangents t^j (E6) at all points. */
+    const std::vector<Tensor<1, 3>> &
+    tangents() const
+    {
+      return curve_.tangents();
     }
 
     /**
@@ -109,8 +120,7 @@ namespace evar
               const unsigned int n_points) const;
 
   private:
-    std::vector<Point<3>> points_;
-    std::vector<double>   arc_length_;
+    Polyline curve_;
   };
 
   /**

@@ -2,6 +2,8 @@
 
 #include <deal.II/base/tensor.h>
 
+#include <modules/geometry/polyline.h>
+
 #include <morphing/control_curve.h>
 
 #include <vector>
@@ -10,55 +12,15 @@ namespace evar
 {
   using namespace dealii;
 
-  /**
-   * An orthonormal frame (t, n, b) at a control-curve point: unit tangent t,
-   * normal n and binormal b = t x n (right-handed). In a rotation-minimising
-   * frame n and b are not the Frenet normal and binormal; they do not rotate
-   * about t along the curve.
-   */
-  struct CurveFrame
-  {
-    Tensor<1, 3> tangent;
-    Tensor<1, 3> normal;
-    Tensor<1, 3> binormal;
-  };
-
-  /**
-   * Unit tangents of a polyline (E6): t^j = (x^{j+1} - x^{j-1}) /
-   * |x^{j+1} - x^{j-1}|, one-sided (the edge direction) at the two ends.
-   * Throws if x^{j+1} = x^{j-1} (a cusp: the curve folds back on itself).
-   */
-  std::vector<Tensor<1, 3>>
-  curve_tangents(const std::vector<Point<3>> &points);
-
-  /**
-   * A freely chosen orthonormal frame with tangent @p tangent (the frame at
-   * the first point, E7): the normal is @p normal_hint with its tangential
-   * part removed, normalised. If the hint is (nearly) parallel to the
-   * tangent (its normal part below 1e-6 of its length) or zero, the
-   * coordinate axis least aligned with the tangent is used instead (ties:
-   * lowest axis index), so the result is always well defined.
-   */
-  CurveFrame
-  initial_frame(const Tensor<1, 3> &tangent, const Tensor<1, 3> &normal_hint);
-
-  /**
-   * One step of the discrete rotation-minimising transport (Bloomenthal,
-   * E7/E8): given the frame @p previous and the new unit tangent @p tangent,
-   * n = (b_prev x t)/|b_prev x t|, b = (t x n)/|t x n|.
-   * If b_prev is (nearly) parallel to t (|b_prev x t| < 1e-8; only when the
-   * tangent turns by about 90 degrees in one step) the projection is
-   * undefined and the previous frame is instead rotated by the minimal
-   * rotation taking t_prev to t (also rotation-minimising).
-   */
-  CurveFrame
-  transport_frame(const CurveFrame &previous, const Tensor<1, 3> &tangent);
+  // CurveFrame, curve_tangents() (E6), initial_frame(), transport_frame()
+  // (E7/E8) and rotation_minimising_frames() of a tangent list are those of
+  // modules/geometry/polyline.h, shared with the centrelines.
 
   /**
    * Discrete rotation-minimising frames along @p curve (E6, E7): the frame at
    * point 0 is @p first (its tangent must be the tangent (E6) of the curve at
    * point 0, checked to 1e-10), the others follow by transport_frame() from
-   * their predecessor.
+   * their predecessor (rotation_minimising_frames() of the curve's tangents).
    */
   std::vector<CurveFrame>
   rotation_minimising_frames(const ControlCurve &curve,

@@ -3,6 +3,8 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <modules/geometry/polyline.h>
+
 #include <string>
 #include <vector>
 
@@ -13,9 +15,11 @@ namespace evar
   /**
    * A discrete centreline: ordered points x_C^j (mm, j = 0 proximal), their
    * arc length and discrete rotation-minimising frames (METHOD (E6), (E7);
-   * the first normal is the unit vector closest to @p first_normal_hint
-   * orthogonal to t^0). Used for the vessel centreline (C_T is cut from it)
-   * and for the straight SG centreline C_I.
+   * the first frame is initial_frame(t^0, @p first_normal_hint): the unit
+   * vector closest to the hint orthogonal to t^0). Used for the vessel
+   * centreline (C_T is cut from it) and for the straight SG centreline C_I.
+   * Points, arc lengths, tangents and frames are those of Polyline
+   * (modules/geometry/polyline.h).
    */
   class Centreline
   {
@@ -29,47 +33,54 @@ namespace evar
     unsigned int
     size() const
     {
-      return points.size();
+      return curve.n_points();
     }
 
     const std::vector<Point<3>> &
     get_points() const
     {
-      return points;
+      return curve.points();
     }
 
     /** Arc length s^j (mm) from the first point. */
     double
     arc_length(const unsigned int j) const
     {
-      return s[j];
+      return curve.arc_length(j);
     }
 
     double
     length() const
     {
-      return s.back();
+      return curve.length();
     }
 
     /** Unit tangent t^j (E6). */
     const Tensor<1, 3> &
     tangent(const unsigned int j) const
     {
-      return t[j];
+      return curve.tangent(j);
     }
 
     /** Unit normal n^j (E7). */
     const Tensor<1, 3> &
     normal(const unsigned int j) const
     {
-      return n[j];
+      return frames[j].normal;
     }
 
     /** Unit binormal b^j = t^j x n^j (E7). */
     const Tensor<1, 3> &
     binormal(const unsigned int j) const
     {
-      return b[j];
+      return frames[j].binormal;
+    }
+
+    /** The polyline (points, arc lengths, tangents). */
+    const Polyline &
+    polyline() const
+    {
+      return curve;
     }
 
     /**
@@ -83,7 +94,7 @@ namespace evar
 
     /**
      * Point at arc length @p s (mm) on the polyline (linear between points,
-     * clamped to the ends).
+     * clamped to the ends; Polyline::point_at()).
      */
     Point<3>
     point_at(const double s) const;
@@ -112,9 +123,8 @@ namespace evar
     read_csv(const std::string &filename);
 
   private:
-    Tensor<1, 3>              hint;
-    std::vector<Point<3>>     points;
-    std::vector<double>       s;
-    std::vector<Tensor<1, 3>> t, n, b;
+    Tensor<1, 3>            hint;
+    Polyline                curve;
+    std::vector<CurveFrame> frames;
   };
 } // namespace evar
