@@ -7,7 +7,6 @@ evar_add_library(materials
   gasser_ilt.cc
   holzapfel_gasser_ogden.cc
   material_field_providers.cc
-  point_csv.cc
   raghavan_vorp.cc
   vessel_centreline.cc
 )

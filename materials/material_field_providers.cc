@@ -1,6 +1,7 @@
+#include <modules/core/point_csv.h>
+
 #include <materials/cosine_ramp.h>
 #include <materials/material_field_providers.h>
-#include <materials/point_csv.h>
 
 #include <boost/geometry/index/rtree.hpp>
 

@@ -1,6 +1,7 @@
 #include <deal.II/base/exceptions.h>
 
-#include <materials/point_csv.h>
+#include <modules/core/point_csv.h>
+
 #include <materials/vessel_centreline.h>
 
 #include <algorithm>

@@ -45,9 +45,10 @@ namespace evar
     VesselCentreline(std::vector<Point<3>> points, std::vector<double> diameters = {});
 
     /**
-     * Read a centreline from a CSV file: one point per line, "x,y,z" or
+     * Read a centreline from a CSV file (read_point_csv(),
+     * modules/core/point_csv.h): one point per line, "x,y,z" or
      * "x,y,z,diameter" (mm), all lines alike; '#' starts a comment line, a
-     * first line starting with a letter is a header.
+     * first line without numbers is a header.
      */
     static VesselCentreline
     read_csv(const std::string &filename);

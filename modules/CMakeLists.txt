@@ -9,6 +9,7 @@ evar_add_library(modules
   core/material_law.cc
   core/output_writer.cc
   core/parameter_tools.cc
+  core/point_csv.cc
   core/solid_system.cc
   elements/displacement_kernel.cc
   elements/eas_kernel.cc

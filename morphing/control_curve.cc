@@ -1,11 +1,11 @@
 #include <deal.II/base/exceptions.h>
 
+#include <modules/core/point_csv.h>
+
 #include <morphing/control_curve.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 namespace evar
 {
@@ -15,103 +15,22 @@ namespace evar
 
 
 
-  namespace
-  {
-    // Splits a data line at commas, semicolons and white space.
-    std::vector<std::string>
-    split_fields(const std::string &line)
-    {
-      std::string s = line;
-      std::replace(s.begin(), s.end(), ',', ' ');
-      std::replace(s.begin(), s.end(), ';', ' ');
-      std::replace(s.begin(), s.end(), '\t', ' ');
-      std::istringstream       in(s);
-      std::vector<std::string> fields;
-      std::string              f;
-      while (in >> f)
-        fields.push_back(f);
-      return fields;
-    }
-
-    bool
-    parse_double(const std::string &field, double &value)
-    {
-      try
-        {
-          std::size_t pos = 0;
-          value           = std::stod(field, &pos);
-          return pos == field.size() && std::isfinite(value);
-        }
-      catch (...)
-        {
-          return false;
-        }
-    }
-  } // namespace
-
-
-
   ControlCurve
   ControlCurve::read_csv(const std::string &filename,
                          const unsigned int n_points)
   {
-    std::ifstream in(filename);
-    AssertThrow(in,
-                ExcMessage("Control curve file <" + filename +
-                           "> cannot be opened (missing or not readable). "
-                           "Check the file name in the parameter file."));
-    std::vector<Point<3>> points;
-    std::string           line;
-    unsigned int          line_number   = 0;
-    bool                  seen_anything = false;
-    while (std::getline(in, line))
-      {
-        ++line_number;
-        const auto first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos || line[first] == '#')
-          continue;
-        const auto fields = split_fields(line);
-        double     x[3];
-        const bool numeric =
-          fields.size() == 3 && parse_double(fields[0], x[0]) &&
-          parse_double(fields[1], x[1]) && parse_double(fields[2], x[2]);
-        if (!numeric && !seen_anything)
-          {
-            // A header line: allowed once, as the first non-comment line,
-            // and only if none of its fields is a number.
-            double dummy;
-            bool   any_number = false;
-            for (const auto &f : fields)
-              any_number = any_number || parse_double(f, dummy);
-            AssertThrow(!any_number,
-                        ExcMessage("Control curve file <" + filename +
-                                   ">, line " + std::to_string(line_number) +
-                                   ": expected three numbers x, y, z (mm), "
-                                   "got <" +
-                                   line + ">."));
-            seen_anything = true;
-            continue;
-          }
-        seen_anything = true;
-        AssertThrow(numeric,
-                    ExcMessage("Control curve file <" + filename + ">, line " +
-                               std::to_string(line_number) +
-                               ": expected three numbers x, y, z (mm), got <" +
-                               line + ">."));
-        const Point<3> p(x[0], x[1], x[2]);
-        AssertThrow(points.empty() || p.distance(points.back()) > 0.,
-                    ExcMessage("Control curve file <" + filename + ">, line " +
-                               std::to_string(line_number) +
-                               ": point identical to the previous one; the "
-                               "tangent is undefined there. Remove the "
-                               "duplicate."));
-        points.push_back(p);
-      }
-    AssertThrow(points.size() >= 2,
-                ExcMessage("Control curve file <" + filename + "> holds " +
-                           std::to_string(points.size()) +
+    const PointCsv csv = read_point_csv(filename, 0, 0);
+    for (unsigned int i = 1; i < csv.points.size(); ++i)
+      AssertThrow(csv.points[i].distance(csv.points[i - 1]) > 0.,
+                  ExcMessage(csv_location(filename, csv.line_numbers[i]) +
+                             ": point identical to the previous one; the "
+                             "tangent is undefined there. Remove the "
+                             "duplicate."));
+    AssertThrow(csv.points.size() >= 2,
+                ExcMessage("Control curve file '" + filename + "' holds " +
+                           std::to_string(csv.points.size()) +
                            " point(s); a curve needs at least two."));
-    return ControlCurve(points).resample(n_points);
+    return ControlCurve(csv.points).resample(n_points);
   }
 
 

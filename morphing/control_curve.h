@@ -35,12 +35,13 @@ namespace evar
     explicit ControlCurve(std::vector<Point<3>> points);
 
     /**
-     * Read the points of a curve from a CSV file (one point per line, three
-     * numbers x, y, z in mm separated by commas, semicolons or white space;
-     * empty lines and lines starting with '#' ignored; one header line of
-     * non-numeric text allowed as the first line) with any spacing and
-     * resample it to @p n_points points equally spaced in arc length.
-     * Errors name the file and the line.
+     * Read the points of a curve from a CSV file (read_point_csv(),
+     * modules/core/point_csv.h: one point per line, three numbers x, y, z in
+     * mm separated by commas, semicolons or white space; empty lines and
+     * lines starting with '#' ignored; one header line of non-numeric text
+     * allowed as the first line) with any spacing and resample it to
+     * @p n_points points equally spaced in arc length. Errors name the file
+     * and the line.
      */
     static ControlCurve
     read_csv(const std::string &filename, const unsigned int n_points);

@@ -1,12 +1,11 @@
 #include <deal.II/base/exceptions.h>
 
+#include <modules/core/point_csv.h>
 #include <modules/geometry/centreline.h>
 
-#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <limits>
-#include <sstream>
 
 namespace evar
 {
@@ -62,30 +61,9 @@ namespace evar
   Centreline
   Centreline::read_csv(const std::string &filename)
   {
-    std::ifstream in(filename);
-    AssertThrow(in, ExcMessage("Centreline file '" + filename + "' not found or not readable."));
-    std::vector<Point<3>> pts;
-    std::string           line;
-    unsigned int          line_no = 0;
-    while (std::getline(in, line))
-      {
-        ++line_no;
-        if (line.empty() || line[0] == '#')
-          continue;
-        std::replace(line.begin(), line.end(), ',', ' ');
-        std::istringstream ls(line);
-        Point<3>           x;
-        if (!(ls >> x[0] >> x[1] >> x[2]))
-          {
-            AssertThrow(pts.empty(),
-                        ExcMessage("Centreline file '" + filename + "', line " +
-                                   std::to_string(line_no) + ": expected x,y,z numbers."));
-            continue; // header
-          }
-        pts.push_back(x);
-      }
-    AssertThrow(pts.size() >= 2, ExcMessage("Centreline file '" + filename +
-                                            "' holds fewer than two points."));
-    return Centreline(pts);
+    const PointCsv csv = read_point_csv(filename, 0, 1);
+    AssertThrow(csv.points.size() >= 2, ExcMessage("Centreline file '" + filename +
+                                                   "' holds fewer than two points."));
+    return Centreline(csv.points);
   }
 } // namespace evar

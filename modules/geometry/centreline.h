@@ -114,10 +114,11 @@ namespace evar
     write_csv(const std::string &filename) const;
 
     /**
-     * Read a centreline CSV: one point per line, the first three
-     * comma-separated numbers are x, y, z in mm; further columns and a
-     * non-numeric header line are ignored. Throws with the file name if the
-     * file is missing or has fewer than two points.
+     * Read a centreline CSV (read_point_csv(), modules/core/point_csv.h):
+     * one point per line, x, y, z in mm and optionally a fourth column (the
+     * arc length s that write_csv() writes, or a lumen diameter), which is
+     * ignored; an optional header line. Throws with the file name (and line)
+     * if the file is missing, malformed or has fewer than two points.
      */
     static Centreline
     read_csv(const std::string &filename);

@@ -1,10 +1,11 @@
 #include <deal.II/base/exceptions.h>
 
+#include <modules/core/point_csv.h>
 #include <modules/geometry/hounsfield_field.h>
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <limits>
 
 namespace evar
 {
@@ -40,30 +41,10 @@ namespace evar
   CsvHounsfieldField::CsvHounsfieldField(const std::string &filename)
     : Function<3>(1)
   {
-    std::ifstream in(filename);
-    AssertThrow(in, ExcMessage("Hounsfield field file '" + filename + "' not found or not readable."));
-    std::string  line;
-    unsigned int line_no = 0;
-    while (std::getline(in, line))
-      {
-        ++line_no;
-        if (line.empty() || line[0] == '#')
-          continue;
-        std::replace(line.begin(), line.end(), ',', ' ');
-        std::istringstream ls(line);
-        Point<3>           x;
-        double             v;
-        if (!(ls >> x[0] >> x[1] >> x[2] >> v))
-          {
-            AssertThrow(points.empty(),
-                        ExcMessage("Hounsfield file '" + filename + "', line " +
-                                   std::to_string(line_no) + ": expected x,y,z,hu numbers."));
-            continue;
-          }
-        points.push_back(x);
-        values.push_back(v);
-      }
-    AssertThrow(!points.empty(), ExcMessage("Hounsfield file '" + filename + "' has no samples."));
+    const PointCsv csv = read_point_csv(filename, 1, 1);
+    points             = csv.points;
+    for (const auto &v : csv.values)
+      values.push_back(v[0]);
     Point<3> upper = points[0];
     lower          = points[0];
     for (const auto &p : points)

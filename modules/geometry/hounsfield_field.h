@@ -48,9 +48,10 @@ namespace evar
 
   /**
    * Hounsfield field sampled at scattered points read from a CSV file
-   * (lines "x,y,z,hu", mm and HU; a non-numeric header line is ignored), e.g.
-   * resampled from CT. value() returns the value of the nearest sample
-   * (bucket search). Throws naming the file if it is missing or empty.
+   * (read_point_csv(), modules/core/point_csv.h: lines "x,y,z,hu", mm and
+   * HU; an optional header line), e.g. resampled from CT. value() returns
+   * the value of the nearest sample (bucket search). Throws naming the file
+   * (and line) if it is missing, malformed or empty.
    */
   class CsvHounsfieldField : public Function<3>
   {

@@ -3,9 +3,10 @@
 // hand-computed values), and the CSV point-cloud provider.
 #include <deal.II/base/parameter_handler.h>
 
+#include <modules/core/point_csv.h>
+
 #include <materials/cosine_ramp.h>
 #include <materials/material_field_providers.h>
-#include <materials/point_csv.h>
 #include <materials/vessel_centreline.h>
 
 #include <gtest/gtest.h>
