@@ -21,14 +21,58 @@ namespace evar
     }
 
     void
-    require_file(const std::string &file, const std::string &parameter)
+    require_file(const std::string &file, const std::string &parameter,
+                 const std::string &context = "Gmsh vessel")
     {
       std::ifstream in(file);
       AssertThrow(!file.empty() && in,
-                  ExcMessage("Gmsh vessel: the file '" + file + "' named by parameter '" +
-                             parameter + "' does not exist or cannot be read."));
+                  ExcMessage(context + ": the file '" + file + "' named by parameter '" + parameter +
+                             "' does not exist or cannot be read. Check the path."));
     }
   } // namespace
+
+  CoarseMesh
+  read_gmsh_mesh(const std::string &                               mesh_file,
+                 const std::map<unsigned int, types::material_id> *body_map,
+                 const std::map<unsigned int, types::boundary_id> *boundary_map,
+                 const std::string &                               context,
+                 const std::string &                               parameter)
+  {
+    require_file(mesh_file, parameter, context);
+    Triangulation<3> serial;
+    {
+      GridIn<3> grid_in;
+      grid_in.attach_triangulation(serial);
+      std::ifstream in(mesh_file);
+      grid_in.read_msh(in);
+    }
+    CoarseMesh mesh = coarse_mesh_from_triangulation(serial);
+    if (body_map != nullptr)
+      for (auto &cell : mesh.cells)
+        {
+          const auto it = body_map->find(cell.material_id);
+          AssertThrow(it != body_map->end(),
+                      ExcMessage(context + " '" + mesh_file + "': physical volume " +
+                                 std::to_string(cell.material_id) +
+                                 " is not in the parameter 'Body map'."));
+          cell.material_id = it->second;
+        }
+    if (boundary_map != nullptr)
+      for (auto &face : mesh.boundary_faces)
+        {
+          AssertThrow(face.boundary_id != 0,
+                      ExcMessage(context + " '" + mesh_file +
+                                 "': a boundary face belongs to no physical surface (tag 0); every "
+                                 "boundary face needs one listed in 'Boundary map'."));
+          const auto it = boundary_map->find(face.boundary_id);
+          AssertThrow(it != boundary_map->end(),
+                      ExcMessage(context + " '" + mesh_file + "': physical surface " +
+                                 std::to_string(face.boundary_id) +
+                                 " is not in the parameter 'Boundary map'."));
+          face.boundary_id = it->second;
+        }
+    return mesh;
+  }
 
   void
   GmshImport::declare_parameters(ParameterHandler &prm)
@@ -98,42 +142,11 @@ namespace evar
   VesselGeometry
   GmshImport::build() const
   {
-    require_file(mesh_file, "Mesh file");
+    VesselGeometry geo;
+    geo.mesh = read_gmsh_mesh(mesh_file, &body_map, &boundary_map, "Gmsh vessel", "Mesh file");
     require_file(centreline_file, "Centreline file");
     if (!hounsfield_file.empty())
       require_file(hounsfield_file, "Hounsfield file");
-
-    Triangulation<3> serial;
-    {
-      GridIn<3> grid_in;
-      grid_in.attach_triangulation(serial);
-      std::ifstream in(mesh_file);
-      grid_in.read_msh(in);
-    }
-    VesselGeometry geo;
-    geo.mesh = coarse_mesh_from_triangulation(serial);
-    for (auto &cell : geo.mesh.cells)
-      {
-        const auto it = body_map.find(cell.material_id);
-        AssertThrow(it != body_map.end(),
-                    ExcMessage("Gmsh vessel '" + mesh_file + "': physical volume " +
-                               std::to_string(cell.material_id) +
-                               " is not in the parameter 'Body map'."));
-        cell.material_id = it->second;
-      }
-    for (auto &face : geo.mesh.boundary_faces)
-      {
-        AssertThrow(face.boundary_id != 0,
-                    ExcMessage("Gmsh vessel '" + mesh_file +
-                               "': a boundary face belongs to no physical surface (tag 0); every "
-                               "boundary face needs one listed in 'Boundary map'."));
-        const auto it = boundary_map.find(face.boundary_id);
-        AssertThrow(it != boundary_map.end(),
-                    ExcMessage("Gmsh vessel '" + mesh_file + "': physical surface " +
-                               std::to_string(face.boundary_id) +
-                               " is not in the parameter 'Boundary map'."));
-        face.boundary_id = it->second;
-      }
     geo.centreline = Centreline::read_csv(centreline_file);
     geo.regions    = regions;
     for (const auto *r : {&regions.proximal_landing, &regions.distal_landing})

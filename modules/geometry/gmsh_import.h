@@ -11,7 +11,7 @@ namespace evar
 {
   /**
    * Vessel import from files (METHOD section 1 bodies from imaging): a Gmsh
-   * mesh (.msh, format 2 or 4, read by dealii::GridIn::read_msh) whose
+   * mesh (.msh, format 2 or 4, read by read_gmsh_mesh()) whose
    * physical groups are mapped to evar body and boundary ids
    * (modules/geometry_ids.h) by parameter maps, a centreline CSV
    * (Centreline::read_csv) and a Hounsfield field CSV (CsvHounsfieldField),
@@ -25,6 +25,26 @@ namespace evar
    * ranges on the centreline) give C_T (ModelGeometry::target_control_curve)
    * and the landing-zone lumen diameters of the mesh statistics.
    */
+  /**
+   * The one reader of Gmsh meshes (the vessel import below and the mesh type
+   * "gmsh" of MeshGenerator): reads the .msh file @p mesh_file (format 2 or
+   * 4, dealii::GridIn::read_msh) into a CoarseMesh (hexahedra only) and maps
+   * its physical groups to evar ids. A @p body_map must list every
+   * physical volume tag, a @p boundary_map every physical surface tag, and
+   * with a boundary map every boundary face must belong to a physical
+   * surface (tag 0 is an error). Without a map (nullptr) the tags are kept
+   * as the ids (untagged boundary faces get boundary id 0, as GridIn gives
+   * them). Errors start with @p context and name the file and the tag; a
+   * missing or unreadable file also names @p parameter, the parameter that
+   * gave it.
+   */
+  CoarseMesh
+  read_gmsh_mesh(const std::string &                                mesh_file,
+                 const std::map<unsigned int, types::material_id> * body_map,
+                 const std::map<unsigned int, types::boundary_id> * boundary_map,
+                 const std::string &                                context,
+                 const std::string &                                parameter);
+
   class GmshImport
   {
   public:

@@ -1,12 +1,11 @@
 #include <deal.II/grid/grid_generator.h>
-#include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/tria_description.h>
 
+#include <modules/geometry/gmsh_import.h>
 #include <modules/geometry/mesh_generator.h>
 
 #include <cmath>
-#include <fstream>
 
 namespace evar
 {
@@ -75,11 +74,9 @@ namespace evar
     if (type == "gmsh")
       {
         AssertThrow(!file_name.empty(), ExcMessage("Mesh: Type = gmsh needs 'File name'."));
-        std::ifstream in(file_name);
-        AssertThrow(in.good(),
-                    ExcMessage("Mesh: cannot open the mesh file '" + file_name +
-                               "' given in 'Mesh/File name'. Check the path (relative to the "
-                               "directory the program runs in)."));
+        // The one Gmsh path (modules/geometry/gmsh_import.h); tags kept as ids.
+        gmsh_mesh = std::make_shared<const CoarseMesh>(
+          read_gmsh_mesh(file_name, nullptr, nullptr, "Mesh", "Mesh/File name"));
       }
   }
 
@@ -174,12 +171,7 @@ namespace evar
           cell->set_material_id(material_id);
       }
     else
-      {
-        GridIn<3> grid_in;
-        grid_in.attach_triangulation(tria);
-        std::ifstream in(file_name);
-        grid_in.read_msh(in);
-      }
+      fill_triangulation(*gmsh_mesh, tria);
     if (global_refinements > 0)
       tria.refine_global(global_refinements);
   }

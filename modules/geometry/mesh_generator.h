@@ -22,8 +22,9 @@ namespace evar
    *   Boundary ids: 0 inner (lumen), 1 outer, 2 plane x = 0, 3 plane y = 0,
    *   4 end z = 0, 5 end z = length. Vertices lie exactly on the circles.
    * - "block": [0,lx] x [0,ly] x [0,lz], ids 0/1 x = 0/lx, 2/3 y, 4/5 z.
-   * - "gmsh": a .msh file; physical volume tags become material (body) ids,
-   *   physical surface tags boundary ids.
+   * - "gmsh": a hexahedral .msh file read by read_gmsh_mesh()
+   *   (modules/geometry/gmsh_import.h, the one Gmsh path); physical volume
+   *   tags become material (body) ids, physical surface tags boundary ids.
    * - "EVAR model": the vessel and stent-graft bodies of ModelGeometryBuilder
    *   (subsections Geometry, Synthetic AAA, Gmsh vessel, Stent-graft; ids in
    *   modules/geometry_ids.h).
@@ -61,6 +62,8 @@ namespace evar
 
   private:
     std::shared_ptr<const ModelGeometry> geometry;
+    /** The mesh read at parse time (Type = gmsh), else null. */
+    std::shared_ptr<const CoarseMesh> gmsh_mesh;
     std::string  type;
     double       inner_radius = 1., outer_radius = 2., length = 1.;
     unsigned int n_radial = 4, n_circumferential = 8, n_axial = 1;

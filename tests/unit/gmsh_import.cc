@@ -1,10 +1,12 @@
 // Gmsh import: tests/data/tube.geo meshed by Debian's gmsh, physical groups
-// mapped to evar ids by the parameter maps; centreline and Hounsfield CSV.
+// mapped to evar ids by the parameter maps; centreline and Hounsfield CSV;
+// the mesh type "gmsh" of MeshGenerator through the same reader.
 #include <deal.II/grid/tria.h>
 
 #include <modules/core/geometry_ids.h>
 #include <modules/geometry/gmsh_import.h>
 #include <modules/geometry/hounsfield_field.h>
+#include <modules/geometry/mesh_generator.h>
 #include <modules/geometry/mesh_statistics.h>
 
 #include <gtest/gtest.h>
@@ -155,5 +157,49 @@ TEST(GmshImport, MissingFilesAreNamed)
   catch (const std::exception &e)
     {
       EXPECT_NE(flat(e.what()).find("no_such_field.csv"), std::string::npos);
+    }
+}
+
+TEST(GmshImport, MeshTypeGmshReadsTheSameFileKeepingTheTags)
+{
+  // Mesh/Type = gmsh goes through read_gmsh_mesh() as the vessel import
+  // does: same cells, the physical tags kept as body and boundary ids.
+  const std::string msh = mesh_tube();
+  ParameterHandler  prm;
+  MeshGenerator::declare_parameters(prm);
+  prm.enter_subsection("Mesh");
+  prm.set("Type", "gmsh");
+  prm.set("File name", msh);
+  prm.leave_subsection();
+  MeshGenerator generator;
+  generator.parse_parameters(prm);
+  Triangulation<3> tria;
+  generator.create(tria);
+  std::map<types::material_id, unsigned int> cells;
+  std::set<types::boundary_id>               ids;
+  for (const auto &cell : tria.active_cell_iterators())
+    {
+      ++cells[cell->material_id()];
+      for (const unsigned int f : cell->face_indices())
+        if (cell->face(f)->at_boundary())
+          ids.insert(cell->face(f)->boundary_id());
+    }
+  EXPECT_EQ(cells[1], 320u);
+  EXPECT_EQ(cells[2], 320u);
+  EXPECT_EQ(ids, (std::set<types::boundary_id>{11, 12, 13, 14}));
+  // A missing file names the file and the parameter.
+  prm.enter_subsection("Mesh");
+  prm.set("File name", "no_such_mesh.msh");
+  prm.leave_subsection();
+  try
+    {
+      generator.parse_parameters(prm);
+      FAIL() << "missing mesh accepted";
+    }
+  catch (const std::exception &e)
+    {
+      const std::string m = flat(e.what());
+      EXPECT_NE(m.find("no_such_mesh.msh"), std::string::npos) << m;
+      EXPECT_NE(m.find("'Mesh/File name'"), std::string::npos) << m;
     }
 }
