@@ -9,6 +9,7 @@ evar_add_library(modules
   core/material_law.cc
   core/output_writer.cc
   core/parameter_tools.cc
+  core/point_csv.cc
   core/solid_system.cc
   elements/displacement_kernel.cc
   elements/eas_kernel.cc
@@ -21,6 +22,7 @@ evar_add_library(modules
   geometry/mesh_generator.cc
   geometry/mesh_statistics.cc
   geometry/model_geometry.cc
+  geometry/polyline.cc
   geometry/stent_graft_mesh.cc
   geometry/straight_tube_vessel.cc
   geometry/synthetic_aaa.cc
