@@ -33,16 +33,18 @@ namespace evar
                       "tests (unloaded steps). Units: N. Range: >= 0.");
     prm.declare_entry("Maximum cutbacks", "5", Patterns::Integer(0, 30),
                       "How often a failed step is halved before the run stops. Range: 0..30.");
-    prm.declare_entry("Maximum step halvings", "5", Patterns::Integer(0, 30),
+    prm.declare_entry("Maximum step halvings", "0", Patterns::Integer(0, 30),
                       "Step-length control within a Newton iteration: an iterate that inverts an "
-                      "element, gives NaN or a residual above 'Residual growth limit' times the "
-                      "previous one is replaced by the previous iterate plus half the increment, "
-                      "this many times at most before the step fails (and is cut back). 0: off. "
-                      "Range: 0..30.");
-    prm.declare_entry("Residual growth limit", "100", Patterns::Double(1.),
-                      "See 'Maximum step halvings'; not applied to an increment that closes a gap of "
-                      "prescribed dofs (a morphing or Dirichlet target moved), whose residual grows by "
-                      "design. Dimensionless. Range: >= 1.");
+                      "element, gives NaN or (with a 'Residual growth limit') a residual above that "
+                      "many times the previous one is replaced by the previous iterate plus half the "
+                      "increment, this many times at most before the step fails (and is cut back). "
+                      "0: off, the full Newton step always (a failing iterate fails the step). The "
+                      "EVAR cases use 5. Range: 0..30.");
+    prm.declare_entry("Residual growth limit", "0", Patterns::Double(0.),
+                      "See 'Maximum step halvings'; 0: no residual test (the first iterate's residual is "
+                      "often far above the load residual it starts from, by design of Newton). Not "
+                      "applied to an increment that closes a gap of prescribed dofs (a morphing or "
+                      "Dirichlet target moved). A stage may set its own. Dimensionless. Range: 0 or >= 1.");
     prm.leave_subsection();
   }
 
@@ -57,6 +59,9 @@ namespace evar
     max_cutbacks          = prm.get_integer("Maximum cutbacks");
     max_step_halvings     = prm.get_integer("Maximum step halvings");
     residual_growth_limit = prm.get_double("Residual growth limit");
+    AssertThrow(residual_growth_limit == 0. || residual_growth_limit >= 1.,
+                ExcMessage("Nonlinear solver/Residual growth limit: 0 (off) or at least 1, got " +
+                           prm.get("Residual growth limit") + "."));
     prm.leave_subsection();
   }
 
@@ -121,7 +126,8 @@ namespace evar
         // The residual-growth test only for increments that do not move
         // prescribed dofs: an increment that closes a Dirichlet gap (a
         // morphing target) raises the residual by design.
-        const bool grew = !increment_moves_constraints && res > parameters.residual_growth_limit * accepted_res;
+        const bool grew = parameters.residual_growth_limit > 0. && !increment_moves_constraints &&
+                          res > parameters.residual_growth_limit * accepted_res;
         if (it > 0 && (!ok || !std::isfinite(res) || grew) && halvings < parameters.max_step_halvings)
           {
             // Not acceptable: go back along the increment.

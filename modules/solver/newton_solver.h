@@ -34,9 +34,9 @@ namespace evar
     /** How often a failed step is halved before the run stops (used by the stage loop). */
     unsigned int max_cutbacks = 5;
     /** Step-length control: halvings of a Newton increment that inverts an element or explodes. */
-    unsigned int max_step_halvings = 5;
+    unsigned int max_step_halvings = 0;
     /** A Newton iterate whose residual exceeds this times the previous one is halved back. */
-    double residual_growth_limit = 100.;
+    double residual_growth_limit = 0.;
 
     static void
     declare_parameters(ParameterHandler &prm);
