@@ -633,6 +633,19 @@ namespace evar
           const Tensor<1, 2> centre({0.5, 0.5});
           if (fs.unit_normal(centre) * fm.unit_normal(centre) >= 0.)
             continue;
+          // The mortar segments in plain numbers first: many candidate pairs
+          // (neighbours in the search boxes) do not overlap, and finding
+          // that costs a fraction of the differentiated evaluation.
+          try
+            {
+              if (segment_integration_points(fs, fm, segment_degree).empty())
+                continue; // integrals[k].overlap stays false
+            }
+          catch (const std::exception &)
+            {
+              ++unprojected_pairs; // see below
+              continue;
+            }
           BilinearFace<PairAD> as, am;
           for (unsigned int v = 0; v < 4; ++v)
             for (unsigned int d = 0; d < 3; ++d)
