@@ -44,9 +44,7 @@ namespace evar
       prm.declare_entry("Landing zone lengths", "20, 20", Patterns::List(Patterns::Double(0.), 2, 2),
                         "Proximal and distal lengths (mm) of the SG where it is meant to touch the vessel; the "
                         "sac check applies between them.");
-      prm.enter_subsection("Morphing");
       stent_graft::declare_morpher_parameters(prm);
-      prm.leave_subsection();
     }
 
     void
@@ -58,18 +56,15 @@ namespace evar
       vessel_diameter  = prm.get_double("Vessel diameter");
       const auto l     = Utilities::string_to_double(Utilities::split_string_list(prm.get("Landing zone lengths")));
       landing_zones    = {{l[0], l[1]}};
-      prm.enter_subsection("Morphing");
-      morpher_parameters.parse_parameters(prm);
-      prm.leave_subsection();
+      stent_graft::parse_morpher_parameters(prm, morpher_parameters);
     }
 
     void
     check_prerequisites(const std::vector<const Stage *> &before) const override
     {
-      AssertThrow(find_last_stage<PlacementStage>(before) != nullptr,
-                  ExcMessage("Stage " + settings().name +
-                             " (continuation) needs a placement stage before it in 'Stages' (and normally "
-                             "deployment): it changes the diameter of a deployed stent-graft."));
+      require_stage_before<PlacementStage>(before, *this,
+                                           "placement stage before it in 'Stages' (and normally deployment): it "
+                                           "changes the diameter of a deployed stent-graft.");
     }
 
     void

@@ -25,27 +25,22 @@ namespace evar
     {
       prm.declare_entry("Stent-graft bodies", "stent, graft", Patterns::List(Patterns::Anything()),
                         "The bodies whose constraint sets are released.");
-      prm.enter_subsection("Morphing");
       stent_graft::declare_morpher_parameters(prm);
-      prm.leave_subsection();
     }
 
     void
     parse_parameters(ParameterHandler &prm) override
     {
       body_names = get_names(prm, "Stent-graft bodies");
-      prm.enter_subsection("Morphing");
-      morpher_parameters.parse_parameters(prm);
-      prm.leave_subsection();
+      stent_graft::parse_morpher_parameters(prm, morpher_parameters);
     }
 
     void
     check_prerequisites(const std::vector<const Stage *> &before) const override
     {
-      AssertThrow(find_last_stage<PlacementStage>(before) != nullptr,
-                  ExcMessage("Stage " + settings().name +
-                             " (deployment) needs a placement stage before it in 'Stages': deployment releases "
-                             "the constraints that placement imposes."));
+      require_stage_before<PlacementStage>(before, *this,
+                                           "placement stage before it in 'Stages': deployment releases the "
+                                           "constraints that placement imposes.");
     }
 
     void

@@ -31,9 +31,7 @@ namespace evar
     prm.declare_entry("Minimum clearance", "0.5", Patterns::Double(0.),
                       "Smallest radial gap (mm) between the crimped SG and the lumen over the landing "
                       "span; a smaller one stops the run before the first step. Range: >= 0.");
-    prm.enter_subsection("Morphing");
     stent_graft::declare_morpher_parameters(prm);
-    prm.leave_subsection();
   }
 
   void
@@ -44,9 +42,7 @@ namespace evar
     crimped_diameter  = prm.get_double("Crimped diameter");
     landing           = prm.get_double("Proximal landing position");
     minimum_clearance = prm.get_double("Minimum clearance");
-    prm.enter_subsection("Morphing");
-    morpher_parameters.parse_parameters(prm);
-    prm.leave_subsection();
+    stent_graft::parse_morpher_parameters(prm, morpher_parameters);
   }
 
   void

@@ -19,20 +19,18 @@ namespace evar
     prm.declare_entry("Predeformation", "0.15", Patterns::Double(-0.5, 1.),
                       "D_Pre / D - 1, the degree of predeformation (METHOD 5: 15 %, D_Pre = 28.75 mm "
                       "for D = 25 mm). Dimensionless. Range: -0.5..1.");
-    prm.declare_entry("Predictor bodies", "stent, graft", Patterns::List(Patterns::Anything(), 0),
+    prm.declare_entry("Predictor bodies", "", Patterns::List(Patterns::Anything(), 0),
                       "Bodies whose current configuration is moved radially about C_I by the step's "
                       "radius change before Newton starts (a predictor: the graft tied to the stent "
                       "follows it, and Newton starts near equilibrium instead of from an expanded stent "
-                      "reference inside an unexpanded graft). Empty: no predictor, Newton starts from the "
-                      "unchanged current configuration.");
+                      "reference inside an unexpanded graft; the EVAR cases name stent and graft). Empty: no "
+                      "predictor, Newton starts from the unchanged current configuration.");
     prm.declare_entry("Nominal diameter", "0", Patterns::Double(0.),
                       "D in mm; 0: the stent-graft's 'Nominal diameter' of the EVAR model.");
     prm.declare_entry("Axis", "", Patterns::Anything(),
                       "The fixed curve C_I as a straight axis 'x0, y0, z0; x1, y1, z1' (mm) for meshes "
                       "without an EVAR model; empty: the SG centreline C_I of the model.");
-    prm.enter_subsection("Morphing");
     stent_graft::declare_morpher_parameters(prm);
-    prm.leave_subsection();
   }
 
   void
@@ -43,9 +41,7 @@ namespace evar
     predeformation = prm.get_double("Predeformation");
     diameter       = prm.get_double("Nominal diameter");
     axis           = Utilities::trim(prm.get("Axis"));
-    prm.enter_subsection("Morphing");
-    morpher_parameters.parse_parameters(prm);
-    prm.leave_subsection();
+    stent_graft::parse_morpher_parameters(prm, morpher_parameters);
   }
 
   namespace
@@ -94,9 +90,11 @@ namespace evar
                             name + "/Bodies");
     morphing = std::make_unique<MorphingOperator>(get_system(), bodies, MorphingOperator::Positions::reference,
                                                   morpher_parameters, c_i, c_i, MorphingSchedule("0", dr.str(), "0"));
-    predictor_bodies = stent_graft::body_ids(predictor_names, get_body_names(),
-                                             [this](const std::string &n) { return get_body_id(n); },
-                                             name + "/Predictor bodies");
+    predictor_bodies.clear();
+    if (!predictor_names.empty())
+      predictor_bodies = stent_graft::body_ids(predictor_names, get_body_names(),
+                                               [this](const std::string &n) { return get_body_id(n); },
+                                               name + "/Predictor bodies");
     curve            = c_i;
     tangents         = curve_tangents(c_i.points());
     xi_done          = 0.;

@@ -167,7 +167,17 @@ namespace evar
     void
     declare_morpher_parameters(ParameterHandler &prm)
     {
+      prm.enter_subsection("Morphing");
       MorpherParameters::declare_parameters(prm);
+      prm.leave_subsection();
+    }
+
+    void
+    parse_morpher_parameters(ParameterHandler &prm, MorpherParameters &parameters)
+    {
+      prm.enter_subsection("Morphing");
+      parameters.parse_parameters(prm);
+      prm.leave_subsection();
     }
 
     std::set<types::material_id>

@@ -84,9 +84,13 @@ namespace evar
     diameter_profile(const SolidSystem<3> &system, const std::set<types::material_id> &bodies,
                      const ControlCurve &curve);
 
-    /** Declare MorpherParameters in the current subsection (the morphing settings of a stage). */
+    /** Declare MorpherParameters in a subsection 'Morphing' of the current one (a stage's morphing settings). */
     void
     declare_morpher_parameters(ParameterHandler &prm);
+
+    /** Parse what declare_morpher_parameters() declared into @p parameters. */
+    void
+    parse_morpher_parameters(ParameterHandler &prm, MorpherParameters &parameters);
 
     /** Body ids of the names in @p names (a stage parameter @p parameter); throws naming the unknown name. */
     std::set<types::material_id>

@@ -46,8 +46,8 @@ namespace evar
   };
 
   /**
-   * A stage of the quasi-static run (METHOD section 4; ARCHITECTURE "stages
-   * are data"): a plugin selected with `set Type = <name>` in a subsection
+   * A stage of the quasi-static run (METHOD section 4; doc/architecture.md
+   * "A run"): a plugin selected with `set Type = <name>` in a subsection
    * `Stage <instance name>`. The Simulation drives every stage the same way:
    * pseudo-time t runs from where the stage before ended to 'End time' in
    * 'Number of steps' steps (halved on failure); the stage's own pseudo-time
@@ -164,6 +164,18 @@ namespace evar
       if (const auto *s = dynamic_cast<const StageType *>(*it))
         return s;
     return nullptr;
+  }
+
+  /**
+   * check_prerequisites() helper: throws, naming @p stage and @p why, unless
+   * a stage of type @p StageType is among @p before.
+   */
+  template <typename StageType>
+  void
+  require_stage_before(const std::vector<const Stage *> &before, const Stage &stage, const std::string &why)
+  {
+    AssertThrow(find_last_stage<StageType>(before) != nullptr,
+                ExcMessage("Stage " + stage.settings().name + " (" + stage.settings().type + ") needs a " + why));
   }
 
   /** The registry of stage types (modules/core/plugins.h). */
