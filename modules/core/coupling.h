@@ -28,8 +28,8 @@ namespace evar
    * Something that adds to the residual and tangent beyond cells and
    * boundary loads (mortar tying, contact): a plugin selected with
    * `set Type = <name>` in a subsection `Coupling <instance name>`, whose
-   * parameters (declare_parameters()) sit in that subsection. ARCHITECTURE
-   * "assembled from contributions". Per assembly the system calls, on every
+   * parameters (declare_parameters()) sit in that subsection. doc/architecture.md,
+   * "One Newton step". Per assembly the system calls, on every
    * active coupling, collectively:
    *  1. prepare(): search and exchange of the geometry the coupling needs
    *     at the current state; returns true if its matrix entries or its

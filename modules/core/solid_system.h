@@ -31,8 +31,8 @@ namespace evar
 
   /**
    * A body of the multibody model: a set of cells with one material id, a
-   * constitutive law and an element technology (ARCHITECTURE "one model,
-   * several bodies").
+   * constitutive law and an element technology (doc/architecture.md,
+   * "Where things live").
    */
   template <int dim>
   struct Body
