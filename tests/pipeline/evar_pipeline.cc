@@ -10,7 +10,7 @@
 //    results.csv and the stent diameter profile; the 2-rank run compares
 //    with them to 1e-8 (a ctest fixture runs 1 rank first).
 //  - ContinuationMatchesDirectRun (1 rank): the stent diameter along the arc
-//    length after continuation to 20 % (from the 1-rank run) against a
+//    length after continuation to 15 % (from the 1-rank run) against a
 //    direct run with the SG built at that diameter.
 //  - CutbackAfterASolve / CutbackBeforeAnyChange (1 rank): steps forced to
 //    fail after a full Newton solve in placement and in deployment are cut
@@ -189,12 +189,12 @@ TEST(EvarPipeline, SixStagesOnOneAndTwoRanks)
           EXPECT_GT(t.value(k, "F_dist"), 0.);
           EXPECT_GT(t.value(k, "active_contact_nodes"), 0.);
         }
-      EXPECT_NEAR(t.value(t.rows.size() - 1, "oversizing"), 0.2, 1e-12);
+      EXPECT_NEAR(t.value(t.rows.size() - 1, "oversizing"), 0.15, 1e-12);
       const double shift = std::abs(axial.at("deployment").second - before_deployment);
       std::cout << "ranks " << n_ranks << ": " << t.rows.size() << " steps; after deployment F_prox "
                 << std::setprecision(10) << t.value(last_deployment, "F_prox") << " N, F_dist "
                 << t.value(last_deployment, "F_dist") << " N; axial shift during deployment " << shift
-                << " mm; at 20 % oversizing F_prox " << t.value(t.rows.size() - 1, "F_prox") << " N, F_dist "
+                << " mm; at 15 % oversizing F_prox " << t.value(t.rows.size() - 1, "F_prox") << " N, F_dist "
                 << t.value(t.rows.size() - 1, "F_dist") << " N\n";
       EXPECT_LT(shift, 0.5);
 
@@ -249,14 +249,15 @@ TEST(EvarPipeline, ContinuationMatchesDirectRun)
 {
   if (Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
     GTEST_SKIP() << "serial comparison (the 2-rank pipeline is checked against 1 rank)";
-  // The direct run: the same case with the SG built at D = 1.2 x 22.5 = 27 mm
-  // and no continuation stage, against the continuation to 20 % of the
+  // The direct run: the same case with only the SG diameter changed, built
+  // at D = 1.15 x 22.5 = 25.875 mm (its continuation stage, to the same
+  // final 15 %, then changes nothing), against the continuation to 15 % of the
   // 1-rank SixStages run (its profile file).
   const std::vector<double> continuation = read_values(profile_file);
   Simulation sim(MPI_COMM_WORLD,
                  case_text("set Step observers = results\nset Output directory = evar_pipeline_direct\n"
-                           "set Stages = prestress, predeformation, placement, pressure switch, deployment\n"
-                           "subsection Stent-graft\n set Nominal diameter = 27\nend\n"),
+                           "subsection Stent-graft\n set Nominal diameter = 25.875\nend\n"
+                           "subsection Stage continuation\n set Number of steps = 1\nend\n"),
                  true);
   sim.run();
   const auto *placement = dynamic_cast<const PlacementStage *>(&sim.stage(2));
@@ -286,8 +287,8 @@ TEST(EvarPipeline, ContinuationMatchesDirectRun)
 namespace
 {
   /**
-   * The case up to deployment with steps forced to fail: the first step of
-   * the re-expansion in placement (t = 2 + 4/6, contact switched on in it) and
+   * The case (its continuation to the nominal oversizing changes nothing)
+   * with steps forced to fail: the first step of the re-expansion in placement (t = 2 + 4/6, contact switched on in it) and
    * the second deployment step (t = 4.5). @p after_solve: the failure comes
    * after a full Newton solve (displacement, reference, enhanced parameters,
    * contact pairs, friction history and morphing state all changed, then
@@ -301,7 +302,9 @@ namespace
                    case_text(std::string("set Output directory = evar_pipeline_cutback_") +
                              (after_solve ? "after" : "before") +
                              "\nset Step observers = results\n"
-                             "set Stages = prestress, predeformation, placement, pressure switch, deployment\n"),
+                             // Continuation to the nominal oversizing: one step that changes nothing.
+                             "subsection Stage continuation\n set Number of steps = 1\n"
+                             " set Final oversizing = 0.1111111111111111\nend\n"),
                    true);
     std::set<std::string> failed;
     sim.fault_injection = [&](const Stage &stage, const double t, const bool after) {
