@@ -225,6 +225,13 @@ namespace evar
             throw NewtonFailure("the linear solver did not converge (" + std::to_string(e.last_step) +
                                 " iterations, residual " + std::to_string(e.last_residual) + ")");
           }
+        catch (const ExceptionBase &e)
+          {
+            // E.g. MUMPS running out of its estimated work space (INFOG(1) =
+            // -9) on an ill-conditioned contact matrix: every rank sees the
+            // factorization fail, so the step is cut back on every rank.
+            throw NewtonFailure(std::string("the linear solver failed: ") + e.get_exc_name());
+          }
         constraints.distribute(du);
         increment_moves_constraints = gap > 1e-14 * (1. + s.max_displacement());
         last_increment              = du.l2_norm();
