@@ -41,7 +41,8 @@ def surface(grid, body):
     """Outer surface of the cells of one body, deformed: (points, faces, von Mises per face)."""
     th = vtkThreshold()
     th.SetInputData(grid)
-    th.SetInputArrayToProcess(0, 0, 0, vtkDataObject.FIELD_ASSOCIATION_CELLS, "body_id")
+    # deal.II writes cell data per patch vertex (point data, constant on a cell).
+    th.SetInputArrayToProcess(0, 0, 0, vtkDataObject.FIELD_ASSOCIATION_POINTS, "body_id")
     th.SetLowerThreshold(body - 0.5)
     th.SetUpperThreshold(body + 0.5)
     th.SetThresholdFunction(vtkThreshold.THRESHOLD_BETWEEN)
@@ -56,7 +57,8 @@ def surface(grid, body):
     conn = vtk_to_numpy(poly.GetPolys().GetConnectivityArray())
     offs = vtk_to_numpy(poly.GetPolys().GetOffsetsArray())
     faces = [conn[offs[i]:offs[i + 1]] for i in range(len(offs) - 1)]
-    vm = vtk_to_numpy(poly.GetCellData().GetArray("von_mises")).copy()
+    vm_points = vtk_to_numpy(poly.GetPointData().GetArray("von_mises"))
+    vm = np.array([vm_points[f].mean() for f in faces])
     return pts, faces, vm
 
 

@@ -7,6 +7,10 @@
 #include <modules/solver/linear_solver.h>
 #include <modules/core/solid_system.h>
 
+#include <Amesos.h>
+#include <Amesos_BaseSolver.h>
+#include <Amesos_Mumps.h>
+#include <Epetra_LinearProblem.h>
 #include <Epetra_Map.h>
 #include <Teuchos_ParameterList.hpp>
 
@@ -32,6 +36,10 @@ namespace evar
     prm.declare_entry("Use rigid body modes", "true", Patterns::Bool(),
                       "Pass the six rigid-body modes to ML as near null space (else the three "
                       "translations only).");
+    prm.declare_entry("Direct solver work space margin", "100", Patterns::Integer(0, 10000),
+                      "MUMPS ICNTL(14): percent of work space added to MUMPS' own estimate (its "
+                      "default 20 runs out, INFOG(1) = -9, on the contact matrices of the EVAR cases). "
+                      "Type = direct only. Range: 0..10000.");
     prm.leave_subsection();
   }
 
@@ -46,6 +54,7 @@ namespace evar
     aggregation_threshold = prm.get_double("AMG aggregation threshold");
     smoother_sweeps       = prm.get_integer("AMG smoother sweeps");
     use_rigid_body_modes  = prm.get_bool("Use rigid body modes");
+    work_space_margin     = prm.get_integer("Direct solver work space margin");
     prm.leave_subsection();
   }
 
@@ -68,8 +77,8 @@ namespace evar
         }
     Point<3> centre;
     for (unsigned int d = 0; d < 3; ++d)
-      centre[d] = 0.5 * (Utilities::MPI::min(lo[d], system.mpi_communicator) +
-                         Utilities::MPI::max(hi[d], system.mpi_communicator));
+      centre[d] = 0.5 * (dealii::Utilities::MPI::min(lo[d], system.mpi_communicator) +
+                         dealii::Utilities::MPI::max(hi[d], system.mpi_communicator));
 
     for (const auto &n : system.nodes)
       if (n.owned)
@@ -102,13 +111,23 @@ namespace evar
     Timer           timer;
     if (type == "direct")
       {
-        SolverControl                                   control(1, 0.);
-        TrilinosWrappers::SolverDirect::AdditionalData data(false, "Amesos_Mumps");
-        TrilinosWrappers::SolverDirect                  solver(control, data);
-        solver.initialize(matrix);
+        // Amesos_Mumps directly (deal.II 9.4's SolverDirect takes no
+        // solver parameters): ICNTL(14), the work-space margin over MUMPS'
+        // estimate, raised from 20 % to 'Direct solver work space margin':
+        // penalty contact and tying make the matrix ill-conditioned, and the
+        // delayed pivots outgrow the default estimate (INFOG(1) = -9).
+        Epetra_LinearProblem problem(const_cast<Epetra_CrsMatrix *>(&matrix.trilinos_matrix()),
+                                     &du.trilinos_vector(),
+                                     const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
+        Amesos                             factory;
+        std::unique_ptr<Amesos_BaseSolver> solver(factory.Create("Amesos_Mumps", problem));
+        AssertThrow(solver != nullptr, ExcMessage("Linear solver/Type = direct: Trilinos has no Amesos_Mumps."));
+        static_cast<Amesos_Mumps *>(solver.get())->SetICNTL(14, work_space_margin);
+        AssertThrow(solver->SymbolicFactorization() == 0 && solver->NumericFactorization() == 0,
+                    ExcMessage("Linear solver/Type = direct: the MUMPS factorization failed."));
         info.setup_seconds = timer.wall_time();
         timer.restart();
-        solver.solve(du, rhs);
+        AssertThrow(solver->Solve() == 0, ExcMessage("Linear solver/Type = direct: the MUMPS solve failed."));
         info.solve_seconds = timer.wall_time();
         info.iterations    = 1;
         return info;

@@ -57,6 +57,7 @@ namespace evar
     double       aggregation_threshold = 1e-4;
     unsigned int smoother_sweeps       = 2;
     bool         use_rigid_body_modes  = true;
+    int          work_space_margin     = 100;
   };
 
   /**
