@@ -1,6 +1,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <modules/core/parameter_tools.h>
+#include <morphing/curve_frames.h>
 #include <morphing/placement_stage.h>
 #include <morphing/stent_graft_stage_tools.h>
 
@@ -10,12 +11,16 @@ namespace evar
 {
   /**
    * SG deployment (METHOD 4.5): no curve motion, no radius change; the
-   * constraint sets of the placement map are emptied one after another from
-   * the proximal end, A^j empty once xi >= j/n_C (1-based j), so at xi = 1
-   * no SG node is prescribed and the SG rests by contact and friction. A
-   * node still in a set keeps the displacement it had at the stage start
-   * (where placement left it). The sets are those of the placement's C_T at
-   * the SG's current positions.
+   * constraint sets of the placement are emptied one after another from the
+   * proximal end, A^j empty once xi >= j/n_C (1-based j, the release rule
+   * of MorphingSchedule), so at xi = 1 no SG node is prescribed and the SG
+   * rests by contact and friction. A node still in a set keeps the
+   * displacement it had at the stage start (where placement left it). The
+   * sets are the slabs of the placement's C_T (between the planes normal to
+   * t^j halfway to the neighbours; a node beyond the ends belongs to the
+   * nearest end point) at the SG's positions at the stage start. No Morpher
+   * is built: nothing moves, so the self-intersection guard, which a C_T in
+   * a tight neck bend can violate for the SG radius, does not apply.
    */
   class DeploymentStage : public Stage
   {
@@ -25,14 +30,12 @@ namespace evar
     {
       prm.declare_entry("Stent-graft bodies", "stent, graft", Patterns::List(Patterns::Anything()),
                         "The bodies whose constraint sets are released.");
-      stent_graft::declare_morpher_parameters(prm);
     }
 
     void
     parse_parameters(ParameterHandler &prm) override
     {
       body_names = get_names(prm, "Stent-graft bodies");
-      stent_graft::parse_morpher_parameters(prm, morpher_parameters);
     }
 
     void
@@ -46,38 +49,34 @@ namespace evar
     void
     start() override
     {
-      const auto *p = find_last_stage<PlacementStage>(get_stages_before());
+      const auto *        p     = find_last_stage<PlacementStage>(get_stages_before());
+      const ControlCurve &c_t   = p->target_curve();
+      const auto          t     = curve_tangents(c_t.points());
+      const unsigned int  n_c   = c_t.n_points();
       bodies = stent_graft::body_ids(body_names, get_body_names(),
                                      [this](const std::string &n) { return get_body_id(n); },
                                      "Stage " + settings().name + "/Stent-graft bodies");
-      morphing = std::make_unique<MorphingOperator>(get_system(), bodies, MorphingOperator::Positions::current,
-                                                    morpher_parameters, p->target_curve(), p->target_curve(),
-                                                    MorphingSchedule("0", "0", "xi"));
+      n_sets = n_c;
       held.clear();
+      set_of.clear();
       for (const auto &node : get_system().nodes)
         if (bodies.count(node.body))
-          for (unsigned int d = 0; d < 3; ++d)
-            held[node.dofs[d]] = get_system().solution[node.dofs[d]];
-    }
-
-    std::any
-    save_state() const override
-    {
-      return morphing->morpher().state();
-    }
-
-    void
-    restore_state(const std::any &state) override
-    {
-      morphing->morpher().restore(std::any_cast<const Morpher::State &>(state));
+          {
+            const Point<3> x = get_system().current_position(node);
+            unsigned int   j = stent_graft::slab_of(c_t, t, x);
+            if (j == numbers::invalid_unsigned_int)
+              j = x.distance(c_t.points().front()) <= x.distance(c_t.points().back()) ? 0 : n_c - 1;
+            set_of[node.dofs[0]] = j;
+            for (unsigned int d = 0; d < 3; ++d)
+              held[node.dofs[d]] = get_system().solution[node.dofs[d]];
+          }
     }
 
     void
     add_constraints(const double xi, std::map<types::global_dof_index, double> &targets) override
     {
-      morphing->morpher().advance_to(xi);
       for (const auto &node : get_system().nodes)
-        if (bodies.count(node.body) && morphing->morpher().is_constrained(node.dofs[0]))
+        if (bodies.count(node.body) && !released(set_of.at(node.dofs[0]), xi))
           for (unsigned int d = 0; d < 3; ++d)
             targets[node.dofs[d]] = held.at(node.dofs[d]);
     }
@@ -85,17 +84,27 @@ namespace evar
     void
     end() override
     {
-      const unsigned int n = Utilities::MPI::sum(morphing->n_constrained_nodes(), get_mpi_communicator());
+      unsigned int n = 0;
+      for (const auto &node : get_system().nodes)
+        if (node.owned && bodies.count(node.body) && !released(set_of.at(node.dofs[0]), 1.))
+          ++n;
+      n = Utilities::MPI::sum(n, get_mpi_communicator());
       get_pcout() << "  deployment: " << n << " stent-graft nodes still prescribed at the stage end" << std::endl;
     }
 
   private:
+    /** A^j (0-based j) is empty once xi >= (j + 1)/n_C. */
+    bool
+    released(const unsigned int j, const double xi) const
+    {
+      return xi >= static_cast<double>(j + 1) / n_sets - 1e-12;
+    }
 
-    std::vector<std::string>                  body_names;
-    std::set<types::material_id>              bodies;
-    MorpherParameters                         morpher_parameters;
-    std::unique_ptr<MorphingOperator>         morphing;
-    std::map<types::global_dof_index, double> held;
+    std::vector<std::string>                        body_names;
+    std::set<types::material_id>                    bodies;
+    unsigned int                                    n_sets = 1;
+    std::map<types::global_dof_index, double>       held;
+    std::map<types::global_dof_index, unsigned int> set_of;
   };
 
   EVAR_REGISTER_STAGE(DeploymentStage,
