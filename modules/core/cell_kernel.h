@@ -124,6 +124,21 @@ namespace evar
     /** Stress and strain at each quadrature point of the cell, for output. */
     virtual void
     point_results(const CellContext<dim> &context, std::vector<PointResult<dim>> &results) = 0;
+
+    /**
+     * The incremental deformation gradient F_u with which the kernel
+     * evaluates the law at each quadrature point (F = F_u F_p): what the
+     * MULF fold (METHOD 4.1) multiplies into F_p, so that the fold leaves
+     * the stress state as it is. Returns false if the kernel uses the plain
+     * I + Grad u (the default; the system then computes it).
+     */
+    virtual bool
+    incremental_deformation_gradients(const CellContext<dim> &context, std::vector<Tensor<2, dim>> &F_u)
+    {
+      (void)context;
+      (void)F_u;
+      return false;
+    }
   };
 
   /** The registry of element technologies (modules/core/plugins.h). */

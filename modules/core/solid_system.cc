@@ -425,11 +425,29 @@ namespace evar
           fe_values.reinit(cell);
           cell->get_dof_values(solution, local_u);
           const auto states = quadrature_point_states.get_data(cell);
+          // The F_u the body's kernel evaluates the law with (F-bar: the
+          // barred one), so that the fold leaves the stress as it is.
+          Body<dim> &      b = bodies.at(cell->material_id());
+          CellContext<dim> ctx;
+          ctx.cell               = cell;
+          ctx.local_displacement = &local_u;
+          const auto const_states = std::as_const(quadrature_point_states).get_data(cell);
+          ctx.states             = &const_states;
+          ctx.law                = b.law.get();
+          ctx.law_ad             = b.law_ad.get();
+          std::vector<Tensor<2, dim>> F_kernel;
+          const bool                  from_kernel = b.kernel->incremental_deformation_gradients(ctx, F_kernel);
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             {
-              Tensor<2, dim> F_u = displacement_gradient(fe_values, local_u, q);
-              for (unsigned int d = 0; d < dim; ++d)
-                F_u[d][d] += 1.;
+              Tensor<2, dim> F_u;
+              if (from_kernel)
+                F_u = F_kernel[q];
+              else
+                {
+                  F_u = displacement_gradient(fe_values, local_u, q);
+                  for (unsigned int d = 0; d < dim; ++d)
+                    F_u[d][d] += 1.;
+                }
               states[q]->prestress_deformation_gradient =
                 F_u * states[q]->prestress_deformation_gradient;
             }

@@ -94,6 +94,28 @@ namespace evar
         }
     }
 
+    /** F-bar's F_u: (J_0/J)^(1/3) (I + Grad u), as in the residual. */
+    bool
+    incremental_deformation_gradients(const CellContext<dim> &ctx, std::vector<Tensor<2, dim>> &F_bar) override
+    {
+      fe_values->reinit(ctx.cell);
+      fe_center->reinit(ctx.cell);
+      const unsigned int  n = component.size();
+      std::vector<double> u(n);
+      for (unsigned int i = 0; i < n; ++i)
+        u[i] = (*ctx.local_displacement)[i];
+      const double J0 = determinant(deformation_gradient<double>(*fe_center, u, 0));
+      F_bar.resize(fe_values->n_quadrature_points);
+      for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
+        {
+          const Tensor<2, dim> F_u = deformation_gradient<double>(*fe_values, u, q);
+          const double         J_u = determinant(F_u);
+          AssertThrow(J_u > 0. && J0 > 0., ExcMessage("F-bar: MULF fold of an inverted element."));
+          F_bar[q] = std::cbrt(J0 / J_u) * F_u;
+        }
+      return true;
+    }
+
   private:
     template <typename Number>
     Tensor<2, dim, Number>
