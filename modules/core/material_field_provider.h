@@ -7,6 +7,7 @@
 #include <modules/core/material_point_fields.h>
 #include <modules/core/plugins.h>
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -99,14 +100,23 @@ namespace evar
         }
     }
 
-    /** Providers @p names (in order) from the current subsection of @p prm, chained. */
+    /**
+     * Providers @p names (in order) from the current subsection of @p prm,
+     * chained. @p initialize, if given, is called on each provider before it
+     * parses its parameters (the Simulation connects providers that derive
+     * from SimulatorAccess there, as ASPECT does).
+     */
     static std::shared_ptr<CompositeFieldProvider<3>>
-    create(const std::vector<std::string> &names, ParameterHandler &prm)
+    create(const std::vector<std::string> &                         names,
+           ParameterHandler &                                       prm,
+           const std::function<void(MaterialFieldProvider<3> &)> &initialize = {})
     {
       auto composite = std::make_shared<CompositeFieldProvider<3>>();
       for (const auto &name : names)
         {
           std::shared_ptr<MaterialFieldProvider<3>> provider = MaterialFieldProviderList::create(name);
+          if (initialize)
+            initialize(*provider);
           prm.enter_subsection("Field provider " + name);
           provider->parse_parameters(prm);
           prm.leave_subsection();

@@ -12,6 +12,78 @@ namespace evar
 {
   namespace
   {
+    /**
+     * Relative ILT depth (E20) of the synthetic AAA, the inverse of its ILT
+     * node placement. In the cross-section plane of ring k (through the
+     * centreline point c_k, normal to t_k) the nodes of the ray of angle
+     * theta lie at X = c_k + r_l e + tau (ecc n_k + (r_w - r_l) e), e =
+     * cos(theta) n_k + sin(theta) b_k (lumen circle centred on the
+     * centreline, wall inner circle offset by the eccentricity along n_k).
+     * With y = X - c_k in that plane this is a quadratic in tau; its
+     * non-negative root is the depth tau_k. A point between the planes of
+     * rings k and k+1 gets tau_k and tau_{k+1} of its projections onto
+     * them, blended linearly by its signed distances to the two planes (as
+     * the mesh is ruled between the rings). Clamped to [0, 1]; 0 where a
+     * ring has no ILT.
+     */
+    class SyntheticIltDepth : public Function<3>
+    {
+    public:
+      SyntheticIltDepth(const Centreline &centreline, std::vector<SyntheticAAA::Section> sections)
+        : centreline(centreline)
+        , sections(std::move(sections))
+      {}
+
+      double
+      value(const Point<3> &X, const unsigned int = 0) const override
+      {
+        const unsigned int n = centreline.size();
+        // The ring planes bracketing X: d_k >= 0 > d_{k+1}, searched from the
+        // nearest segment (off-axis points in a bend can lie one ring off).
+        unsigned int k = std::min(centreline.polyline().project(X).segment, n - 2);
+        for (unsigned int it = 0; it < n; ++it)
+          if (k > 0 && signed_distance(X, k) < 0.)
+            --k;
+          else if (k + 2 < n && signed_distance(X, k + 1) >= 0.)
+            ++k;
+          else
+            break;
+        const double d0 = signed_distance(X, k), d1 = signed_distance(X, k + 1);
+        const double f  = (d0 - d1) > 0. ? std::clamp(d0 / (d0 - d1), 0., 1.) : 0.;
+        return std::clamp((1. - f) * depth_in_ring(X, k) + f * depth_in_ring(X, k + 1), 0., 1.);
+      }
+
+    private:
+      double
+      signed_distance(const Point<3> &X, const unsigned int k) const
+      {
+        return (X - centreline.get_points()[k]) * centreline.tangent(k);
+      }
+
+      double
+      depth_in_ring(const Point<3> &X, const unsigned int k) const
+      {
+        const SyntheticAAA::Section &q = sections[k];
+        if (!q.has_ilt)
+          return 0.;
+        const Tensor<1, 3> y   = X - centreline.get_points()[k];
+        const double       y_n = y * centreline.normal(k), y_b = y * centreline.binormal(k);
+        const double       e = q.eccentricity, r_l = q.lumen_radius, dr = q.wall_inner_radius - r_l;
+        const double       a2 = e * e - dr * dr, a1 = -2. * (y_n * e + r_l * dr),
+                     a0 = y_n * y_n + y_b * y_b - r_l * r_l;
+        if (std::abs(a2) < 1e-12 * (dr * dr + 1.))
+          return -a0 / a1;
+        const double disc = std::sqrt(std::max(0., a1 * a1 - 4. * a2 * a0));
+        return std::max((-a1 + disc) / (2. * a2), (-a1 - disc) / (2. * a2));
+      }
+
+      Centreline                         centreline;
+      std::vector<SyntheticAAA::Section> sections;
+    };
+  } // namespace
+
+  namespace
+  {
     double
     ramp(const double x)
     {
@@ -529,6 +601,10 @@ namespace evar
     geo.regions.proximal_landing = {inlet_length, s0};
     geo.regions.distal_landing   = {s0 + sac_length, s0 + sac_length + distal_landing};
     geo.reference_diameter       = lumen_diameter;
+    geo.outer_diameters.resize(n_s + 1);
+    for (unsigned int k = 0; k <= n_s; ++k)
+      geo.outer_diameters[k] = 2. * (sec[k].wall_inner_radius + wall_thickness);
+    geo.ilt_relative_depth = std::make_shared<SyntheticIltDepth>(geo.centreline, sec);
 
     // Calcification spots: centres in ILT+wall of the ILT region.
     double ilt_begin = length, ilt_end = 0.;

@@ -6,6 +6,7 @@
 #include <modules/geometry/coarse_mesh.h>
 
 #include <memory>
+#include <vector>
 
 namespace evar
 {
@@ -58,5 +59,18 @@ namespace evar
      * against (METHOD 5: 22.5 mm for the synthetic AAA), mm; 0 if unknown.
      */
     double reference_diameter = 0.;
+    /**
+     * Outer (abluminal) vessel diameter at each centreline point, mm: the
+     * local vessel diameter d of the diameter blend (E19). Empty if the
+     * model does not know it (an imported vessel).
+     */
+    std::vector<double> outer_diameters;
+    /**
+     * Relative depth in the ILT (E20) at a reference point: 0 on the luminal
+     * and 1 on the abluminal ILT surface, measured along the mesh's radial
+     * rays of the cross-section; 0 where the section has no ILT. Null if
+     * the model does not know it.
+     */
+    std::shared_ptr<const Function<3>> ilt_relative_depth;
   };
 } // namespace evar

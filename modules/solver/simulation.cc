@@ -440,7 +440,11 @@ namespace evar
         const auto providers = get_names(prm, "Field providers");
         if (!providers.empty())
           {
-            const auto provider = MaterialFieldProviderFactory::create(providers, prm);
+            const auto provider =
+              MaterialFieldProviderFactory::create(providers, prm, [this](MaterialFieldProvider<3> &p) {
+                if (auto *access = dynamic_cast<SimulatorAccess *>(&p))
+                  access->initialize_simulator(*this);
+              });
             solid->set_material_fields(prm.get_integer("Material id"),
                                        [&](const Point<3> &X, MaterialPointFields<3> &f) { provider->fill(X, f); });
           }
