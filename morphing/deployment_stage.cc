@@ -5,7 +5,11 @@
 #include <morphing/placement_stage.h>
 #include <morphing/stent_graft_stage_tools.h>
 
+#include <algorithm>
+#include <any>
 #include <memory>
+#include <tuple>
+#include <utility>
 
 namespace evar
 {
@@ -21,6 +25,22 @@ namespace evar
    * nearest end point) at the SG's positions at the stage start. No Morpher
    * is built: nothing moves, so the self-intersection guard, which a C_T in
    * a tight neck bend can violate for the SG radius, does not apply.
+   *
+   * Release ramp (a documented deviation from METHOD 4.5, default off):
+   * the placed SG is far from equilibrium where C_T bends (map m moves each
+   * slab rigidly, so a stent ring in the neck bend is stretched by about
+   * r kappa, tens of per cent at 40 GPa), and removing a constraint set
+   * abruptly is a jump that a smaller step does not make smaller: the
+   * first Newton residual of a release step in the demo's neck bend is
+   * 1e3 times that of the straight landing zone and the graft inverts. With
+   * 'Release ramp' = r > 0 the set A^j is emptied at xi_j = (1 - r)(j+1)/n_C
+   * and its reaction at that moment (the force the constraint carried, R at
+   * its dofs with the set free) is applied as a dead nodal force, ramped
+   * linearly to zero over the next r of the stage, as a general-purpose
+   * code removes a boundary condition (Abaqus: reactions ramped down over
+   * the step). The release path is then continuous, a cutback halves the
+   * change, and at xi = 1 the SG carries neither a constraint nor a ramp
+   * force, as METHOD requires.
    */
   class DeploymentStage : public Stage
   {
@@ -30,12 +50,20 @@ namespace evar
     {
       prm.declare_entry("Stent-graft bodies", "stent, graft", Patterns::List(Patterns::Anything()),
                         "The bodies whose constraint sets are released.");
+      prm.declare_entry("Release ramp", "0", Patterns::Double(0., 1.),
+                        "Fraction r of the stage over which the reaction of a released constraint set "
+                        "is ramped down as a dead nodal force; sets are released at xi_j = (1 - r)(j+1)/n_C "
+                        "so that every ramp ends by xi = 1. 0: METHOD's abrupt release at xi_j = (j+1)/n_C. "
+                        "Range: [0, 1).");
     }
 
     void
     parse_parameters(ParameterHandler &prm) override
     {
       body_names = get_names(prm, "Stent-graft bodies");
+      ramp       = prm.get_double("Release ramp");
+      AssertThrow(ramp < 1., ExcMessage("Stage " + settings().name + "/Release ramp must be < 1, is " +
+                                        std::to_string(ramp) + "."));
     }
 
     void
@@ -59,6 +87,8 @@ namespace evar
       n_sets = n_c;
       held.clear();
       set_of.clear();
+      reactions.clear();
+      xi_done = 0.;
       for (const auto &node : get_system().nodes)
         if (bodies.count(node.body))
           {
@@ -66,9 +96,11 @@ namespace evar
             unsigned int   j = stent_graft::slab_of(c_t, t, x);
             if (j == numbers::invalid_unsigned_int)
               j = x.distance(c_t.points().front()) <= x.distance(c_t.points().back()) ? 0 : n_c - 1;
-            set_of[node.dofs[0]] = j;
             for (unsigned int d = 0; d < 3; ++d)
-              held[node.dofs[d]] = get_system().solution[node.dofs[d]];
+              {
+                set_of[node.dofs[d]] = j;
+                held[node.dofs[d]]   = get_system().solution[node.dofs[d]];
+              }
           }
     }
 
@@ -79,6 +111,61 @@ namespace evar
         if (bodies.count(node.body) && !released(set_of.at(node.dofs[0]), xi))
           for (unsigned int d = 0; d < 3; ++d)
             targets[node.dofs[d]] = held.at(node.dofs[d]);
+    }
+
+    std::any
+    save_state() const override
+    {
+      return std::make_pair(xi_done, reactions);
+    }
+
+    void
+    restore_state(const std::any &state) override
+    {
+      std::tie(xi_done, reactions) =
+        std::any_cast<std::pair<double, std::map<types::global_dof_index, double>>>(state);
+    }
+
+    std::vector<types::global_dof_index>
+    reactions_needed(const double xi) const override
+    {
+      std::vector<types::global_dof_index> dofs;
+      if (ramp > 0.)
+        for (const auto &node : get_system().nodes)
+          if (node.owned && bodies.count(node.body))
+            {
+              const unsigned int j = set_of.at(node.dofs[0]);
+              if (released(j, xi) && !released(j, xi_done))
+                for (unsigned int d = 0; d < 3; ++d)
+                  dofs.push_back(node.dofs[d]);
+            }
+      return dofs;
+    }
+
+    void
+    set_reactions(const std::map<types::global_dof_index, double> &r) override
+    {
+      for (const auto &f : r)
+        reactions[f.first] = f.second;
+    }
+
+    void
+    add_nodal_forces(const double xi, std::map<types::global_dof_index, double> &forces) const override
+    {
+      if (ramp == 0.)
+        return;
+      for (const auto &f : reactions)
+        {
+          const double factor = std::clamp(1. - (xi - release_xi(set_of.at(f.first))) / ramp, 0., 1.);
+          if (factor > 0.)
+            forces[f.first] = factor * f.second;
+        }
+    }
+
+    void
+    after_step(const double xi) override
+    {
+      xi_done = xi;
     }
 
     void
@@ -93,11 +180,17 @@ namespace evar
     }
 
   private:
-    /** A^j (0-based j) is empty once xi >= (j + 1)/n_C. */
+    /** A^j (0-based j) is emptied at xi_j = (1 - ramp)(j + 1)/n_C. */
+    double
+    release_xi(const unsigned int j) const
+    {
+      return (1. - ramp) * static_cast<double>(j + 1) / n_sets;
+    }
+
     bool
     released(const unsigned int j, const double xi) const
     {
-      return xi >= static_cast<double>(j + 1) / n_sets - 1e-12;
+      return xi >= release_xi(j) - 1e-12;
     }
 
     std::vector<std::string>                        body_names;
@@ -105,6 +198,10 @@ namespace evar
     unsigned int                                    n_sets = 1;
     std::map<types::global_dof_index, double>       held;
     std::map<types::global_dof_index, unsigned int> set_of;
+    double                                          ramp = 0.;
+    /** xi of the last converged step; reactions (N) of released dofs (owned), taken at their release. */
+    double                                          xi_done = 0.;
+    std::map<types::global_dof_index, double>       reactions;
   };
 
   EVAR_REGISTER_STAGE(DeploymentStage,

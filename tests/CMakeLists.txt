@@ -43,7 +43,8 @@ endforeach()
 # Plugins defined under tests/plugins/ (a stage and a step observer added
 # from outside the libraries, one registration line each).
 target_sources(plugin_registry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/stretch_stage.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/plugins/top_displacement_observer.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/plugins/top_displacement_observer.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/plugins/release_stage.cc)
 
 file(GLOB _mpi_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cc)
 foreach(_t ${_mpi_tests})

@@ -392,6 +392,14 @@ namespace evar
                        system_rhs, residual))
         ok = false;
 
+    // Dead nodal forces (a stage's ramped-down reactions): R -= f at free rows.
+    for (const auto &f : nodal_forces)
+      if (locally_owned_dofs.is_element(f.first) && !zero_constraints.is_constrained(f.first))
+        {
+          residual.add(std::vector<types::global_dof_index>{f.first}, std::vector<double>{-f.second});
+          system_rhs.add(std::vector<types::global_dof_index>{f.first}, std::vector<double>{f.second});
+        }
+
     if (assemble_matrix)
       system_matrix.compress(VectorOperation::add);
     system_rhs.compress(VectorOperation::add);

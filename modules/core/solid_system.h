@@ -20,6 +20,7 @@
 #include <any>
 #include <array>
 #include <functional>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -248,6 +249,13 @@ namespace evar
     TrilinosWrappers::SparseMatrix system_matrix;
     TrilinosWrappers::MPI::Vector  system_rhs; // -R (constraints applied); writable at coupled_dofs
     TrilinosWrappers::MPI::Vector  residual;   // R, constrained rows zero; writable at coupled_dofs
+    /**
+     * Dead external forces at single dofs (N; locally owned dofs, others are
+     * ignored), added by assemble() at the rows that are not constrained:
+     * set for one step by a stage (the ramped-down reactions of released
+     * constraints, DeploymentStage), empty otherwise.
+     */
+    std::map<types::global_dof_index, double> nodal_forces;
     /** Bodies in which an element inverted at the last assembly (same on every rank). */
     const std::set<types::material_id> &
     inverted_bodies() const

@@ -503,9 +503,38 @@ namespace evar
     const NewtonSolver newton(stage_newton, linear_solver, timer, pcout, output.verbose);
     const auto         targets = constraint_targets(stage, t, xi);
     const auto         values  = load_values(stage, t, xi);
+    // Reactions the stage asks for: R at the step start with this step's
+    // constraints (so the dofs it releases are free rows), before any change.
+    const auto needed = stage.reactions_needed(xi);
+    if (Utilities::MPI::max(static_cast<unsigned int>(needed.size()), mpi_communicator) > 0)
+      {
+        AffineConstraints<double> zero(solid->locally_relevant_dofs);
+        for (const auto &c : targets)
+          zero.add_line(c.first);
+        zero.close();
+        solid->nodal_forces.clear();
+        if (!solid->assemble(loads, values, zero, zero, false))
+          throw NewtonFailure("an element inverted at the step start (reactions of released constraints)");
+        std::map<types::global_dof_index, double> reactions;
+        for (const auto i : needed)
+          reactions[i] = solid->residual[i];
+        stage.set_reactions(reactions);
+      }
+    solid->nodal_forces.clear();
+    stage.add_nodal_forces(xi, solid->nodal_forces);
     if (fault_injection)
       fault_injection(stage, t, false);
-    StepRecord r = newton.solve(*solid, targets, loads, values, scales);
+    StepRecord r;
+    try
+      {
+        r = newton.solve(*solid, targets, loads, values, scales);
+      }
+    catch (...)
+      {
+        solid->nodal_forces.clear();
+        throw;
+      }
+    solid->nodal_forces.clear();
     if (fault_injection)
       fault_injection(stage, t, true);
     r.time              = t;

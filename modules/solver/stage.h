@@ -58,8 +58,9 @@ namespace evar
    *  - start(): at the stage start, seeing the state at that moment;
    *  - per step: save_state() (with the system's snapshot), before_step(xi)
    *    (set the stage's targets for xi, e.g. change a reference
-   *    configuration), add_constraints(xi) (prescribed displacements), the
-   *    Newton solve, then after_step(xi) on success or restore_state() on a
+   *    configuration), add_constraints(xi) (prescribed displacements),
+   *    reactions_needed(xi)/set_reactions() and add_nodal_forces(xi) (dead
+   *    nodal forces, e.g. released reactions ramped down), the Newton solve, then after_step(xi) on success or restore_state() on a
    *    cutback (the Simulation restores the system: displacement, reference
    *    configuration, prestress, enhanced parameters, coupling history; the
    *    stage restores what it owns, e.g. its morphing state);
@@ -126,6 +127,33 @@ namespace evar
     {
       (void)xi;
       (void)targets;
+    }
+
+    /**
+     * Locally owned dofs whose reaction the stage needs for the step to @p xi
+     * (e.g. constraints this step releases, whose reactions are ramped down
+     * as forces): the Simulation assembles R at the step start with the
+     * step's constraints and passes R at these dofs to set_reactions().
+     */
+    virtual std::vector<types::global_dof_index>
+    reactions_needed(const double xi) const
+    {
+      (void)xi;
+      return {};
+    }
+
+    virtual void
+    set_reactions(const std::map<types::global_dof_index, double> &reactions)
+    {
+      (void)reactions;
+    }
+
+    /** Dead nodal forces (N) at locally owned dofs during the step to @p xi. */
+    virtual void
+    add_nodal_forces(const double xi, std::map<types::global_dof_index, double> &forces) const
+    {
+      (void)xi;
+      (void)forces;
     }
 
     virtual void

@@ -17,6 +17,10 @@
 //    back; the run ends in the same state to 1e-8 as one whose same steps
 //    fail before anything changed, i.e. one that took the smaller steps from
 //    the start (the first writes its final state, the second compares).
+//    Both deploy with the release ramp (reactions of released sets ramped
+//    down as dead forces, DeploymentStage), so its state (the reactions
+//    taken at release) is restored by a cutback too; the six-stage runs
+//    release abruptly, as METHOD 4.5 does.
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
@@ -304,7 +308,8 @@ namespace
                              "\nset Step observers = results\n"
                              // Continuation to the nominal oversizing: one step that changes nothing.
                              "subsection Stage continuation\n set Number of steps = 1\n"
-                             " set Final oversizing = 0.1111111111111111\nend\n"),
+                             " set Final oversizing = 0.1111111111111111\nend\n"
+                             "subsection Stage deployment\n set Release ramp = 0.5\nend\n"),
                    true);
     std::set<std::string> failed;
     sim.fault_injection = [&](const Stage &stage, const double t, const bool after) {

@@ -154,3 +154,42 @@ TEST(PluginRegistry, PrintedParametersShowEveryDescription)
   // observer, two couplings, four kernels, seven laws, two providers.
   EXPECT_GE(n, 21u);
 }
+
+// The stage hooks for released constraints (reactions_needed, set_reactions,
+// add_nodal_forces; the release ramp of DeploymentStage): the top face pulled
+// to u_z = 0.002 mm (strain 2e-3), then its constraint dropped and its
+// reaction applied as a dead force (1 - xi) R. If R is the force the
+// constraint carried, the release starts in equilibrium and the top goes back
+// linearly: u_z = (1 - xi) 0.002 mm up to the geometric nonlinearity (of the
+// order of the strain), and to zero at xi = 1 (no force, no constraint).
+TEST(PluginRegistry, ReleasedReactionsRampDownAsDeadForces)
+{
+  std::string text = case_text;
+  text.replace(text.find("set Stretch = 0.2"), 17, "set Stretch = 0.002");
+  text.replace(text.find("set Type = equilibrium"), 22, "set Type = test release\n set Number of steps = 4");
+  Simulation sim(MPI_COMM_SELF, text, true);
+  sim.run();
+  std::ifstream in("plugin_registry_out/top.csv");
+  std::string   line;
+  std::getline(in, line);
+  std::vector<std::pair<double, double>> rest; // (xi, max u_z) of the release stage
+  while (std::getline(in, line))
+    if (line.rfind("rest,", 0) == 0)
+      {
+        std::istringstream ls(line);
+        std::string        stage, step, xi, uz;
+        std::getline(ls, stage, ',');
+        std::getline(ls, step, ',');
+        std::getline(ls, xi, ',');
+        std::getline(ls, uz, ',');
+        rest.emplace_back(std::stod(xi), std::stod(uz));
+      }
+  ASSERT_EQ(rest.size(), 4u);
+  for (const auto &r : rest)
+    EXPECT_NEAR(r.second, (1. - r.first) * 0.002, 0.002 * 0.01) << "xi = " << r.first;
+  EXPECT_NEAR(rest.back().second, 0., 1e-12);
+  // The first release step started in equilibrium: its Newton iterations are
+  // those of a load increment of a quarter of the force, not of a jump.
+  const auto &h = sim.history();
+  EXPECT_LE(h[h.size() - 4].newton_iterations, 4u);
+}
