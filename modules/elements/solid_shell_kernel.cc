@@ -255,10 +255,19 @@ namespace evar
         u[i] = (*ctx.local_displacement)[i];
       std::array<double, n_modes> &stored = stored_alpha(ctx);
       std::array<double, n_modes>  alpha  = stored;
+      // The local Newton starts from the stored alpha; if that fails (e.g.
+      // after a change of the reference configuration, which leaves alpha
+      // of the old one behind, or a restored state) it starts again from 0
+      // before the cell counts as inverted: a cutback restores the stored
+      // alpha, so a retry from it alone would fail the same way again.
       if (!solve_local(ctx, geo, u, alpha))
         {
-          stored.fill(0.);
-          return false;
+          alpha.fill(0.);
+          if (!solve_local(ctx, geo, u, alpha))
+            {
+              stored.fill(0.);
+              return false;
+            }
         }
       stored = alpha;
 
