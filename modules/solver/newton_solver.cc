@@ -214,6 +214,10 @@ namespace evar
                               " iterations (|R| = " + std::to_string(res) + ")");
 
         du = 0.;
+        // A failing linear solve fails the step on every rank: the failure is
+        // reduced over the ranks before anyone throws, so no rank goes on to
+        // the next iteration's collectives alone (a hang).
+        std::string linear_failure;
         try
           {
             TimerOutput::Scope    ts(timer, "linear solve");
@@ -222,16 +226,17 @@ namespace evar
           }
         catch (const SolverControl::NoConvergence &e)
           {
-            throw NewtonFailure("the linear solver did not converge (" + std::to_string(e.last_step) +
-                                " iterations, residual " + std::to_string(e.last_residual) + ")");
+            linear_failure = "the linear solver did not converge (" + std::to_string(e.last_step) +
+                             " iterations, residual " + std::to_string(e.last_residual) + ")";
           }
         catch (const ExceptionBase &e)
           {
             // E.g. MUMPS running out of its estimated work space (INFOG(1) =
-            // -9) on an ill-conditioned contact matrix: every rank sees the
-            // factorization fail, so the step is cut back on every rank.
-            throw NewtonFailure(std::string("the linear solver failed: ") + e.get_exc_name());
+            // -9) on an ill-conditioned contact matrix.
+            linear_failure = std::string("the linear solver failed: ") + e.get_exc_name();
           }
+        if (Utilities::MPI::logical_or(!linear_failure.empty(), comm))
+          throw NewtonFailure(linear_failure.empty() ? "the linear solver failed on another rank" : linear_failure);
         constraints.distribute(du);
         increment_moves_constraints = gap > 1e-14 * (1. + s.max_displacement());
         last_increment              = du.l2_norm();
