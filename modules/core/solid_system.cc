@@ -7,11 +7,33 @@
 
 #include <modules/core/solid_system.h>
 
+#include <algorithm>
+#include <iostream>
+#include <sstream>
+
 #include <unordered_map>
 #include <utility>
 
 namespace evar
 {
+  namespace
+  {
+    /** The additional information of a deal.II exception (no file, line or stack), else what(). */
+    std::string
+    short_message(const std::exception &e)
+    {
+      if (const auto *d = dynamic_cast<const ExceptionBase *>(&e))
+        {
+          std::ostringstream out;
+          d->print_info(out);
+          std::string text = out.str();
+          std::replace(text.begin(), text.end(), '\n', ' ');
+          return text;
+        }
+      return e.what();
+    }
+  } // namespace
+
   template <int dim>
   SolidSystem<dim>::SolidSystem(const MPI_Comm comm, const unsigned int degree)
     : mpi_communicator(comm)
@@ -306,10 +328,28 @@ namespace evar
   {
     if (assemble_matrix)
       system_matrix = 0.;
+    // A coupling that throws on one rank (e.g. a contact projection that
+    // fails at a wild Newton iterate) must not leave that rank out of the
+    // collectives the others go on to (the matrix compress, the timers): a
+    // hang. Its message is printed with the rank, the iterate counts as
+    // unusable on every rank (the step is halved or cut back).
+    bool coupling_failed = false;
+    const auto report_coupling_failure = [&](const std::string &c, const std::exception &e) {
+      std::cerr << "  coupling '" << c << "' failed on rank " << Utilities::MPI::this_mpi_process(mpi_communicator)
+                << ": " << short_message(e) << std::endl;
+      coupling_failed = true;
+    };
     bool pattern_changed = false;
     for (const auto &c : couplings)
       if (c->active)
-        pattern_changed = c->prepare(*this, constraints) || pattern_changed;
+        try
+          {
+            pattern_changed = c->prepare(*this, constraints) || pattern_changed;
+          }
+        catch (const std::exception &e)
+          {
+            report_coupling_failure(c->name, e);
+          }
     if (Utilities::MPI::logical_or(pattern_changed, mpi_communicator))
       rebuild_pattern();
 
@@ -326,7 +366,8 @@ namespace evar
                                        update_JxW_values);
 
     AssertThrow(load_values.size() == loads.size(), ExcInternalError());
-    bool ok = true;
+    bool ok            = true;
+    bool kernel_failed = false;
     inverted_bodies_.clear();
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -344,7 +385,26 @@ namespace evar
           ctx.states             = &states;
           ctx.law                = b.law.get();
           ctx.law_ad             = b.law_ad.get();
-          if (!b.kernel->assemble(ctx, assemble_matrix ? &cell_matrix : nullptr, cell_residual))
+          // A kernel or law that throws at an iterate (e.g. an exponential
+          // fibre term overflowing at a wild Newton iterate) is handled like
+          // a coupling that throws (see above): reported, the iterate
+          // unusable on every rank, no rank left out of the collectives.
+          bool cell_ok = false;
+          try
+            {
+              cell_ok = b.kernel->assemble(ctx, assemble_matrix ? &cell_matrix : nullptr, cell_residual);
+            }
+          catch (const std::exception &e)
+            {
+              if (!kernel_failed)
+                std::cerr << "  element of body '" << b.name << "' failed on rank "
+                          << Utilities::MPI::this_mpi_process(mpi_communicator) << ": " << short_message(e)
+                          << std::endl;
+              kernel_failed = true;
+              ok            = false;
+              continue;
+            }
+          if (!cell_ok)
             {
               ok = false;
               inverted_bodies_.insert(cell->material_id());
@@ -388,9 +448,19 @@ namespace evar
         }
 
     for (const auto &c : couplings)
-      if (c->active && !c->assemble(*this, constraints, zero_constraints, assemble_matrix ? &system_matrix : nullptr,
-                       system_rhs, residual))
-        ok = false;
+      if (c->active && !coupling_failed)
+        try
+          {
+            if (!c->assemble(*this, constraints, zero_constraints, assemble_matrix ? &system_matrix : nullptr,
+                             system_rhs, residual))
+              ok = false;
+          }
+        catch (const std::exception &e)
+          {
+            report_coupling_failure(c->name, e);
+          }
+    if (coupling_failed)
+      ok = false;
 
     // Dead nodal forces (a stage's ramped-down reactions): R -= f at free rows.
     for (const auto &f : nodal_forces)

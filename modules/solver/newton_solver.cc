@@ -140,7 +140,7 @@ namespace evar
               {
                 std::string what = "residual grew";
                 if (!ok && s.inverted_bodies().empty())
-                  what = "a coupling could not be evaluated";
+                  what = "a coupling or an element could not be evaluated";
                 else if (!ok)
                   {
                     what = "element inverted in";
@@ -159,8 +159,8 @@ namespace evar
             for (const auto b : s.inverted_bodies())
               bodies += (bodies.empty() ? "" : ", ") + s.body(b).name;
             if (bodies.empty())
-              throw NewtonFailure("a coupling could not be evaluated in Newton iteration " + std::to_string(it) +
-                                  " (its message above names it)");
+              throw NewtonFailure("a coupling or an element could not be evaluated in Newton iteration " +
+                                  std::to_string(it) + " (its message above names it)");
             throw NewtonFailure("an element inverted (det F <= 0) in Newton iteration " + std::to_string(it) +
                                 " (in body " + bodies + ")");
           }
