@@ -74,22 +74,13 @@ namespace evar
     void
     point_results(const CellContext<dim> &ctx, std::vector<PointResult<dim>> &results) override
     {
-      fe_values->reinit(ctx.cell);
-      fe_center->reinit(ctx.cell);
-      const unsigned int n = component.size();
-      std::vector<double> u(n);
-      for (unsigned int i = 0; i < n; ++i)
-        u[i] = (*ctx.local_displacement)[i];
-      const Tensor<2, dim> F0 = deformation_gradient<double>(*fe_center, u, 0);
-      const double         J0 = determinant(F0);
-      results.resize(fe_values->n_quadrature_points);
-      for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
+      std::vector<Tensor<2, dim>> F_bar;
+      barred_gradients(ctx, F_bar);
+      results.resize(F_bar.size());
+      for (unsigned int q = 0; q < F_bar.size(); ++q)
         {
-          const auto &         state = *(*ctx.states)[q];
-          const Tensor<2, dim> F_u   = deformation_gradient<double>(*fe_values, u, q);
-          const double         J_u   = determinant(F_u);
-          const double ratio = J_u > 0. && J0 > 0. ? std::cbrt(J0 / J_u) : 1.;
-          results[q] = point_result(*ctx.law, Tensor<2, dim>(ratio * F_u * state.prestress_deformation_gradient),
+          const auto &state = *(*ctx.states)[q];
+          results[q] = point_result(*ctx.law, Tensor<2, dim>(F_bar[q] * state.prestress_deformation_gradient),
                                     state.fields);
         }
     }
@@ -98,6 +89,18 @@ namespace evar
     bool
     incremental_deformation_gradients(const CellContext<dim> &ctx, std::vector<Tensor<2, dim>> &F_bar) override
     {
+      AssertThrow(barred_gradients(ctx, F_bar), ExcMessage("F-bar: MULF fold of an inverted element."));
+      return true;
+    }
+
+  private:
+    /**
+     * (J_0/J)^(1/3) (I + Grad u) at each quadrature point; where J or J_0 is
+     * not positive, I + Grad u itself and the return value false.
+     */
+    bool
+    barred_gradients(const CellContext<dim> &ctx, std::vector<Tensor<2, dim>> &F_bar)
+    {
       fe_values->reinit(ctx.cell);
       fe_center->reinit(ctx.cell);
       const unsigned int  n = component.size();
@@ -105,15 +108,16 @@ namespace evar
       for (unsigned int i = 0; i < n; ++i)
         u[i] = (*ctx.local_displacement)[i];
       const double J0 = determinant(deformation_gradient<double>(*fe_center, u, 0));
+      bool         ok = true;
       F_bar.resize(fe_values->n_quadrature_points);
       for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
         {
           const Tensor<2, dim> F_u = deformation_gradient<double>(*fe_values, u, q);
           const double         J_u = determinant(F_u);
-          AssertThrow(J_u > 0. && J0 > 0., ExcMessage("F-bar: MULF fold of an inverted element."));
-          F_bar[q] = std::cbrt(J0 / J_u) * F_u;
+          ok                       = ok && J_u > 0. && J0 > 0.;
+          F_bar[q]                 = (J_u > 0. && J0 > 0. ? std::cbrt(J0 / J_u) : 1.) * F_u;
         }
-      return true;
+      return ok;
     }
 
   private:
