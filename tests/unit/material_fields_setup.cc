@@ -10,11 +10,33 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 
 using namespace dealii;
 using namespace evar;
+
+namespace
+{
+  /** f(cell, X, fields) at every quadrature point of every (locally owned) cell, X in the reference configuration. */
+  void
+  for_each_quadrature_point(
+    SolidSystem<3> &                                                                               s,
+    const std::function<void(const DoFHandler<3>::active_cell_iterator &, const Point<3> &,
+                             const MaterialPointFields<3> &)> &f)
+  {
+    FEValues<3> fe_values(s.reference_mapping(), s.fe, s.quadrature, update_quadrature_points);
+    for (const auto &cell : s.dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          const auto states = s.quadrature_point_states.get_data(cell);
+          for (unsigned int q = 0; q < states.size(); ++q)
+            f(cell, fe_values.quadrature_point(q), states[q]->fields);
+        }
+  }
+} // namespace
 
 TEST(MaterialFieldsSetup, CentrelineProviderFillsEveryQuadraturePoint)
 {
@@ -32,16 +54,8 @@ TEST(MaterialFieldsSetup, CentrelineProviderFillsEveryQuadraturePoint)
   Simulation sim(MPI_COMM_SELF, text, true);
   sim.setup();
   SolidSystem<3> &s = sim.system();
-  FEValues<3>     fe_values(s.reference_mapping(), s.fe, s.quadrature, update_quadrature_points);
   unsigned int    checked = 0, blended = 0;
-  for (const auto &cell : s.dof_handler.active_cell_iterators())
-    {
-      fe_values.reinit(cell);
-      const auto states = s.quadrature_point_states.get_data(cell);
-      for (unsigned int q = 0; q < states.size(); ++q)
-        {
-          const Point<3> X = fe_values.quadrature_point(q);
-          const auto &   f = states[q]->fields;
+  for_each_quadrature_point(s, [&](const auto &, const Point<3> &X, const MaterialPointFields<3> &f) {
           // By hand: d = 2 x distance to the line x = y = 1; lambda of (E19) with d_AA = 1.
           const double d  = 2. * std::hypot(X[0] - 1., X[1] - 1.);
           const double d0 = 1.2, d1 = 1.5;
@@ -59,8 +73,7 @@ TEST(MaterialFieldsSetup, CentrelineProviderFillsEveryQuadraturePoint)
             }
           ++checked;
           blended += (lambda > 0. && lambda < 1.);
-        }
-    }
+  });
   EXPECT_EQ(checked, s.triangulation.n_active_cells() * 8);
   EXPECT_GT(blended, 0u); // the ramp itself was sampled, not only 0 and 1
 
@@ -150,17 +163,9 @@ TEST(MaterialFieldsSetup, EvarModelProviderWiresTheSyntheticFields)
   // At the quadrature points: the model's functions, and the blend weight
   // 0 in the neck and 1 in the sac (outer diameter 48 mm against d_AA =
   // 25.5 mm, d1 = 1.5 d_AA = 38.25 mm).
-  FEValues<3>  fe_values(s.reference_mapping(), s.fe, s.quadrature, update_quadrature_points);
   unsigned int in_neck = 0, in_sac = 0, calcified = 0;
   double       depth_min = 1., depth_max = 0.;
-  for (const auto &cell : s.dof_handler.active_cell_iterators())
-    {
-      fe_values.reinit(cell);
-      const auto states = s.quadrature_point_states.get_data(cell);
-      for (unsigned int q = 0; q < states.size(); ++q)
-        {
-          const Point<3> X = fe_values.quadrature_point(q);
-          const auto &   f = states[q]->fields;
+  for_each_quadrature_point(s, [&](const auto &cell, const Point<3> &X, const MaterialPointFields<3> &f) {
           EXPECT_EQ(f.hounsfield, v.hounsfield->value(X));
           EXPECT_EQ(f.ilt_relative_depth, v.ilt_relative_depth->value(X));
           ASSERT_EQ(f.fibre_directions.size(), 2u);
@@ -184,8 +189,7 @@ TEST(MaterialFieldsSetup, EvarModelProviderWiresTheSyntheticFields)
               EXPECT_EQ(f.blend_weight, 1.) << "sac, s = " << s_arc;
               ++in_sac;
             }
-        }
-    }
+  });
   EXPECT_GT(in_neck, 0u);
   EXPECT_GT(in_sac, 0u);
   EXPECT_GT(calcified, 0u) << "no quadrature point in a calcification spot";

@@ -48,6 +48,27 @@ namespace
       }
     return out;
   }
+  /** Rows (stage, xi, max u_z) of the 'test top displacement' observer's file; @p header gets its first line. */
+  std::vector<std::tuple<std::string, double, double>>
+  read_top_displacement(const std::string &file, std::string &header)
+  {
+    std::ifstream in(file);
+    EXPECT_TRUE(in.good()) << "cannot open " << file;
+    std::getline(in, header);
+    std::vector<std::tuple<std::string, double, double>> rows;
+    std::string                                          line;
+    while (std::getline(in, line))
+      {
+        std::istringstream ls(line);
+        std::string        stage, step, xi, uz;
+        std::getline(ls, stage, ',');
+        std::getline(ls, step, ',');
+        std::getline(ls, xi, ',');
+        std::getline(ls, uz, ',');
+        rows.emplace_back(stage, std::stod(xi), std::stod(uz));
+      }
+    return rows;
+  }
 } // namespace
 
 TEST(PluginRegistry, StageAndObserverFromTestsRunFromAParameterFile)
@@ -56,22 +77,9 @@ TEST(PluginRegistry, StageAndObserverFromTestsRunFromAParameterFile)
   Simulation sim(MPI_COMM_SELF, case_text, true);
   sim.run();
 
-  std::ifstream in("plugin_registry_out/top.csv");
-  ASSERT_TRUE(in.good());
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "stage,step,xi,max_uz");
-  std::vector<std::tuple<std::string, double, double>> rows;
-  while (std::getline(in, line))
-    {
-      std::istringstream ls(line);
-      std::string        stage, step, xi, uz;
-      std::getline(ls, stage, ',');
-      std::getline(ls, step, ',');
-      std::getline(ls, xi, ',');
-      std::getline(ls, uz, ',');
-      rows.emplace_back(stage, std::stod(xi), std::stod(uz));
-    }
+  std::string header;
+  const auto  rows = read_top_displacement("plugin_registry_out/top.csv", header);
+  EXPECT_EQ(header, "stage,step,xi,max_uz");
   ASSERT_EQ(rows.size(), 5u);
   // The stage's parameter and its constraints act: u_z(top) = xi x 0.2 mm
   // exactly (prescribed), and its own pseudo-time runs 0.25 .. 1.
@@ -169,21 +177,11 @@ TEST(PluginRegistry, ReleasedReactionsRampDownAsDeadForces)
   text.replace(text.find("set Type = equilibrium"), 22, "set Type = test release\n set Number of steps = 4");
   Simulation sim(MPI_COMM_SELF, text, true);
   sim.run();
-  std::ifstream in("plugin_registry_out/top.csv");
-  std::string   line;
-  std::getline(in, line);
+  std::string                            header;
   std::vector<std::pair<double, double>> rest; // (xi, max u_z) of the release stage
-  while (std::getline(in, line))
-    if (line.rfind("rest,", 0) == 0)
-      {
-        std::istringstream ls(line);
-        std::string        stage, step, xi, uz;
-        std::getline(ls, stage, ',');
-        std::getline(ls, step, ',');
-        std::getline(ls, xi, ',');
-        std::getline(ls, uz, ',');
-        rest.emplace_back(std::stod(xi), std::stod(uz));
-      }
+  for (const auto &r : read_top_displacement("plugin_registry_out/top.csv", header))
+    if (std::get<0>(r) == "rest")
+      rest.emplace_back(std::get<1>(r), std::get<2>(r));
   ASSERT_EQ(rest.size(), 4u);
   for (const auto &r : rest)
     EXPECT_NEAR(r.second, (1. - r.first) * 0.002, 0.002 * 0.01) << "xi = " << r.first;
