@@ -94,6 +94,17 @@ namespace evar
                    const std::vector<NodeId>   &node_ids,
                    const std::vector<Point<3>> &node_positions,
                    const MPI_Comm               comm)
+    : Morpher(parameters, initial_curve, target_curve, schedule, node_ids, node_positions, node_positions, comm)
+  {}
+
+  Morpher::Morpher(const MorpherParameters     &parameters,
+                   const ControlCurve          &initial_curve,
+                   const ControlCurve          &target_curve,
+                   const MorphingSchedule      &schedule,
+                   const std::vector<NodeId>   &node_ids,
+                   const std::vector<Point<3>> &node_positions,
+                   const std::vector<Point<3>> &slab_positions,
+                   const MPI_Comm               comm)
     : parameters_(parameters)
     , initial_curve_(initial_curve)
     , target_curve_(target_curve)
@@ -104,7 +115,7 @@ namespace evar
     AssertThrow(target_curve.n_points() == n_C,
                 ExcMessage("Morpher: initial and target curves need the same "
                            "number of points (correspondence by index)."));
-    AssertThrow(node_ids.size() == node_positions.size(),
+    AssertThrow(node_ids.size() == node_positions.size() && slab_positions.size() == node_positions.size(),
                 ExcMessage("Morpher: one position per node id needed."));
     dr0_ = schedule_.radius_change(0.);
 
@@ -133,7 +144,7 @@ namespace evar
         AssertThrow(index_.emplace(ids_[i], i).second,
                     ExcMessage("Morpher: node id " + std::to_string(ids_[i]) +
                                " passed twice."));
-        const Point<3> &p          = node_positions[i];
+        const Point<3> &p          = slab_positions[i];
         unsigned int    best       = n_C;
         double          best_d2    = std::numeric_limits<double>::infinity();
         unsigned int    nearest    = 0;
@@ -155,7 +166,7 @@ namespace evar
               }
           }
         const unsigned int j = (best < n_C ? best : nearest);
-        const Tensor<1, 3> d = p - x[j];
+        const Tensor<1, 3> d = node_positions[i] - x[j];
         LocalCoordinates  &c = coordinates_[i];
         c.curve_point        = j;
         c.z                  = d * frames[j].tangent;

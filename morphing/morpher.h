@@ -127,6 +127,24 @@ namespace evar
             const MPI_Comm               comm = MPI_COMM_SELF);
 
     /**
+     * As above, but each node is assigned to the slab that holds
+     * @p slab_positions[i], while its local coordinates are those of
+     * @p node_positions[i] in that slab's frame. With the current positions
+     * as @p slab_positions and the reference positions as @p node_positions,
+     * a map M moves every node's reference with the same rigid slab motion
+     * as a map m of the same curves moves its current position (no node is
+     * split between two slabs by the gap between x and X).
+     */
+    Morpher(const MorpherParameters     &parameters,
+            const ControlCurve          &initial_curve,
+            const ControlCurve          &target_curve,
+            const MorphingSchedule      &schedule,
+            const std::vector<NodeId>   &node_ids,
+            const std::vector<Point<3>> &node_positions,
+            const std::vector<Point<3>> &slab_positions,
+            const MPI_Comm               comm);
+
+    /**
      * Continue with another schedule (the next EVAR stage); its xi starts at
      * 0 again, the first frame is transported on from the current state, and
      * radii keep referring to dr(0) of the first schedule's configuration

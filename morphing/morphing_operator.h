@@ -40,7 +40,13 @@ namespace evar
     enum class Positions
     {
       current,
-      reference
+      reference,
+      /**
+       * Reference positions, each in the slab of its current position: a map
+       * M that carries the reference with the same rigid slab motion as a
+       * map m of the same curves carries the current configuration.
+       */
+      reference_in_current_slabs
     };
 
     /** A reference change of one body: what SolidSystem::change_reference_configuration() takes. */

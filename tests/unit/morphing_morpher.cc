@@ -386,3 +386,41 @@ TEST(MorpherTest, RejectsABodyGivenAlongACurveViolatingTheGuard)
                            b.ids,
                            b.x));
 }
+
+// The slab-positions constructor (a 'Bend-free body' of placement): nodes
+// assigned to the slabs of one set of positions, their local coordinates
+// taken from another, so that both move with the same rigid slab motion:
+// each node's pair keeps its distance exactly, even for nodes whose two
+// positions lie in different slabs of a strongly bent target curve.
+TEST(MorpherTest, SlabPositionsGiveEveryNodeOneRigidMotion)
+{
+  Body b;
+  make_body(b, 1., 20);
+  // Second positions: each node 0.6 slab lengths further along z and 5 %
+  // further out, so that many of them lie in the next slab.
+  const unsigned int    n_C = 41;
+  std::vector<Point<3>> other(b.x.size());
+  for (unsigned int i = 0; i < b.x.size(); ++i)
+    other[i] = Point<3>(1.05 * b.x[i][0], 1.05 * b.x[i][1], b.x[i][2] + 0.6 / (n_C - 1));
+  const ControlCurve c_i = straight(1., n_C);
+  Tensor<1, 3> d, nh;
+  d[2]  = 1.;
+  nh[0] = 1.;
+  ArcLineCurve quarter(Point<3>(), d, nh);
+  quarter.add_arc(1., numbers::PI / 2., 0.);
+  const ControlCurve c_t = quarter.sample(n_C);
+  Morpher together(MorpherParameters(), c_i, c_t, MorphingSchedule("xi", "0", "0"), b.ids, other, b.x,
+                   MPI_COMM_SELF);
+  Morpher alone(MorpherParameters(), c_i, c_t, MorphingSchedule("xi", "0", "0"), b.ids, b.x);
+  together.advance_to(1.);
+  alone.advance_to(1.);
+  unsigned int split = 0; // nodes whose two positions lie in different slabs
+  for (unsigned int i = 0; i < b.x.size(); ++i)
+    {
+      const Point<3> x = alone.target_position(b.ids[i]), y = together.target_position(b.ids[i]);
+      EXPECT_NEAR(x.distance(y), b.x[i].distance(other[i]), 1e-12);
+      const double slab = std::round(b.x[i][2] * (n_C - 1)), slab_other = std::round(other[i][2] * (n_C - 1));
+      split += (slab != slab_other);
+    }
+  EXPECT_GT(split, b.x.size() / 5);
+}
