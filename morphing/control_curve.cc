@@ -1,4 +1,5 @@
 #include <deal.II/base/exceptions.h>
+#include <deal.II/base/symmetric_tensor.h>
 
 #include <modules/core/point_csv.h>
 
@@ -93,5 +94,53 @@ namespace evar
                       "C_I."));
       }
     return ControlCurve(p);
+  }
+
+  namespace
+  {
+    /** Rotation by @p angle about the unit @p axis (Rodrigues). */
+    Tensor<2, 3>
+    rotation(const Tensor<1, 3> &axis, const double angle)
+    {
+      Tensor<2, 3> K;
+      K[0][1] = -axis[2], K[0][2] = axis[1];
+      K[1][0] = axis[2], K[1][2] = -axis[0];
+      K[2][0] = -axis[1], K[2][1] = axis[0];
+      Tensor<2, 3> R = unit_symmetric_tensor<3>();
+      R += std::sin(angle) * K + (1. - std::cos(angle)) * (K * K);
+      return R;
+    }
+  } // namespace
+
+  ControlCurve
+  curvature_scaled(const ControlCurve &curve, const std::vector<double> &factors)
+  {
+    const auto        &p = curve.points();
+    const unsigned int n = p.size();
+    AssertThrow(factors.size() == n, ExcMessage("curvature_scaled: one factor per curve point needed."));
+    std::vector<Point<3>> q(n);
+    q[0] = p[0];
+    if (n > 1)
+      q[1] = p[1];
+    // M maps segment j-1 of the old curve onto segment j-1 of the new one.
+    Tensor<2, 3> M = unit_symmetric_tensor<3>();
+    for (unsigned int j = 1; j + 1 < n; ++j)
+      {
+        const Tensor<1, 3> a = (p[j] - p[j - 1]) / p[j].distance(p[j - 1]);
+        const Tensor<1, 3> b = (p[j + 1] - p[j]) / p[j + 1].distance(p[j]);
+        Tensor<1, 3>       axis = cross_product_3d(a, b);
+        const double       s    = axis.norm();
+        const double       phi  = std::atan2(s, a * b);
+        Tensor<2, 3>       turn = unit_symmetric_tensor<3>(), new_turn = unit_symmetric_tensor<3>();
+        if (s > 1e-14)
+          {
+            axis /= s;
+            turn     = rotation(axis, phi);
+            new_turn = rotation(M * axis, factors[j] * phi);
+          }
+        M        = new_turn * M * transpose(turn);
+        q[j + 1] = q[j] + p[j + 1].distance(p[j]) * (M * b);
+      }
+    return ControlCurve(q);
   }
 } // namespace evar

@@ -134,4 +134,18 @@ namespace evar
   interpolate(const ControlCurve &initial,
               const ControlCurve &target,
               const double        s);
+
+  /**
+   * @p curve with its curvature scaled point by point: the same first point
+   * and first segment, the same segment lengths (so the same arc lengths),
+   * and at every inner point j the turn from segment j-1 to segment j by
+   * @p factors[j] times the angle of @p curve, about the turning axis of
+   * @p curve carried along by the rotation that maps the old segments onto
+   * the new ones (a planar curve stays planar, in its plane; a factor 1
+   * everywhere returns @p curve). The discrete curvature 2 sin(phi/2)/ds
+   * scales by the factor to first order in the turning angle phi.
+   * @p factors has one entry per point (the end entries are not used).
+   */
+  ControlCurve
+  curvature_scaled(const ControlCurve &curve, const std::vector<double> &factors);
 } // namespace evar
