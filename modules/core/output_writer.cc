@@ -18,6 +18,52 @@ namespace evar
     , base_name(name)
   {}
 
+  CellResults::CellResults(const SolidSystem<3> &s)
+    : system(s)
+    , local_u(s.fe.dofs_per_cell)
+  {}
+
+  void
+  CellResults::average(const DoFHandler<3>::active_cell_iterator &cell, SymmetricTensor<2, 3> &cauchy_stress,
+                       SymmetricTensor<2, 3> &green_lagrange_strain, double &jacobian)
+  {
+    cell->get_dof_values(system.solution, local_u);
+    const auto     states = system.quadrature_point_states.get_data(cell);
+    const Body<3> &b      = system.body(cell->material_id());
+    CellContext<3> ctx;
+    ctx.cell               = cell;
+    ctx.local_displacement = &local_u;
+    ctx.states             = &states;
+    ctx.law                = b.law.get();
+    ctx.law_ad             = b.law_ad.get(); // EAS and solid-shell solve their local problem with it
+    b.kernel->point_results(ctx, results);
+    cauchy_stress         = 0.;
+    green_lagrange_strain = 0.;
+    jacobian              = 0.;
+    for (const auto &r : results)
+      {
+        cauchy_stress += r.cauchy_stress / results.size();
+        green_lagrange_strain += r.green_lagrange_strain / results.size();
+        jacobian += r.jacobian / results.size();
+      }
+  }
+
+  double
+  largest_von_mises(const SolidSystem<3> &system, const types::material_id body)
+  {
+    CellResults cell_results(system);
+    double      largest = 0.;
+    for (const auto &cell : system.dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->material_id() == body)
+        {
+          SymmetricTensor<2, 3> sigma, E;
+          double                J = 0.;
+          cell_results.average(cell, sigma, E, J);
+          largest = std::max(largest, von_mises(sigma));
+        }
+    return Utilities::MPI::max(largest, system.mpi_communicator);
+  }
+
   std::string
   OutputWriter::write(const SolidSystem<3> &system, const double time, const std::string &series)
   {
@@ -37,26 +83,14 @@ namespace evar
     const char *names[6] = {"cauchy_xx", "cauchy_yy", "cauchy_zz", "cauchy_xy", "cauchy_xz", "cauchy_yz"};
     const unsigned int idx[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
 
-    Vector<double>                  local_u(system.fe.dofs_per_cell);
-    std::vector<PointResult<3>>     results;
+    CellResults cell_results(system);
     for (const auto &cell : system.dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          cell->get_dof_values(system.solution, local_u);
           const auto        states = system.quadrature_point_states.get_data(cell);
-          const Body<3> &   b      = system.body(cell->material_id());
-          CellContext<3>    ctx;
-          ctx.cell               = cell;
-          ctx.local_displacement = &local_u;
-          ctx.states             = &states;
-          ctx.law                = b.law.get();
-          ctx.law_ad             = b.law_ad.get(); // EAS and solid-shell solve their local problem with it
-          b.kernel->point_results(ctx, results);
           SymmetricTensor<2, 3> sigma, E;
           double                J = 0.;
-          for (const auto &r : results)
-            sigma += r.cauchy_stress / results.size(), E += r.green_lagrange_strain / results.size(),
-              J += r.jacobian / results.size();
+          cell_results.average(cell, sigma, E, J);
           const unsigned int c = cell->active_cell_index();
           for (unsigned int k = 0; k < 6; ++k)
             stress[k][c] = sigma[idx[k][0]][idx[k][1]];

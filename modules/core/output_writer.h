@@ -3,6 +3,11 @@
 #include <map>
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/lac/vector.h>
+
+#include <modules/core/cell_kernel.h>
 
 #include <string>
 #include <utility>
@@ -14,6 +19,31 @@ namespace evar
 
   template <int dim>
   class SolidSystem;
+
+  /**
+   * Cell averages over the quadrature points of what the cell's kernel
+   * reports (CellKernel::point_results()): Cauchy stress, Green-Lagrange
+   * strain of the total F, det F. What the field output writes per cell.
+   */
+  class CellResults
+  {
+  public:
+    explicit CellResults(const SolidSystem<3> &system);
+
+    /** The averages on the locally owned @p cell. */
+    void
+    average(const DoFHandler<3>::active_cell_iterator &cell, SymmetricTensor<2, 3> &cauchy_stress,
+            SymmetricTensor<2, 3> &green_lagrange_strain, double &jacobian);
+
+  private:
+    const SolidSystem<3> &      system;
+    Vector<double>              local_u;
+    std::vector<PointResult<3>> results;
+  };
+
+  /** The largest cell-average von Mises Cauchy stress (MPa) of @p body over all ranks. Collective. */
+  double
+  largest_von_mises(const SolidSystem<3> &system, const types::material_id body);
 
   /**
    * Field output: one .pvtu (+ one .vtu per rank) per output step and a .pvd
