@@ -15,7 +15,8 @@ namespace evar
 {
   /**
    * Parameter continuation of the SG diameter (METHOD 4.6): map M on the
-   * reference configurations of stent and graft, curve fixed at C_I, stent
+   * reference configurations of stent and graft, curve fixed at C_I (at C_T
+   * for a body the placement carried bend-free onto C_T), stent
    * dr_S = xi (D_PC^S - D_Pre)/2 and graft dr_G = xi (D_PC^G - D)/2 with
    * the predeformation ratio D_Pre / D = D_PC^S / D_PC^G kept; equilibrium
    * after every step. D_PC^G = (1 + 'Final oversizing') D_Ao, so one run
@@ -111,18 +112,21 @@ namespace evar
           AssertThrow(r_graft[j] + growth < r_lumen[j], ExcMessage(msg.str()));
         }
 
-      const ControlCurve c_i = stent_graft::initial_curve(geo);
-      const auto         schedule = [](const double dr) {
+      // About the curve each reference lies along: C_I, or C_T for a
+      // placement 'Bend-free body' (its reference was carried onto C_T).
+      const ControlCurve &c_stent = placement->reference_curve(stent);
+      const ControlCurve &c_graft = placement->reference_curve(graft);
+      const auto          schedule = [](const double dr) {
         std::ostringstream e;
         e << std::setprecision(17) << "xi*" << dr;
         return MorphingSchedule("0", e.str(), "0");
       };
       stent_morphing = std::make_unique<MorphingOperator>(get_system(), std::set<types::material_id>{stent},
                                                           MorphingOperator::Positions::reference, morpher_parameters,
-                                                          c_i, c_i, schedule(0.5 * (D_pc_s - D_pre)));
+                                                          c_stent, c_stent, schedule(0.5 * (D_pc_s - D_pre)));
       graft_morphing = std::make_unique<MorphingOperator>(get_system(), std::set<types::material_id>{graft},
                                                           MorphingOperator::Positions::reference, morpher_parameters,
-                                                          c_i, c_i, schedule(growth));
+                                                          c_graft, c_graft, schedule(growth));
       get_pcout() << "  continuation: graft D = " << D << " -> " << D_pc_g << " mm, stent D_Pre = " << D_pre << " -> "
                   << D_pc_s << " mm (oversizing " << nominal << " -> " << final_oversizing << ")" << std::endl;
       set_result("oversizing", nominal);

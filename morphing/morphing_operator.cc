@@ -18,10 +18,10 @@ namespace evar
       if (body_ids.count(node.body))
         {
           ids.push_back(node.dofs[0]);
-          x.push_back(positions == Positions::current ? system.current_position(node) :
-                                                        system.reference_position(node));
-          slab.push_back(positions == Positions::reference ? system.reference_position(node) :
-                                                             system.current_position(node));
+          x.push_back(positions == Positions::reference ? system.reference_position(node) :
+                                                          system.current_position(node));
+          slab.push_back(positions == Positions::current ? system.current_position(node) :
+                                                           system.reference_position(node));
         }
     morph = std::make_unique<Morpher>(parameters, initial_curve, target_curve, schedule, ids, x, slab,
                                       system.mpi_communicator);

@@ -42,11 +42,14 @@ namespace evar
       current,
       reference,
       /**
-       * Reference positions, each in the slab of its current position: a map
-       * M that carries the reference with the same rigid slab motion as a
-       * map m of the same curves carries the current configuration.
+       * Current positions, each node in the slab of its reference position:
+       * a map m that moves every node with the same rigid slab motion as a
+       * map M (Positions::reference) of the same curves moves its reference
+       * (the placement of a 'Bend-free body'), and that keeps the nodes of a
+       * thickness edge, one position along the axis in the reference, in one
+       * slab however the body has deformed.
        */
-      reference_in_current_slabs
+      current_in_reference_slabs
     };
 
     /** A reference change of one body: what SolidSystem::change_reference_configuration() takes. */

@@ -2,6 +2,7 @@
 
 #include <modules/core/geometry_ids.h>
 #include <modules/core/parameter_tools.h>
+#include <morphing/curve_frames.h>
 #include <morphing/placement_stage.h>
 #include <morphing/stent_graft_stage_tools.h>
 
@@ -31,6 +32,12 @@ namespace evar
     prm.declare_entry("Minimum clearance", "0.5", Patterns::Double(0.),
                       "Smallest radial gap (mm) between the crimped SG and the lumen over the landing "
                       "span; a smaller one stops the run before the first step. Range: >= 0.");
+    prm.declare_entry("Bend-free bodies", "", Patterns::List(Patterns::Anything(), 0),
+                      "Stent-graft bodies whose stress-free reference is carried along with the curve while "
+                      "it moves from C_I onto C_T (xi <= 1/2), each slab rigidly: they hold no stress from "
+                      "being bent onto C_T, only from crimp and re-expansion. Empty (METHOD): every body is "
+                      "bent from a straight reference, which the slab map does by stretching the outside of "
+                      "a bend by r / R_b. The EVAR cases name the stent (doc/method.md 4.3).");
     stent_graft::declare_morpher_parameters(prm);
   }
 
@@ -39,6 +46,7 @@ namespace evar
   {
     body_names        = get_names(prm, "Stent-graft bodies");
     contact_names     = get_names(prm, "Contact couplings");
+    bend_free_names   = get_names(prm, "Bend-free bodies");
     crimped_diameter  = prm.get_double("Crimped diameter");
     landing           = prm.get_double("Proximal landing position");
     minimum_clearance = prm.get_double("Minimum clearance");
@@ -48,6 +56,38 @@ namespace evar
   void
   PlacementStage::check_prerequisites(const std::vector<const Stage *> &) const
   {}
+
+  namespace
+  {
+    /** NaN entries of @p v replaced by linear interpolation between their finite neighbours (constant at the ends; 1 if none). */
+    void
+    fill_by_interpolation(std::vector<double> &v)
+    {
+      std::vector<unsigned int> known;
+      for (unsigned int j = 0; j < v.size(); ++j)
+        if (std::isfinite(v[j]))
+          known.push_back(j);
+      if (known.empty())
+        {
+          std::fill(v.begin(), v.end(), 1.);
+          return;
+        }
+      for (unsigned int j = 0; j < v.size(); ++j)
+        if (!std::isfinite(v[j]))
+          {
+            const auto after = std::lower_bound(known.begin(), known.end(), j);
+            if (after == known.begin())
+              v[j] = v[known.front()];
+            else if (after == known.end())
+              v[j] = v[known.back()];
+            else
+              {
+                const unsigned int a = *(after - 1), b = *after;
+                v[j]                 = v[a] + (v[b] - v[a]) * double(j - a) / double(b - a);
+              }
+          }
+    }
+  } // namespace
 
   void
   PlacementStage::start()
@@ -65,8 +105,8 @@ namespace evar
     diameter   = geo.stent_graft.nominal_diameter;
     if (landing < 0.)
       landing = stent_graft::default_landing_position(geo);
-    const ControlCurve c_i = stent_graft::initial_curve(geo);
-    c_t                    = stent_graft::target_curve(geo, landing, name + "/Proximal landing position");
+    c_i = stent_graft::initial_curve(geo);
+    c_t = stent_graft::target_curve(geo, landing, name + "/Proximal landing position");
     const auto bodies =
       stent_graft::body_ids(body_names, get_body_names(), [this](const std::string &n) { return get_body_id(n); },
                             name + "/Stent-graft bodies");
@@ -110,33 +150,111 @@ namespace evar
 
     std::ostringstream constants;
     constants << std::setprecision(17) << "D=" << diameter << ", D0=" << crimped_diameter;
+    // Slabs by reference positions (the nodes of a thickness edge stay in
+    // one slab), the motion from the current ones (no jump at xi = 0).
     morphing = std::make_unique<MorphingOperator>(
-      get_system(), bodies, MorphingOperator::Positions::current, morpher_parameters, c_i, c_t,
+      get_system(), bodies, MorphingOperator::Positions::current_in_reference_slabs, morpher_parameters, c_i, c_t,
       MorphingSchedule("min(2*xi, 1)", "xi < 0.5 ? -xi*(D - D0) : (xi - 1)*(D - D0)", "0", constants.str()));
+
+    bend_free.clear();
+    if (!bend_free_names.empty())
+      {
+        const auto ids = stent_graft::body_ids(bend_free_names, get_body_names(),
+                                               [this](const std::string &n) { return get_body_id(n); },
+                                               name + "/Bend-free bodies");
+        for (const auto b : ids)
+          {
+            AssertThrow(bodies.count(b), ExcMessage(name + "/Bend-free bodies: every one must also be one of the "
+                                                           "'Stent-graft bodies'."));
+            // The reference lies at radius r_X about the curve where the
+            // body is at r_x (a predeformed stent: r_X > r_x). Bent by the
+            // slab map onto a curve of curvature kappa, a fibre at r, theta
+            // is stretched by 1 - kappa r cos(theta - theta_kappa): the same
+            // stretch for current and reference, i.e. no stress from the
+            // bend, needs the reference bent to kappa r_x / r_X. So the
+            // reference follows C_T with its curvature scaled by the body's
+            // mean r_x / r_X in each slab (the guarded C_T of the map m, not
+            // guarded again); one curve per body, as their ratios differ.
+            BendFree &bf = bend_free[b];
+            bf.curve     = curvature_scaled(morphing->morpher().target_curve(), radius_ratio(b));
+            MorpherParameters reference_parameters  = morpher_parameters;
+            reference_parameters.guard_target_curve = false;
+            bf.morphing                             = std::make_shared<MorphingOperator>(
+              get_system(), std::set<types::material_id>{b}, MorphingOperator::Positions::reference,
+              reference_parameters, c_i, bf.curve, MorphingSchedule("min(2*xi, 1)", "0", "0"));
+          }
+        std::string listed;
+        for (const auto &b : bend_free_names)
+          listed += (listed.empty() ? "" : ", ") + b;
+        get_pcout() << "  placement: the stress-free reference of " << listed << " follows the curve onto C_T"
+                    << std::endl;
+      }
+  }
+
+  std::vector<double>
+  PlacementStage::radius_ratio(const types::material_id body) const
+  {
+    const auto          t = curve_tangents(c_i.points());
+    const unsigned int  n = c_i.n_points();
+    std::vector<double> sums(2 * n, 0.);
+    for (const auto &node : get_system().nodes)
+      if (node.owned && node.body == body)
+        {
+          const Point<3>     x = get_system().current_position(node), X = get_system().reference_position(node);
+          const unsigned int j = stent_graft::slab_of(c_i, t, X); // the map's slabs
+          if (j == numbers::invalid_unsigned_int)
+            continue;
+          const auto radius = [&](const Point<3> &p) {
+            const Tensor<1, 3> q = p - c_i.point(j);
+            return (q - (q * t[j]) * t[j]).norm();
+          };
+          sums[j] += radius(x);
+          sums[n + j] += radius(X);
+        }
+    std::vector<double> total(sums.size());
+    Utilities::MPI::sum(sums, get_mpi_communicator(), total);
+    std::vector<double> ratio(n, std::numeric_limits<double>::quiet_NaN());
+    for (unsigned int j = 0; j < n; ++j)
+      if (total[n + j] > 0.)
+        ratio[j] = total[j] / total[n + j];
+    fill_by_interpolation(ratio);
+    return ratio;
   }
 
   std::any
   PlacementStage::save_state() const
   {
-    return std::make_pair(morphing->morpher().state(), contact_on);
+    State s{morphing->morpher().state(), {}, contact_on};
+    for (const auto &bf : bend_free)
+      s.reference[bf.first] = bf.second.morphing->morpher().state();
+    return s;
   }
 
   void
   PlacementStage::restore_state(const std::any &state)
   {
-    const auto &s = std::any_cast<const std::pair<Morpher::State, bool> &>(state);
-    morphing->morpher().restore(s.first);
+    const auto &s = std::any_cast<const State &>(state);
+    morphing->morpher().restore(s.current);
+    for (auto &bf : bend_free)
+      bf.second.morphing->morpher().restore(s.reference.at(bf.first));
     // A failed first step of the re-expansion: switch contact off again so
     // that the retry switches it on from the state it starts from.
-    if (contact_on && !s.second)
+    if (contact_on && !s.contact_on)
       for (const auto &c : contact_names)
         set_coupling_active(c, false);
-    contact_on = s.second;
+    contact_on = s.contact_on;
   }
 
   void
   PlacementStage::before_step(const double xi)
   {
+    // The bend-free bodies' reference follows the curve (the Simulation
+    // restores the reference shift with the rest of the state on a cutback;
+    // beyond xi = 1/2 the map no longer moves it).
+    for (auto &bf : bend_free)
+      bf.second.morphing->apply_to_reference(xi, [this](const types::material_id body, const auto &map) {
+        change_reference_configuration(body, map);
+      });
     if (!contact_on && xi > 0.5 + 1e-12)
       {
         for (const auto &c : contact_names)

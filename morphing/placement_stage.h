@@ -3,6 +3,7 @@
 #include <modules/solver/stage.h>
 #include <morphing/morphing_operator.h>
 
+#include <map>
 #include <memory>
 #include <set>
 
@@ -25,6 +26,26 @@ namespace evar
    * smallest clearance over the span and where it is are printed, and a
    * clearance below 'Minimum clearance' stops the run naming 'Crimped
    * diameter').
+   *
+   * 'Bend-free bodies' (empty by default, METHOD as published) names bodies
+   * whose stress-free reference configuration is carried along with the
+   * curve while it moves onto C_T (xi <= 1/2): a second Morpher over their
+   * *reference* positions, same curves, same schedule of t, no radius change
+   * (map M, each slab rigidly from C_I to a curve C_X: C_T with its curvature
+   * scaled by r_x / r_X, the ratio of the current to the reference radius of
+   * the slab, so that current and reference fibres are stretched alike by
+   * the bend; C_X = C_T for a body whose reference is where it is). Such a
+   * body then holds no
+   * stress from bending onto C_T, only from the crimp and re-expansion. The
+   * reason: the slab map bends a body like a continuum tube, an axial
+   * stretch of r / R_b on the outside of a bend of radius R_b (0.44 for the
+   * stent in the 60 deg neck of the synthetic AAA, a von Mises stress of
+   * order 10^5 MPa in the wires), where a real sine ring takes the bend by
+   * rotating its struts at small strain; released in deployment, that
+   * artificial stress springs the stent back and inverts the graft. What is
+   * lost: the straightening moment of the bent stent (see doc/method.md 4.3).
+   * Later stages that change the reference about a curve (continuation)
+   * take reference_curve() for these bodies.
    */
   class PlacementStage : public Stage
   {
@@ -70,6 +91,18 @@ namespace evar
       return body_names;
     }
 
+    /**
+     * The curve about which the stress-free reference of @p body lies after
+     * this stage: C_X for a 'Bend-free body', C_I for every other (after
+     * start()).
+     */
+    const ControlCurve &
+    reference_curve(const types::material_id body) const
+    {
+      const auto it = bend_free.find(body);
+      return it != bend_free.end() ? it->second.curve : c_i;
+    }
+
     /** The arc length of the proximal landing position on the vessel centreline (after start()), mm. */
     double
     landing_position() const
@@ -78,15 +111,35 @@ namespace evar
     }
 
   private:
+    /** What a cutback restores. */
+    struct State
+    {
+      Morpher::State                           current;
+      std::map<types::material_id, Morpher::State> reference;
+      bool                                     contact_on = false;
+    };
+
     std::vector<std::string>          body_names;
     std::vector<std::string>          contact_names;
+    std::vector<std::string>          bend_free_names;
     double                            crimped_diameter = 0.;
     double                            landing          = -1.;
     double                            minimum_clearance = 0.5;
     double                            diameter          = 0.;
     MorpherParameters                 morpher_parameters;
-    ControlCurve                      c_t;
+    ControlCurve                      c_i, c_t;
     std::unique_ptr<MorphingOperator> morphing;
+    /** A 'Bend-free body': the curve C_X its reference follows and the map M onto it. */
+    struct BendFree
+    {
+      ControlCurve                      curve;
+      std::shared_ptr<MorphingOperator> morphing;
+    };
+    std::map<types::material_id, BendFree> bend_free;
+
+    /** Mean current over mean reference radius about C_I of @p body's nodes in each slab (gaps interpolated). Collective. */
+    std::vector<double>
+    radius_ratio(const types::material_id body) const;
     bool                              contact_on = false;
   };
 } // namespace evar

@@ -12,6 +12,14 @@
 //  - ContinuationMatchesDirectRun (1 rank): the stent diameter along the arc
 //    length after continuation to 15 % (from the 1-rank run) against a
 //    direct run with the SG built at that diameter.
+//  - BendFreeStentGraftInTheNeckBend (2 ranks): prm/evar_demo.prm's
+//    predeformation and placement in the 60 deg neck of the synthetic AAA
+//    with the SG's reference carried onto C_T ('Bend-free bodies'): after
+//    placement (back at its diameter, now on the bent C_T) the graft's
+//    largest von Mises stress is the one before it, the stent's grows by
+//    less than 10 % of what the slab map alone adds to it (more than 50
+//    times the predeformation stress: the SG bent by stretching the outside
+//    of the bend).
 //  - CutbackAfterASolve / CutbackBeforeAnyChange (1 rank): steps forced to
 //    fail after a full Newton solve in placement and in deployment are cut
 //    back; the run ends in the same state to 1e-8 as one whose same steps
@@ -25,6 +33,7 @@
 
 #include <gtest/gtest.h>
 
+#include <modules/core/output_writer.h>
 #include <modules/solver/simulation.h>
 #include <morphing/placement_stage.h>
 #include <morphing/stent_graft_stage_tools.h>
@@ -338,6 +347,101 @@ namespace
   }
 } // namespace
 
+namespace
+{
+  /** @p text without its top-level block 'subsection @p name' ... 'end'. */
+  std::string
+  without_subsection(const std::string &text, const std::string &name)
+  {
+    std::istringstream in(text);
+    std::ostringstream out;
+    std::string        line;
+    int                depth = 0; // > 0 inside the dropped block
+    while (std::getline(in, line))
+      {
+        const std::string trimmed = Utilities::trim(line);
+        if (depth == 0 && trimmed == "subsection " + name)
+          depth = 1;
+        else if (depth > 0)
+          {
+            if (trimmed.rfind("subsection ", 0) == 0)
+              ++depth;
+            else if (trimmed == "end")
+              --depth;
+          }
+        else
+          out << line << '\n';
+      }
+    return out.str();
+  }
+
+  /**
+   * The stent's largest von Mises stress at the end of predeformation and
+   * after placement in prm/evar_demo.prm (no prestress, vessel held, no
+   * contact: what placement does to the stent alone), with the placement's
+   * 'Bend-free bodies' = @p bend_free.
+   */
+  std::map<std::string, std::pair<double, double>>
+  stress_around_placement(const std::string &bend_free)
+  {
+    std::ifstream     in(std::string(EVAR_SOURCE_DIR) + "/prm/evar_demo.prm");
+    std::stringstream demo;
+    demo << in.rdbuf();
+    std::string text = demo.str();
+    for (const std::string block : {"Stage prestress", "Stage pressure switch", "Stage deployment",
+                                    "Stage continuation", "Step observer results", "Coupling graft vessel"})
+      text = without_subsection(text, block);
+    text += "set Stages = predeformation, placement\nset Couplings = stent graft\nset Step observers = history\n"
+            "set Output directory = evar_pipeline_bend_free\nset Output interval = 0\n"
+            "subsection Stage placement\n set Contact couplings =\n set Held bodies = wall, ilt\n"
+            " set Bend-free bodies = " +
+            bend_free + "\nend\n";
+    Simulation sim(MPI_COMM_WORLD, text, true);
+    sim.setup();
+    sim.run_stage(0);
+    const std::map<std::string, types::material_id> bodies{{"stent", 3}, {"graft", 4}};
+    std::map<std::string, std::pair<double, double>> stress;
+    for (const auto &b : bodies)
+      stress[b.first].first = largest_von_mises(sim.system(), b.second);
+    sim.run_stage(1);
+    for (const auto &b : bodies)
+      stress[b.first].second = largest_von_mises(sim.system(), b.second);
+    return stress;
+  }
+} // namespace
+
+TEST(EvarPipeline, BendFreeStentGraftInTheNeckBend)
+{
+  const auto slab_map  = stress_around_placement("");
+  const auto bend_free = stress_around_placement("stent, graft");
+  if (root())
+    for (const std::string b : {"stent", "graft"})
+      std::cout << b << "'s largest von Mises stress before -> after placement in the 60 deg neck: slab map "
+                << slab_map.at(b).first << " -> " << slab_map.at(b).second << " MPa, bend-free reference "
+                << bend_free.at(b).first << " -> " << bend_free.at(b).second << " MPa\n";
+  for (const std::string b : {"stent", "graft"})
+    EXPECT_NEAR(bend_free.at(b).first, slab_map.at(b).first, 1e-9 * slab_map.at(b).first) << "same predeformation";
+  // The slab map alone bends the SG by stretching the outside of the neck
+  // by r / R_b = 44 % (and compressing the inside): stresses of order
+  // E r / R_b.
+  const auto &stent = slab_map.at("stent"), &graft = slab_map.at("graft");
+  EXPECT_GT(stent.second, 50. * stent.first);
+  EXPECT_GT(graft.second, 4. * graft.first);
+  // Bend-free: the graft's (the reference radius is where the graft is,
+  // r_x / r_X = 1 within a few per cent) is unchanged.
+  EXPECT_NEAR(bend_free.at("graft").second, bend_free.at("graft").first, 0.01 * bend_free.at("graft").first);
+  // The stent's keeps a part of what the bend adds: a rigid slab map bends
+  // the reference to one curvature per slab (kappa r_x / r_X with the
+  // slab's mean radii), so a node whose own r_x / r_X differs from the mean
+  // (crowns, ring ends, the wire's inner and outer surface) keeps a strain
+  // kappa (r_x - r_X mean ratio), and a wire cross-section split between
+  // two slabs a strain of the slab rotation times the predeformation
+  // displacement; a predeformed body bent without any stress change does
+  // not exist in general (the strain would not be compatible). Measured:
+  // 6.3 % of what the slab map adds (doc/method.md 4.3).
+  EXPECT_LT(bend_free.at("stent").second - bend_free.at("stent").first, 0.1 * (stent.second - stent.first));
+}
+
 TEST(EvarPipeline, CutbackAfterASolve)
 {
   if (Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
@@ -363,3 +467,4 @@ TEST(EvarPipeline, CutbackBeforeAnyChange)
             << '\n';
   EXPECT_LT(diff / largest, 1e-8);
 }
+
