@@ -15,8 +15,8 @@ namespace evar
 {
   /**
    * Parameter continuation of the SG diameter (METHOD 4.6): map M on the
-   * reference configurations of stent and graft, curve fixed at C_I (at C_T
-   * for a body the placement carried bend-free onto C_T), stent
+   * reference configurations of stent and graft, curve fixed at C_I (at C_X
+   * for a body the placement carried bend-free, PlacementStage), stent
    * dr_S = xi (D_PC^S - D_Pre)/2 and graft dr_G = xi (D_PC^G - D)/2 with
    * the predeformation ratio D_Pre / D = D_PC^S / D_PC^G kept; equilibrium
    * after every step. D_PC^G = (1 + 'Final oversizing') D_Ao, so one run
@@ -112,8 +112,8 @@ namespace evar
           AssertThrow(r_graft[j] + growth < r_lumen[j], ExcMessage(msg.str()));
         }
 
-      // About the curve each reference lies along: C_I, or C_T for a
-      // placement 'Bend-free body' (its reference was carried onto C_T).
+      // About the curve each reference lies along: C_I, or C_X for a
+      // placement 'Bend-free body' (its reference was carried onto it).
       const ControlCurve &c_stent = placement->reference_curve(stent);
       const ControlCurve &c_graft = placement->reference_curve(graft);
       const auto          schedule = [](const double dr) {

@@ -29,23 +29,28 @@ namespace evar
    *
    * 'Bend-free bodies' (empty by default, METHOD as published) names bodies
    * whose stress-free reference configuration is carried along with the
-   * curve while it moves onto C_T (xi <= 1/2): a second Morpher over their
-   * *reference* positions, same curves, same schedule of t, no radius change
-   * (map M, each slab rigidly from C_I to a curve C_X: C_T with its curvature
-   * scaled by r_x / r_X, the ratio of the current to the reference radius of
-   * the slab, so that current and reference fibres are stretched alike by
-   * the bend; C_X = C_T for a body whose reference is where it is). Such a
-   * body then holds no
-   * stress from bending onto C_T, only from the crimp and re-expansion. The
-   * reason: the slab map bends a body like a continuum tube, an axial
-   * stretch of r / R_b on the outside of a bend of radius R_b (0.44 for the
-   * stent in the 60 deg neck of the synthetic AAA, a von Mises stress of
-   * order 10^5 MPa in the wires), where a real sine ring takes the bend by
-   * rotating its struts at small strain; released in deployment, that
-   * artificial stress springs the stent back and inverts the graft. What is
-   * lost: the straightening moment of the bent stent (see doc/method.md 4.3).
-   * Later stages that change the reference about a curve (continuation)
-   * take reference_curve() for these bodies.
+   * curve while it moves onto C_T (xi <= 1/2): per body a second Morpher
+   * over its *reference* positions, in the slabs of map m, with the same
+   * schedule of t and no radius change (map M, each slab rigidly from C_I to
+   * C_X: C_T with its curvature scaled by r_x / r_X, the ratio of the
+   * current to the reference radius in the slab, so that current and
+   * reference fibres are stretched alike by the bend). Such a body then
+   * holds (nearly) no stress from being bent onto C_T, only from the crimp
+   * and the re-expansion. The reason: the slab map bends a body like a
+   * continuum tube, an axial stretch of r / R_b on the outside of a bend of
+   * radius R_b (0.44 for the SG in the 60 deg neck of the synthetic AAA, a
+   * von Mises stress of order 10^5 MPa in the wires and a graft compressed
+   * to 0.56 on the inside), where a real sine ring takes the bend by
+   * rotating its struts at small strain and a real graft folds; released in
+   * deployment, that artificial state springs back and inverts the graft.
+   * What is lost: the straightening moment of the bent SG (doc/method.md
+   * 4.3). Later stages that change the reference about a curve
+   * (continuation) take reference_curve().
+   *
+   * Map m assigns every node to the slab of its reference position and
+   * moves it from its current one (MorphingOperator::Positions::
+   * current_in_reference_slabs): the nodes of a thickness edge stay in one
+   * slab, and a bend-free body's reference moves with the same slab motion.
    */
   class PlacementStage : public Stage
   {
@@ -114,9 +119,9 @@ namespace evar
     /** What a cutback restores. */
     struct State
     {
-      Morpher::State                           current;
+      Morpher::State                               current;
       std::map<types::material_id, Morpher::State> reference;
-      bool                                     contact_on = false;
+      bool                                         contact_on = false;
     };
 
     std::vector<std::string>          body_names;
@@ -136,10 +141,14 @@ namespace evar
       std::shared_ptr<MorphingOperator> morphing;
     };
     std::map<types::material_id, BendFree> bend_free;
+    bool                                   contact_on = false;
 
-    /** Mean current over mean reference radius about C_I of @p body's nodes in each slab (gaps interpolated). Collective. */
+    /**
+     * Mean current over mean reference radius about C_I of @p body's nodes
+     * in each slab (slabs of the reference positions; empty slabs
+     * interpolated). Collective.
+     */
     std::vector<double>
     radius_ratio(const types::material_id body) const;
-    bool                              contact_on = false;
   };
 } // namespace evar
