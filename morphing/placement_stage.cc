@@ -34,10 +34,11 @@ namespace evar
                       "span; a smaller one stops the run before the first step. Range: >= 0.");
     prm.declare_entry("Bend-free bodies", "", Patterns::List(Patterns::Anything(), 0),
                       "Stent-graft bodies whose stress-free reference is carried along with the curve while "
-                      "it moves from C_I onto C_T (xi <= 1/2), each slab rigidly: they hold no stress from "
+                      "it moves from C_I onto C_T (xi <= 1/2), each slab rigidly, onto C_T with its curvature "
+                      "scaled by the slab's current over reference radius: they hold (nearly) no stress from "
                       "being bent onto C_T, only from crimp and re-expansion. Empty (METHOD): every body is "
                       "bent from a straight reference, which the slab map does by stretching the outside of "
-                      "a bend by r / R_b. The EVAR cases name the stent (doc/method.md 4.3).");
+                      "a bend by r / R_b. The EVAR cases name stent and graft (doc/method.md 4.3).");
     stent_graft::declare_morpher_parameters(prm);
   }
 
