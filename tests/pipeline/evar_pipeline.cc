@@ -376,10 +376,10 @@ namespace
   }
 
   /**
-   * The stent's largest von Mises stress at the end of predeformation and
-   * after placement in prm/evar_demo.prm (no prestress, vessel held, no
-   * contact: what placement does to the stent alone), with the placement's
-   * 'Bend-free bodies' = @p bend_free.
+   * The largest von Mises stress of stent and graft at the end of
+   * predeformation and after placement in prm/evar_demo.prm (no prestress,
+   * vessel held, no contact: what placement does to the SG alone), with the
+   * placement's 'Bend-free bodies' = @p bend_free.
    */
   std::map<std::string, std::pair<double, double>>
   stress_around_placement(const std::string &bend_free)
