@@ -840,6 +840,31 @@ namespace evar
       return Utilities::MPI::sum(f, comm);
     }
 
+    double
+    MortarCoupling::largest_normal_pressure(const SolidSystem<3> &system, const std::set<types::boundary_id> &ids) const
+    {
+      double p = 0.;
+      if (type == Type::contact)
+        for (const auto &cp : contact_points)
+          for (const auto &a : cp.areas)
+            if ((ids.empty() || ids.count(a.first)) && a.second > 0.)
+              p = std::max(p, cp.pressure);
+      return Utilities::MPI::max(p, system.mpi_communicator);
+    }
+
+    double
+    MortarCoupling::contact_area(const SolidSystem<3> &system, const std::set<types::boundary_id> &ids) const
+    {
+      double area = 0.;
+      if (type == Type::contact)
+        for (const auto &cp : contact_points)
+          if (cp.pressure > 0.)
+            for (const auto &a : cp.areas)
+              if (ids.empty() || ids.count(a.first))
+                area += a.second;
+      return Utilities::MPI::sum(area, system.mpi_communicator);
+    }
+
     Tensor<1, 3>
     MortarCoupling::total_force(const std::set<types::boundary_id> &ids, const MPI_Comm comm) const
     {
@@ -888,7 +913,7 @@ namespace evar
     {
       const MPI_Comm comm = system.mpi_communicator;
       std::ostringstream out;
-      out << std::setprecision(10);
+      out << std::setprecision(12);
       if (type == Type::tying)
         {
           out << "tying, " << Utilities::MPI::sum(tying_points.size(), comm) << " mortar points";

@@ -156,6 +156,12 @@ namespace evar
       {
         return normal_force(slave_ids, system.mpi_communicator);
       }
+      /** Contact: the largest p_j of the slave nodes with a share in these faces (MPa). */
+      double
+      largest_normal_pressure(const SolidSystem<3> &system, const std::set<types::boundary_id> &slave_ids) const override;
+      /** Contact: sum of the shares in these faces of A_j of the nodes with p_j > 0 (mm^2). */
+      double
+      contact_area(const SolidSystem<3> &system, const std::set<types::boundary_id> &slave_ids) const override;
       /** contact: active and slipping slave nodes, largest penetration, normal force. */
       void
       add_results(const SolidSystem<3> &system, std::vector<std::pair<std::string, double>> &results) const override;

@@ -166,6 +166,36 @@ namespace evar
     }
 
     /**
+     * Largest normal contact pressure p_j (MPa) over the slave nodes that
+     * have a share of their mortar area A_j in the slave faces with boundary
+     * ids @p slave_ids (every slave face if empty), at the last assembly,
+     * over all ranks; 0 for couplings that carry no contact pressure.
+     * Collective.
+     */
+    virtual double
+    largest_normal_pressure(const SolidSystem<dim> &system, const std::set<types::boundary_id> &slave_ids) const
+    {
+      (void)system;
+      (void)slave_ids;
+      return 0.;
+    }
+
+    /**
+     * Contact area (mm^2) in the slave faces with boundary ids @p slave_ids
+     * (every slave face if empty) at the last assembly: the sum of the
+     * shares in those faces of the mortar areas A_j of the slave nodes with
+     * p_j > 0, over all ranks (the same shares normal_force() integrates
+     * with); 0 for couplings without contact. Collective.
+     */
+    virtual double
+    contact_area(const SolidSystem<dim> &system, const std::set<types::boundary_id> &slave_ids) const
+    {
+      (void)system;
+      (void)slave_ids;
+      return 0.;
+    }
+
+    /**
      * Named results of the last converged step (columns of results.csv, e.g.
      * active and slipping nodes, largest penetration), summed or maximised
      * over all ranks. Collective.

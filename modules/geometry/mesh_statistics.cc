@@ -164,7 +164,7 @@ namespace evar
   {
     std::ofstream out(filename);
     AssertThrow(out, ExcMessage("Cannot write '" + filename + "'."));
-    out << "quantity,value\n" << std::setprecision(10);
+    out << "quantity,value\n" << std::setprecision(12);
     for (const auto &[n, v] : rows)
       out << n << ',' << v << '\n';
   }
