@@ -5,12 +5,15 @@ evar_add_library(modules
   core/boundary_load.cc
   core/cell_kernel.cc
   core/dirichlet_conditions.cc
+  core/distributed_quantile.cc
   core/geometry_ids.cc
   core/material_law.cc
   core/output_writer.cc
   core/parameter_tools.cc
   core/point_csv.cc
+  core/ring_fit.cc
   core/solid_system.cc
+  core/surface_measures.cc
   elements/displacement_kernel.cc
   elements/eas_kernel.cc
   elements/fbar_kernel.cc
@@ -27,6 +30,7 @@ evar_add_library(modules
   geometry/straight_tube_vessel.cc
   geometry/synthetic_aaa.cc
   solver/equilibrium_stage.cc
+  solver/fixation_observer.cc
   solver/history_observer.cc
   solver/linear_solver.cc
   solver/newton_solver.cc
@@ -34,4 +38,7 @@ evar_add_library(modules
   solver/results_observer.cc
   solver/simulation.cc
   solver/solution_observer.cc
+  solver/stent_graft_rings_observer.cc
+  solver/vessel_slices_observer.cc
+  solver/vessel_stress_observer.cc
 )
