@@ -3,6 +3,7 @@
 
 #include <modules/solver/newton_solver.h>
 
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -64,6 +65,48 @@ namespace evar
                            prm.get("Residual growth limit") + "."));
     prm.leave_subsection();
   }
+
+  namespace
+  {
+    /**
+     * Verbose diagnosis of a diverging or slow iteration: the node with the
+     * largest increment (body, current position, |du| there), found over
+     * all ranks (MPI_MAXLOC) and printed by rank 0.
+     */
+    void
+    print_largest_increment(const SolidSystem<3> &                s,
+                            const TrilinosWrappers::MPI::Vector &du,
+                            const ConditionalOStream &           pcout)
+    {
+      struct
+      {
+        double value;
+        int    rank;
+      } local{-1., static_cast<int>(Utilities::MPI::this_mpi_process(s.mpi_communicator))}, global{};
+      std::array<double, 4> where{{0., 0., 0., 0.}};
+      for (const auto &node : s.nodes)
+        if (node.owned)
+          {
+            double n2 = 0.;
+            for (const auto d : node.dofs)
+              n2 += du[d] * du[d];
+            if (std::sqrt(n2) > local.value)
+              {
+                local.value        = std::sqrt(n2);
+                const Point<3> x   = s.current_position(node);
+                where              = {{x[0], x[1], x[2], static_cast<double>(node.body)}};
+              }
+          }
+      MPI_Allreduce(&local, &global, 1, MPI_DOUBLE_INT, MPI_MAXLOC, s.mpi_communicator);
+      if (global.value < 0.)
+        return;
+      MPI_Bcast(where.data(), 4, MPI_DOUBLE, global.rank, s.mpi_communicator);
+      pcout << "           largest increment " << std::scientific << std::setprecision(3) << global.value
+            << " mm in body " << s.body(static_cast<types::material_id>(where[3])).name << " at ("
+            << std::defaultfloat << std::setprecision(4) << where[0] << ", " << where[1] << ", " << where[2]
+            << ")" << std::endl;
+    }
+  } // namespace
 
   NewtonSolver::NewtonSolver(const NewtonParameters &  parameters,
                              LinearSolver &            linear_solver,
@@ -243,6 +286,8 @@ namespace evar
         if (!std::isfinite(last_increment))
           throw NewtonFailure("the Newton increment is not a number");
         increment_ref = std::max(increment_ref, last_increment);
+        if (verbose)
+          print_largest_increment(s, du, pcout);
         u_accepted    = s.solution;
         u             = u_accepted;
         u += du;
