@@ -24,6 +24,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -418,4 +419,56 @@ TEST(ResultObservers, SliceOfATubeIsItsOutline)
   // Every point of the slice lies in it.
   for (unsigned int r = 0; r < csv.rows.size(); ++r)
     EXPECT_NEAR(csv.value(r, "z"), index.value(0, "z_C"), 1e-9);
+}
+
+TEST(ResultObservers, VesselStressOfAHomogeneousStretch)
+{
+  // Straight tube (lumen 22.5, wall 1.5, 50 mm long in 10 layers of 5 mm,
+  // 16 around, one wall layer: every node on the lumen or abluminal
+  // surface), compressible neo-Hooke (E15), every node prescribed
+  // u = (a x, a y, b z) t: the homogeneous F = diag(1 + a, 1 + a, 1 + b) at
+  // t = 1, exact in the FE space. Closed form of (E15): S = 2c(I - J^-2beta
+  // C^-1), sigma = F S F^T / J, so sigma_xx = sigma_yy = 2c(l_a^2 - J^-2beta)/J,
+  // sigma_zz = 2c(l_b^2 - J^-2beta)/J and von Mises |sigma_zz - sigma_xx|;
+  // the largest principal Green-Lagrange strain (l_b^2 - 1)/2 (no prestress:
+  // E = Eu). Regions by arc length from the inlet (z = 10): 'first: 0, 20'
+  // holds the 4 proximal layers (64 cells), 'second: 20, 50' the other 6 (96).
+  const double      a = -0.02, b = 0.1, c = 0.1, beta = 2.625;
+  const std::string dir  = out_dir("result_observers_vessel_stress");
+  std::ostringstream text;
+  text << std::setprecision(17) << "set Bodies = wall\nset Output interval = 0\nset Verbose = false\n"
+       << "set Output directory = " << dir << "\nset Step observers = vessel stress\n"
+       << "subsection Mesh\n set Type = EVAR model\nend\n"
+       << "subsection Geometry\n set Vessel source = tube\n set Stent-graft = false\nend\n"
+       << "subsection Tube vessel\n set Lumen diameter = 22.5\n set Wall thickness = 1.5\n set Length = 50\n"
+       << " set Inlet length = 10\n set Axial element size = 5\n set Circumferential elements = 16\n"
+       << " set Wall layers = 1\nend\n"
+       << "subsection Body wall\n set Material id = 1\n set Material law = neo-Hooke\n"
+       << " subsection neo-Hooke\n  set c = " << c << "\n  set beta = " << beta << "\n end\nend\n"
+       << "subsection Dirichlet boundary conditions\n"
+       << " set Prescribed boundary ids = vessel lumen, vessel abluminal\n"
+       << " set Prescribed displacement = " << a << "*x*t; " << a << "*y*t; " << b << "*z*t\nend\n"
+       << "subsection Step observer vessel stress\n set Regions = first: 0, 20; second: 20, 50\nend\n"
+       << "set Stages = stretch\nsubsection Stage stretch\n set End time = 1\n set Number of steps = 1\nend\n";
+  Simulation sim(comm, text.str(), true);
+  sim.run();
+
+  const double la = 1. + a, lb = 1. + b, J = la * la * lb, Jp = std::pow(J, -2. * beta);
+  const double s_xx = 2. * c * (la * la - Jp) / J, s_zz = 2. * c * (lb * lb - Jp) / J;
+  const double vm = std::abs(s_zz - s_xx), E = 0.5 * (lb * lb - 1.);
+  const Csv    csv(dir + "/vessel_stress.csv");
+  ASSERT_EQ(csv.rows.size(), 1u); // one row per converged step
+  const unsigned int last = 0;
+  if (rank() == 0)
+    std::cout << "homogeneous stretch: von Mises " << csv.value(last, "first_von_mises_max") << " (closed form "
+              << vm << "), E " << csv.value(last, "second_E_p95") << " (closed form " << E << ")\n";
+  for (const std::string r : {"first", "second"})
+    {
+      for (const std::string q : {"_von_mises_max", "_von_mises_p95"})
+        EXPECT_NEAR(csv.value(last, r + q), vm, 1e-9 * vm) << r + q;
+      for (const std::string q : {"_E_max", "_E_p95", "_Eu_max", "_Eu_p95"})
+        EXPECT_NEAR(csv.value(last, r + q), E, 1e-9 * E) << r + q;
+    }
+  EXPECT_EQ(csv.value(last, "first_cells"), 64.);
+  EXPECT_EQ(csv.value(last, "second_cells"), 96.);
 }
