@@ -12,6 +12,7 @@
 
 #include <Sacado.hpp>
 #include <contact/mortar_segment.h>
+#include <modules/core/ad_number.h>
 
 #include <array>
 #include <cmath>
@@ -24,8 +25,12 @@ namespace evar
   {
     using namespace dealii;
 
-    /** Number type of the pair integrals: derivatives by the pair's 24 coordinates. */
-    using PairAD = Sacado::Fad::DFad<double>; // deal.II tensors support DFad, not SFad
+    /**
+     * Number type of the pair integrals: derivatives by the pair's 24
+     * coordinates, stored on the stack (SLFad; deal.II's tensor traits for it
+     * in modules/core/ad_number.h).
+     */
+    using PairAD = Sacado::Fad::SLFad<double, 24>;
     /** Number type of the nodal law: derivatives by the coordinates of all pairs around a node. */
     using NodeAD = Sacado::Fad::DFad<double>;
 

@@ -5,6 +5,7 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/differentiation/ad.h>
 
+#include <modules/core/ad_number.h>
 #include <modules/core/material_point_fields.h>
 #include <modules/core/plugins.h>
 
@@ -16,9 +17,6 @@
 namespace evar
 {
   using namespace dealii;
-
-  /** The automatic-differentiation number used to check hand tangents. */
-  using ADNumber = Sacado::Fad::DFad<double>;
 
   /**
    * A hyperelastic constitutive law in terms of the right Cauchy-Green tensor

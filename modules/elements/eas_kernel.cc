@@ -145,6 +145,7 @@ namespace evar
         }
 
       const unsigned int                  m = n + n_modes;
+      check_ad_size(m, "EAS kernel");
       std::vector<ADNumber>               u_ad(n), r(n, ADNumber(0.));
       std::array<ADNumber, n_modes>       a_ad, r_a;
       for (unsigned int i = 0; i < n; ++i)

@@ -57,6 +57,7 @@ namespace evar
           return true;
         }
       AssertThrow(ctx.law_ad != nullptr, ExcMessage("F-bar needs the AD instance of the body's law."));
+      check_ad_size(n, "F-bar kernel");
       std::vector<ADNumber> u(n), r(n, ADNumber(0.));
       for (unsigned int i = 0; i < n; ++i)
         u[i] = ADNumber(n, i, (*ctx.local_displacement)[i]);

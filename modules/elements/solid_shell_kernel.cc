@@ -283,6 +283,7 @@ namespace evar
         }
 
       constexpr unsigned int         m = n_dofs + n_modes;
+      static_assert(m <= max_ad_derivatives, "the solid-shell's AD derivatives exceed ADNumber's size");
       std::array<ADNumber, n_dofs>   u_ad, r;
       std::array<ADNumber, n_modes>  a_ad, r_a;
       for (unsigned int i = 0; i < n_dofs; ++i)
