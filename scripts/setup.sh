@@ -15,6 +15,9 @@ packages=(
   ccache
   openmpi-bin
   gmsh             # meshes the import test's .geo
+  python3-matplotlib # scripts/report.py plots and renders (Debian's /usr/bin/python3)
+  python3-numpy
+  python3-vtk9     # reads the .pvtu for the renders (scripts/render_evar.py, scripts/report.py)
 )
 
 missing=()

@@ -167,3 +167,12 @@ evar_add_pipeline_test(direct ContinuationMatchesDirectRun 1 FIXTURES_REQUIRED e
 evar_add_pipeline_test(bend_free BendFreeStentGraftInTheNeckBend 2)
 evar_add_pipeline_test(cutback_after CutbackAfterASolve 1 FIXTURES_SETUP evar_pipeline_cutback)
 evar_add_pipeline_test(cutback_before CutbackBeforeAnyChange 1 FIXTURES_REQUIRED evar_pipeline_cutback)
+
+# The study report (scripts/study.sh, scripts/report.py, doc/report.md):
+# reduced studies of the SG-in-tube case, the report, then checks of its
+# figures (curves against the CSV data, renders not blank) and of the report
+# without matplotlib/VTK (tests/report/report_test.sh).
+add_test(NAME report_sg_in_tube
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.sh $<TARGET_FILE:evar> ${CMAKE_BINARY_DIR}/tests/report_sg_in_tube)
+set_tests_properties(report_sg_in_tube PROPERTIES LABELS "report" ENVIRONMENT "${EVAR_MPI_ENV}" PROCESSORS 1
+  TIMEOUT 900)
