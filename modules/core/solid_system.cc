@@ -470,11 +470,37 @@ namespace evar
           system_rhs.add(std::vector<types::global_dof_index>{f.first}, std::vector<double>{f.second});
         }
 
+    // Automatic stabilisation: f_s = m (u - u_0) at free rows, m on the diagonal.
+    double stab_f2 = 0., stab_work = 0.;
+    if (stabilisation)
+      {
+        std::vector<types::global_dof_index> rows;
+        std::vector<double>                  f, minus_f;
+        for (const auto i : locally_owned_dofs)
+          {
+            const double m = stabilisation->damping[i];
+            if (m == 0. || zero_constraints.is_constrained(i))
+              continue;
+            const double du = solution[i] - stabilisation->origin[i];
+            rows.push_back(i);
+            f.push_back(m * du);
+            minus_f.push_back(-m * du);
+            stab_f2 += m * du * m * du;
+            stab_work += m * du * du;
+            if (assemble_matrix)
+              system_matrix.add(i, i, m);
+          }
+        residual.add(rows, f);
+        system_rhs.add(rows, minus_f);
+      }
+
     if (assemble_matrix)
       system_matrix.compress(VectorOperation::add);
     system_rhs.compress(VectorOperation::add);
     residual.compress(VectorOperation::add);
     internal_force_norm_ = std::sqrt(Utilities::MPI::sum(element_forces_squared, mpi_communicator));
+    stabilisation_force_norm_ = std::sqrt(Utilities::MPI::sum(stab_f2, mpi_communicator));
+    stabilisation_work_       = Utilities::MPI::sum(stab_work, mpi_communicator);
     const bool all_ok = Utilities::MPI::min(ok ? 1 : 0, mpi_communicator) == 1;
     if (!all_ok)
       {
@@ -489,6 +515,37 @@ namespace evar
             inverted_bodies_.insert(b);
       }
     return all_ok;
+  }
+
+  template <int dim>
+  TrilinosWrappers::MPI::Vector
+  SolidSystem<dim>::lumped_volume(const std::set<types::material_id> &body_ids) const
+  {
+    TrilinosWrappers::MPI::Vector sum;
+    sum.reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator, true);
+    FEValues<dim>                 fe_values(*mapping, fe, quadrature, update_values | update_JxW_values);
+    std::vector<types::global_dof_index> dofs(fe.dofs_per_cell);
+    std::vector<double>                  local(fe.dofs_per_cell);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && body_ids.count(cell->material_id()))
+        {
+          fe_values.reinit(cell);
+          cell->get_dof_indices(dofs);
+          for (unsigned int i = 0; i < fe.dofs_per_cell; ++i)
+            {
+              const unsigned int c = fe.system_to_component_index(i).first;
+              local[i]             = 0.;
+              for (unsigned int q = 0; q < quadrature.size(); ++q)
+                local[i] += fe_values.shape_value_component(i, q, c) * fe_values.JxW(q);
+            }
+          sum.add(dofs, local);
+        }
+    sum.compress(VectorOperation::add);
+    TrilinosWrappers::MPI::Vector owned(locally_owned_dofs, mpi_communicator);
+    for (const auto i : locally_owned_dofs)
+      owned[i] = sum[i];
+    owned.compress(VectorOperation::insert);
+    return owned;
   }
 
   template <int dim>

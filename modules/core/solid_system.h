@@ -22,6 +22,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -256,6 +257,51 @@ namespace evar
      * constraints, DeploymentStage), empty otherwise.
      */
     std::map<types::global_dof_index, double> nodal_forces;
+
+    /**
+     * Automatic stabilisation of a quasi-static step (a viscous
+     * regularisation in pseudo-time, as Abaqus' "automatic stabilization"):
+     * while set, assemble() adds the force f_s = m (u - u_0) at every free
+     * row and m to the diagonal of the tangent, with m = (c / dxi) M_L per
+     * dof (c the stage's 'Stabilisation factor', MPa/mm; M_L the lumped
+     * volume of the dof's node, lumped_volume(), mm^3; dxi the step's
+     * increment of the stage's pseudo-time) and u_0 the displacement at the
+     * step start. It gives the near-singular modes of an unstable step (a
+     * released graft membrane that wrinkles) a stiffness; a converged step
+     * carries f_s as an extra force, which is reported
+     * (stabilisation_force_norm(), stabilisation_work()), so that a user sees
+     * how far the state is from equilibrium.
+     */
+    struct Stabilisation
+    {
+      /** m per dof (N/mm), locally owned entries; zero: not stabilised. */
+      TrilinosWrappers::MPI::Vector damping;
+      /** u_0 (mm), locally owned entries. */
+      TrilinosWrappers::MPI::Vector origin;
+    };
+    std::optional<Stabilisation> stabilisation;
+
+    /**
+     * The row-sum lumped volume int N_i dV (mm^3, reference configuration)
+     * at every locally owned dof of the bodies @p body_ids (zero elsewhere).
+     * Collective.
+     */
+    TrilinosWrappers::MPI::Vector
+    lumped_volume(const std::set<types::material_id> &body_ids) const;
+
+    /** |f_s| (N) of the stabilisation at the last assembly, over all ranks (0 when off). */
+    double
+    stabilisation_force_norm() const
+    {
+      return stabilisation_force_norm_;
+    }
+
+    /** f_s . (u - u_0) (N mm), the work of the stabilisation forces in the step at the last assembly. */
+    double
+    stabilisation_work() const
+    {
+      return stabilisation_work_;
+    }
     /** Bodies in which an element inverted at the last assembly (same on every rank). */
     const std::set<types::material_id> &
     inverted_bodies() const
@@ -287,6 +333,8 @@ namespace evar
 
     std::map<types::material_id, Body<dim>>       bodies;
     double                                        internal_force_norm_ = 0.;
+    double                                        stabilisation_force_norm_ = 0.;
+    double                                        stabilisation_work_       = 0.;
     std::set<types::material_id>                  inverted_bodies_;
     std::unique_ptr<MappingQEulerian<dim, TrilinosWrappers::MPI::Vector>> mapping;
   };

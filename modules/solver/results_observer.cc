@@ -77,7 +77,8 @@ namespace evar
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) == 0)
         std::ofstream(get_output_directory() + "/results.csv")
           << "stage,step,t,xi,oversizing,F_prox,F_dist,normal_force,max_penetration,active_contact_nodes,"
-             "slipping_contact_nodes,constrained_sg_dofs,newton_iterations,linear_iterations,wall_time\n";
+             "slipping_contact_nodes,constrained_sg_dofs,newton_iterations,linear_iterations,wall_time,force_level,"
+             "stabilisation_force,stabilisation_work\n";
     }
 
     void
@@ -117,7 +118,8 @@ namespace evar
       out << r.stage << ',' << r.step << std::setprecision(12) << ',' << r.time << ',' << r.xi << ','
           << get_result("oversizing", nominal_oversizing) << ',' << f_prox << ',' << f_dist << ',' << force << ','
           << penetration << ',' << active << ',' << slipping << ',' << constrained << ',' << r.newton_iterations << ','
-          << linear << ',' << r.wall_time << '\n';
+          << linear << ',' << r.wall_time << ',' << r.force_level << ',' << r.stabilisation_force << ','
+          << r.stabilisation_work << '\n';
     }
 
   private:
@@ -132,5 +134,6 @@ namespace evar
                               "results",
                               "results.csv: stage, xi, oversizing, F_prox, F_dist, total normal contact force, largest "
                               "penetration, active and slipping contact nodes, prescribed SG dofs, Newton and linear "
-                              "iterations and wall time of every converged step (METHOD section 6).")
+                              "iterations, wall time, force level f_e and the automatic stabilisation's force and work of every "
+                              "converged step (METHOD section 6).")
 } // namespace evar

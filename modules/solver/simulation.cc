@@ -196,6 +196,20 @@ namespace evar
                       "control of Newton); 0: that one. A thin free body (the graft in predeformation) "
                       "needs a tight one (2); contact stages converge faster with a loose one. "
                       "Dimensionless. Range: 0 or >= 1.");
+    prm.declare_entry("Stabilisation factor", "0", Patterns::Double(0.),
+                      "Automatic stabilisation of the stage's steps (a viscous regularisation in "
+                      "pseudo-time, as Abaqus' automatic stabilization): every free dof of the "
+                      "'Stabilised bodies' carries the force (c / dxi) M_L (u - u_0), c this factor, M_L the "
+                      "lumped volume of its node, dxi the step's increment of the stage's xi, u_0 the "
+                      "displacement at the step start (a cutback halves dxi and so doubles the damping). It "
+                      "lets a step pass an instability (the released graft membrane wrinkling in "
+                      "deployment), at the price of a force that is not in equilibrium: its norm and work "
+                      "are in history.csv and results.csv (stabilisation_force, stabilisation_work) and "
+                      "should stay small against the force level f_e. Choose c against the stiffness per "
+                      "volume of the stabilised body, E / R^2 for a tube of radius R (doc/method.md 4.5). "
+                      "0: off. Units: MPa/mm. Range: >= 0.");
+    prm.declare_entry("Stabilised bodies", "", Patterns::List(Patterns::Anything()),
+                      "The bodies the 'Stabilisation factor' acts on; empty: every body.");
   }
 
   void
@@ -227,6 +241,8 @@ namespace evar
         load_values[load] = Utilities::trim(pair.substr(colon + 1));
       }
     held_bodies           = get_names(prm, "Held bodies");
+    stabilisation_factor  = prm.get_double("Stabilisation factor");
+    stabilised_bodies     = get_names(prm, "Stabilised bodies");
     residual_growth_limit = prm.get_double("Residual growth limit");
     AssertThrow(residual_growth_limit == 0. || residual_growth_limit >= 1.,
                 ExcMessage("Stage " + stage_name + "/Residual growth limit: 0 or at least 1, got " +
@@ -287,6 +303,9 @@ namespace evar
         for (const auto &b : settings.held_bodies)
           AssertThrow(body_ids.count(b),
                       ExcMessage("Stage " + name + "/Held bodies: '" + b + "' is not one of the 'Bodies'."));
+        for (const auto &b : settings.stabilised_bodies)
+          AssertThrow(body_ids.count(b), ExcMessage("Stage " + name + "/Stabilised bodies: '" + b +
+                                                    "' is not one of the 'Bodies'."));
         for (const auto &lv : settings.load_values)
           {
             const auto it = std::find(lists.loads.begin(), lists.loads.end(), lv.first);
@@ -495,7 +514,7 @@ namespace evar
   }
 
   StepRecord
-  Simulation::solve(Stage &stage, const double t, const double xi)
+  Simulation::solve(Stage &stage, const double t, const double xi, const double dxi)
   {
     NewtonParameters stage_newton = newton_parameters;
     if (stage.settings().residual_growth_limit > 0.)
@@ -524,6 +543,16 @@ namespace evar
     stage.add_nodal_forces(xi, solid->nodal_forces);
     if (fault_injection)
       fault_injection(stage, t, false);
+    // Automatic stabilisation of the step: damping (c / dxi) M_L about the step start.
+    if (stage.settings().stabilisation_factor > 0. && dxi > 0.)
+      {
+        SolidSystem<3>::Stabilisation stab;
+        stab.damping = stabilisation_volume;
+        stab.damping *= 1. / dxi;
+        stab.origin.reinit(solid->locally_owned_dofs, mpi_communicator);
+        stab.origin        = solid->solution;
+        solid->stabilisation = std::move(stab);
+      }
     StepRecord r;
     try
       {
@@ -532,9 +561,20 @@ namespace evar
     catch (...)
       {
         solid->nodal_forces.clear();
+        solid->stabilisation.reset();
         throw;
       }
     solid->nodal_forces.clear();
+    r.force_level = solid->internal_force_norm();
+    if (solid->stabilisation)
+      {
+        r.stabilisation_force = solid->stabilisation_force_norm();
+        r.stabilisation_work  = solid->stabilisation_work();
+        solid->stabilisation.reset();
+        pcout << "    stabilisation: |f_s| " << std::setprecision(4) << r.stabilisation_force << " N ("
+              << 100. * r.stabilisation_force / std::max(r.force_level, 1e-300) << " % of f_e), work "
+              << r.stabilisation_work << " N mm" << std::defaultfloat << std::setprecision(6) << std::endl;
+      }
     if (fault_injection)
       fault_injection(stage, t, true);
     r.time              = t;
@@ -550,6 +590,18 @@ namespace evar
           count[n.body] += targets.count(n.dofs[d]);
     for (const auto &c : count)
       r.constrained_dofs[c.first] = Utilities::MPI::sum(c.second, mpi_communicator);
+    return r;
+  }
+
+  StepRecord
+  Simulation::solve_held_step(const std::string &label)
+  {
+    Stage &    stage = *stage_list[current_stage];
+    StepRecord r     = solve(stage, current_time, 1.);
+    r.stage          = label;
+    r.hold           = true;
+    r.step           = records.empty() ? 1 : records.back().step + 1;
+    converged_step(stage, r, 1.);
     return r;
   }
 
@@ -596,6 +648,18 @@ namespace evar
         if (node.body == body_ids.at(b))
           for (unsigned int d = 0; d < 3; ++d)
             held_targets[node.dofs[d]] = s.solution[node.dofs[d]];
+    // The stage's stabilisation: c M_L on its bodies (scaled by 1 / dxi per step in solve()).
+    if (set.stabilisation_factor > 0.)
+      {
+        std::set<types::material_id> ids;
+        for (const auto &b : body_ids)
+          if (set.stabilised_bodies.empty() ||
+              std::find(set.stabilised_bodies.begin(), set.stabilised_bodies.end(), b.first) !=
+                set.stabilised_bodies.end())
+            ids.insert(b.second);
+        stabilisation_volume = s.lumped_volume(ids);
+        stabilisation_volume *= set.stabilisation_factor;
+      }
     const double carried_increment = std::max(scales.increment, scales.previous_increment);
     scales                         = ConvergenceScales();
     scales.previous_increment      = carried_increment;
@@ -623,7 +687,7 @@ namespace evar
         try
           {
             stage.before_step(xi_new);
-            StepRecord r = solve(stage, t_new, xi_new);
+            StepRecord r = solve(stage, t_new, xi_new, xi_new - xi_of(current_time));
             r.stage      = set.name;
             r.step       = ++step;
             r.cutbacks   = cutbacks;
@@ -646,6 +710,28 @@ namespace evar
                                    "'. Try more steps, a smaller load, or check the boundary conditions."));
             dt *= 0.5;
             pcout << "  cutback " << cutbacks << ": " << failure.what() << "; step halved to " << dt << std::endl;
+          }
+      }
+    // A stabilised stage ends with one step without the stabilisation, at the
+    // same loads and constraints: the equilibrium the stage ends in (the
+    // stabilised steps carry f_s). If it fails, the stage ends in its last
+    // stabilised state, whose |f_s| is in the last row of results.csv.
+    if (set.stabilisation_factor > 0.)
+      {
+        const auto saved = s.snapshot();
+        const auto mine  = stage.save_state();
+        pcout << "  equilibrium step without the stabilisation  t = " << current_time << std::endl;
+        try
+          {
+            solve_held_step(set.name + " equilibrium");
+          }
+        catch (const NewtonFailure &failure)
+          {
+            s.restore(saved);
+            stage.restore_state(mine);
+            pcout << "  warning: stage '" << set.name << "' ends in its last stabilised state (the step without "
+                  << "the stabilisation failed: " << failure.what() << "); |f_s| = "
+                  << (records.empty() ? 0. : records.back().stabilisation_force) << " N" << std::endl;
           }
       }
     stage.end();
@@ -840,13 +926,6 @@ namespace evar
   StepRecord
   SimulatorAccess::solve_held_step(const std::string &label) const
   {
-    Simulation &sim   = *simulation;
-    Stage &     stage = *sim.stage_list[sim.current_stage];
-    StepRecord  r     = sim.solve(stage, sim.current_time, 1.);
-    r.stage           = label;
-    r.hold            = true;
-    r.step            = sim.records.empty() ? 1 : sim.records.back().step + 1;
-    sim.converged_step(stage, r, 1.);
-    return r;
+    return simulation->solve_held_step(label);
   }
 } // namespace evar

@@ -163,9 +163,17 @@ namespace evar
     std::map<types::global_dof_index, double>
     constraint_targets(Stage &stage, const double t, const double xi) const;
 
-    /** One Newton solve at t with the current stage's loads and constraints. */
+    /**
+     * One Newton solve at t with the current stage's loads and constraints;
+     * @p dxi the step's increment of xi (0: a step without the stage's
+     * stabilisation, e.g. a hold step).
+     */
     StepRecord
-    solve(Stage &stage, const double t, const double xi);
+    solve(Stage &stage, const double t, const double xi, const double dxi = 0.);
+
+    /** One more step of the current stage at the current pseudo-time, recorded under @p label (no cutback). */
+    StepRecord
+    solve_held_step(const std::string &label);
 
     /** Book-keeping of a converged step: record, couplings, stage, observers. */
     void
@@ -194,6 +202,8 @@ namespace evar
     unsigned int                       next_stage    = 0;
     std::map<types::global_dof_index, double> held_targets;
     ConvergenceScales                  scales;
+    /** The stage's stabilisation factor times the lumped volume per dof (run_stage()). */
+    TrilinosWrappers::MPI::Vector      stabilisation_volume;
     std::map<std::string, double>      published_results;
     std::vector<StepRecord>            records;
     Timer                              wall_timer;

@@ -27,6 +27,11 @@ namespace evar
     unsigned int cutbacks         = 0;
     /** max |u| over all nodes after the step (before a MULF fold), mm. */
     double       max_displacement = 0.;
+    /** The force level f_e of the converged state (SolidSystem::internal_force_norm(), N). */
+    double force_level = 0.;
+    /** |f_s| (N) and work (N mm) of the automatic stabilisation at convergence (0: off). */
+    double stabilisation_force = 0.;
+    double stabilisation_work  = 0.;
     /** Prescribed dofs of the step per body (material id), over all ranks. */
     std::map<unsigned int, unsigned int> constrained_dofs;
     /** |R| of every Newton iteration. */
