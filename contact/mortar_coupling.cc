@@ -620,9 +620,15 @@ namespace evar
           return true;
         }
 
-      // Mortar integrals of every pair that overlaps, with derivatives by
-      // the pair's coordinates.
-      std::vector<PairIntegrals<PairAD>> integrals(pair_list.size());
+      // Mortar integrals of every pair that overlaps, first in plain numbers:
+      // many candidate pairs (neighbours in the search boxes) do not overlap,
+      // and most slave nodes are open (a gap > 0): for those the contact law
+      // adds nothing, so only the pairs around nodes that are closed, or
+      // within a margin of it, are evaluated again with derivatives by the
+      // pair's 24 coordinates (the expensive part). The AD pass decides
+      // activity itself (node_contact()) from the same integrals, so the
+      // margin only has to cover round-off between the two passes.
+      std::vector<PairIntegrals<double>> plain(pair_list.size());
       unprojected_pairs = 0;
       for (unsigned int k = 0; k < pair_list.size(); ++k)
         {
@@ -633,43 +639,67 @@ namespace evar
           const Tensor<1, 2> centre({0.5, 0.5});
           if (fs.unit_normal(centre) * fm.unit_normal(centre) >= 0.)
             continue;
-          // The mortar segments in plain numbers first: many candidate pairs
-          // (neighbours in the search boxes) do not overlap, and finding
-          // that costs a fraction of the differentiated evaluation.
           try
             {
-              if (segment_integration_points(fs, fm, segment_degree).empty())
-                continue; // integrals[k].overlap stays false
+              pair_integrals(fs, fm, s.x_old, m.x_old, segment_degree, plain[k]);
             }
           catch (const std::exception &)
-            {
-              ++unprojected_pairs; // see below
-              continue;
-            }
-          BilinearFace<PairAD> as, am;
-          for (unsigned int v = 0; v < 4; ++v)
-            for (unsigned int d = 0; d < 3; ++d)
-              {
-                as.x[v][d] = PairAD(24, 3 * v + d, s.x[v][d]);
-                am.x[v][d] = PairAD(24, 12 + 3 * v + d, m.x[v][d]);
-              }
-          try
-            {
-              pair_integrals(as, am, s.x_old, m.x_old, segment_degree, integrals[k]);
-            }
-          catch (const std::exception &e)
             {
               // A candidate pair whose integration points do not project
               // along the slave normal onto the master face (faces far
               // apart or at a steep angle, e.g. a crimped SG in a bent
               // neck when contact is switched on) has no mortar segment:
               // it does not touch. Faces that do touch project.
-              integrals[k]         = PairIntegrals<PairAD>();
-              integrals[k].overlap = false;
+              plain[k]         = PairIntegrals<double>();
+              plain[k].overlap = false;
               ++unprojected_pairs;
-              (void)e;
             }
         }
+      std::vector<bool> needed(pair_list.size(), false);
+      std::set<types::global_dof_index> closed_nodes;
+      for (const auto &node : node_pairs)
+        {
+          double G = 0., A = 0., size = 0.;
+          for (const auto &pa : node.second)
+            if (plain[pa.first].overlap)
+              {
+                G += plain[pa.first].gap[pa.second];
+                A += plain[pa.first].area[pa.second];
+                size = slave_faces[pair_list[pa.first].first].size;
+              }
+          // node_contact()'s test is g <= 1e-10 size; the margin is 1e-6 size.
+          if (A > 0. && G / A <= 1e-6 * size)
+            {
+              closed_nodes.insert(node.first);
+              for (const auto &pa : node.second)
+                needed[pa.first] = plain[pa.first].overlap;
+            }
+        }
+      std::vector<PairIntegrals<PairAD>> integrals(pair_list.size());
+      for (unsigned int k = 0; k < pair_list.size(); ++k)
+        if (needed[k])
+          {
+            const SurfaceFace &  s = slave_faces[pair_list[k].first];
+            const SurfaceFace &  m = master_faces[master_index.at(pair_list[k].second)];
+            BilinearFace<PairAD> as, am;
+            for (unsigned int v = 0; v < 4; ++v)
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  as.x[v][d] = PairAD(24, 3 * v + d, s.x[v][d]);
+                  am.x[v][d] = PairAD(24, 12 + 3 * v + d, m.x[v][d]);
+                }
+            try
+              {
+                pair_integrals(as, am, s.x_old, m.x_old, segment_degree, integrals[k]);
+              }
+            catch (const std::exception &)
+              {
+                // Projected in plain numbers, not here (round-off at a steep angle): as above.
+                integrals[k]         = PairIntegrals<PairAD>();
+                integrals[k].overlap = false;
+                ++unprojected_pairs;
+              }
+          }
 
       // The contact law at each owned slave node.
       std::vector<double>                  R_local;
@@ -678,6 +708,8 @@ namespace evar
       std::map<types::global_dof_index, unsigned int> position;
       for (const auto &node : node_pairs)
         {
+          if (closed_nodes.count(node.first) == 0)
+            continue; // open: nothing to add (node_contact() would return false)
           const auto V = node_variables(node.second);
           position.clear();
           for (unsigned int k = 0; k < V.size(); ++k)
