@@ -210,6 +210,15 @@ namespace evar
                       "0: off. Units: MPa/mm. Range: >= 0.");
     prm.declare_entry("Stabilised bodies", "", Patterns::List(Patterns::Anything()),
                       "The bodies the 'Stabilisation factor' acts on; empty: every body.");
+    prm.declare_entry("Stabilisation relaxation steps", "0", Patterns::Integer(0, 1000),
+                      "With a 'Stabilisation factor': at the stage end, hold the loads and constraints and "
+                      "take up to this many more stabilised steps ('<stage> relaxation' in the output), "
+                      "each with half the damping of the one before (the first: half that of a nominal "
+                      "step), while |f_s| is above 'Stabilisation relaxation tolerance' times the largest "
+                      "|f_s| of the stage: the damped motion creeps towards the equilibrium that the "
+                      "closing step without stabilisation then finds. Range: 0..1000.");
+    prm.declare_entry("Stabilisation relaxation tolerance", "0.01", Patterns::Double(0., 1.),
+                      "See 'Stabilisation relaxation steps'. Dimensionless. Range: [0, 1].");
   }
 
   void
@@ -243,6 +252,8 @@ namespace evar
     held_bodies           = get_names(prm, "Held bodies");
     stabilisation_factor  = prm.get_double("Stabilisation factor");
     stabilised_bodies     = get_names(prm, "Stabilised bodies");
+    stabilisation_relaxation_steps     = prm.get_integer("Stabilisation relaxation steps");
+    stabilisation_relaxation_tolerance = prm.get_double("Stabilisation relaxation tolerance");
     residual_growth_limit = prm.get_double("Residual growth limit");
     AssertThrow(residual_growth_limit == 0. || residual_growth_limit >= 1.,
                 ExcMessage("Stage " + stage_name + "/Residual growth limit: 0 or at least 1, got " +
@@ -594,10 +605,10 @@ namespace evar
   }
 
   StepRecord
-  Simulation::solve_held_step(const std::string &label)
+  Simulation::solve_held_step(const std::string &label, const double dxi)
   {
     Stage &    stage = *stage_list[current_stage];
-    StepRecord r     = solve(stage, current_time, 1.);
+    StepRecord r     = solve(stage, current_time, 1., dxi);
     r.stage          = label;
     r.hold           = true;
     r.step           = records.empty() ? 1 : records.back().step + 1;
@@ -718,6 +729,35 @@ namespace evar
     // stabilised state, whose |f_s| is in the last row of results.csv.
     if (set.stabilisation_factor > 0.)
       {
+        // Relaxation: stabilised hold steps while |f_s| is large against the
+        // stage's largest, each with half the damping of the one before (a
+        // mode of stiffness K relaxes by K / (K + damping) per step: once the
+        // damping is below the stiffness of the slowest mode, in a few steps).
+        double largest = 0.;
+        for (const auto &r : records)
+          if (r.stage == set.name)
+            largest = std::max(largest, r.stabilisation_force);
+        const double dxi_nominal = dt_nominal / (set.end_time - t_begin);
+        for (unsigned int h = 0; h < set.stabilisation_relaxation_steps; ++h)
+          {
+            if (records.empty() ||
+                records.back().stabilisation_force <= set.stabilisation_relaxation_tolerance * largest)
+              break;
+            const auto saved = s.snapshot();
+            const auto mine  = stage.save_state();
+            pcout << "  relaxation step " << h + 1 << "  t = " << current_time << std::endl;
+            try
+              {
+                solve_held_step(set.name + " relaxation", dxi_nominal * std::pow(2., h + 1.));
+              }
+            catch (const NewtonFailure &failure)
+              {
+                s.restore(saved);
+                stage.restore_state(mine);
+                pcout << "  relaxation stopped: " << failure.what() << std::endl;
+                break;
+              }
+          }
         const auto saved = s.snapshot();
         const auto mine  = stage.save_state();
         pcout << "  equilibrium step without the stabilisation  t = " << current_time << std::endl;

@@ -171,9 +171,13 @@ namespace evar
     StepRecord
     solve(Stage &stage, const double t, const double xi, const double dxi = 0.);
 
-    /** One more step of the current stage at the current pseudo-time, recorded under @p label (no cutback). */
+    /**
+     * One more step of the current stage at the current pseudo-time, recorded
+     * under @p label (no cutback); @p dxi > 0: with the stage's stabilisation
+     * for a step of that size.
+     */
     StepRecord
-    solve_held_step(const std::string &label);
+    solve_held_step(const std::string &label, const double dxi = 0.);
 
     /** Book-keeping of a converged step: record, couplings, stage, observers. */
     void

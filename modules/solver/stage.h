@@ -42,6 +42,9 @@ namespace evar
     double stabilisation_factor = 0.;
     /** Bodies the stabilisation acts on; empty: every body. */
     std::vector<std::string> stabilised_bodies;
+    /** Stabilised hold steps at the stage end before the equilibrium step, at most; and their stop criterion. */
+    unsigned int stabilisation_relaxation_steps     = 0;
+    double       stabilisation_relaxation_tolerance = 0.01;
 
     static void
     declare_parameters(ParameterHandler &prm);

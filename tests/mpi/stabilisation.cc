@@ -151,3 +151,44 @@ TEST(Stabilisation, ReportedForceWorkTangentAndEquilibrium)
               << " mm plain; final state against the plain run: relative difference " << diff << '\n';
   EXPECT_LT(diff, 1e-9);
 }
+
+TEST(Stabilisation, RelaxationStepsCreepToTheEquilibrium)
+{
+  // Strong damping: the two load steps end far from equilibrium; the
+  // stabilised hold steps at the stage end ('press relaxation') reduce |f_s|
+  // step by step until it is below the tolerance times the stage's largest,
+  // and the closing step without stabilisation finds the plain run's state.
+  Simulation plain(MPI_COMM_WORLD, block_case(0., "stabilisation_plain2_out"), true);
+  plain.setup();
+  plain.run();
+  const std::string extra = "subsection Stage press\n set Stabilisation relaxation steps = 40\n"
+                            " set Stabilisation relaxation tolerance = 1e-3\nend\n";
+  Simulation sim(MPI_COMM_WORLD, block_case(20., "stabilisation_relax_out") + extra, true);
+  sim.setup();
+  sim.run();
+  const auto & h = sim.history();
+  double       largest = 0., previous = 1e300;
+  unsigned int relaxation = 0;
+  for (const auto &r : h)
+    {
+      if (r.stage == "press")
+        largest = std::max(largest, r.stabilisation_force);
+      if (r.stage == "press relaxation")
+        {
+          ++relaxation;
+          EXPECT_LT(r.stabilisation_force, previous) << "relaxation step " << relaxation;
+          previous = r.stabilisation_force;
+        }
+    }
+  ASSERT_GT(relaxation, 1u);
+  EXPECT_LT(relaxation, 40u);
+  ASSERT_GE(h.size(), 2u);
+  EXPECT_LE(h[h.size() - 2].stabilisation_force, 1e-3 * largest);
+  EXPECT_EQ(h.back().stage, "press equilibrium");
+  const double diff = test_tools::relative_difference(sim.system(), plain.system(), MPI_COMM_WORLD);
+  if (root())
+    std::cout << "relaxation: " << relaxation << " steps, |f_s| " << largest << " -> " << previous
+              << " N; equilibrium step " << h.back().newton_iterations
+              << " Newton iterations; against the plain run " << diff << '\n';
+  EXPECT_LT(diff, 1e-9);
+}
