@@ -204,7 +204,7 @@ namespace evar
                       "displacement at the step start (a cutback halves dxi and so doubles the damping). It "
                       "lets a step pass an instability (the released graft membrane wrinkling in "
                       "deployment), at the price of a force that is not in equilibrium: its norm and work "
-                      "are in history.csv and results.csv (stabilisation_force, stabilisation_work) and "
+                      "are in results.csv (stabilisation_force, stabilisation_work) and "
                       "should stay small against the force level f_e. Choose c against the stiffness per "
                       "volume of the stabilised body, E / R^2 for a tube of radius R (doc/method.md 4.5). "
                       "0: off. Units: MPa/mm. Range: >= 0.");
