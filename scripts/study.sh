@@ -293,35 +293,31 @@ subsection Stage continuation
 end"
   for o in "${direct_levels[@]}"; do
     run_case oversizing "direct_$(calc "100 * $o")" direct "$o" "$predeformation" observers.prm direct.prm -- \
-"subsection Stent-graft
-  set Nominal diameter = $(calc "(1 + $o) * $d_ao")
-end
-subsection Stage predeformation
-  set Predeformation = $predeformation
-end
-subsection Stage continuation
-  set Vessel diameter  = $d_ao
-  set Final oversizing = $o
-end"
+"$(direct_settings "$o" "$predeformation")"
   done
   write_study_json oversizing "  \"levels\": [$(IFS=,; echo "${levels[*]}")],
   \"continuation_steps\": $cont_steps,"
+}
+
+# The settings of a direct run: the SG built at oversizing $1, predeformation $2.
+direct_settings() {
+  echo "subsection Stent-graft
+  set Nominal diameter = $(calc "(1 + $1) * $d_ao")
+end
+subsection Stage predeformation
+  set Predeformation = $2
+end
+subsection Stage continuation
+  set Vessel diameter  = $d_ao
+  set Final oversizing = $1
+end"
 }
 
 study_predeformation() {
   local o="${STUDY_PREDEFORMATION_OVERSIZING:-${levels[0]}}" p
   for p in "$predeformation" 0; do
     run_case predeformation "pre_$(calc "100 * $p")" direct "$o" "$p" observers.prm direct.prm -- \
-"subsection Stent-graft
-  set Nominal diameter = $(calc "(1 + $o) * $d_ao")
-end
-subsection Stage predeformation
-  set Predeformation = $p
-end
-subsection Stage continuation
-  set Vessel diameter  = $d_ao
-  set Final oversizing = $o
-end"
+"$(direct_settings "$o" "$p")"
   done
   write_study_json predeformation "  \"oversizing\": $o,"
 }
