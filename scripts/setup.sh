@@ -8,6 +8,10 @@ packages=(
   libgtest-dev     # unit tests
   libbenchmark-dev # benchmarks (not tests)
   libeigen3-dev
+  # Optimised BLAS/LAPACK under MUMPS (single-threaded: one process per core
+  # under MPI). Debian's default is the reference BLAS: its dgemm made the
+  # direct solver 3.3 times slower on the SG-in-tube case.
+  libopenblas0-serial
   libboost-dev
   cmake
   g++
