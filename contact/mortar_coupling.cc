@@ -51,6 +51,53 @@ namespace evar
         return f;
       }
 
+      /**
+       * Contact candidates: growth of a slave face (about its centre) for
+       * the overlap test of candidate_pair(), and the largest opening, in
+       * slave face sizes, at which a master face is still a candidate.
+       */
+      constexpr double pair_growth      = 1.5;
+      constexpr double pair_gap_margin  = 0.5;
+
+      /**
+       * Whether a slave face fs (its grown copy fg, outward unit normal ns at
+       * its centre, size h) and a master face fm that are in each other's
+       * search boxes can touch before the next search: they face each other
+       * (assemble() skips the others), the master is not further than
+       * pair_gap_margin h in front of the slave, and the grown slave
+       * overlaps the master in projection on its auxiliary plane. The
+       * grown overlap contains the pair's own, so every pair that assemble()
+       * integrates is kept; the margin is the hysteresis of the pattern
+       * (a pair that slides into overlap is in it before it overlaps).
+       * Only these pairs enter the sparsity pattern: a box candidate that
+       * cannot touch only added fill to the direct solver's factors.
+       */
+      bool
+      candidate_pair(const BilinearFace<double> &fs,
+                     const BilinearFace<double> &fg,
+                     const Tensor<1, 3> &        ns,
+                     const BilinearFace<double> &fm,
+                     const double                h)
+      {
+        const Tensor<1, 2> mid({0.5, 0.5});
+        if (ns * fm.unit_normal(mid) >= 0.)
+          return false;
+        const Tensor<1, 3> c     = fs.point(mid);
+        double             front = std::numeric_limits<double>::max();
+        for (const auto &x : fm.x)
+          front = std::min(front, (x - c) * ns);
+        if (front > pair_gap_margin * h)
+          return false;
+        try
+          {
+            return !segment_integration_points(fg, fm, 0).empty();
+          }
+        catch (const std::exception &)
+          {
+            return true; // no projection of the grown face: keep it, assemble() decides
+          }
+      }
+
       std::array<double, 4>
       shape(const Tensor<1, 2> &xi)
       {
@@ -416,10 +463,30 @@ namespace evar
           bool has_owned_node = false;
           for (unsigned int v = 0; v < 4; ++v)
             has_owned_node |= system.locally_owned_dofs.is_element(slave_faces[s].dofs[3 * v]);
-          if (has_owned_node)
-            for (const auto &h : hits)
-              if (master_faces[h.second].body != slave_faces[s].body)
-                pairs.emplace(s, master_faces[h.second].key());
+          if (!has_owned_node)
+            continue;
+          const auto fs = bilinear<double>(slave_faces[s].x);
+          // The slave face grown by pair_growth about its centre: the same
+          // auxiliary plane (centre and normal unchanged), its projection
+          // scaled about the projected centre, so its overlap with a master
+          // contains the slave face's own.
+          std::array<Point<3>, 4> grown = slave_faces[s].x;
+          Point<3>                centre;
+          for (const auto &p : grown)
+            centre += 0.25 * p;
+          for (auto &p : grown)
+            p = centre + pair_growth * (p - centre);
+          const auto         fg = bilinear<double>(grown);
+          const Tensor<1, 2> mid({0.5, 0.5});
+          const auto         ns = fs.unit_normal(mid);
+          for (const auto &h : hits)
+            {
+              const SurfaceFace &m = master_faces[h.second];
+              if (m.body == slave_faces[s].body)
+                continue;
+              if (candidate_pair(fs, fg, ns, bilinear<double>(m.x), slave_faces[s].size))
+                pairs.emplace(s, m.key());
+            }
         }
       pair_list.assign(pairs.begin(), pairs.end());
       node_pairs.clear();
@@ -675,7 +742,19 @@ namespace evar
                 needed[pa.first] = plain[pa.first].overlap;
             }
         }
-      std::vector<PairIntegrals<PairAD>> integrals(pair_list.size());
+      // Only the needed pairs get AD integrals (each is 160 numbers with 24
+      // derivatives: allocating and zeroing them for every candidate cost
+      // about a tenth of the contact assembly).
+      std::vector<unsigned int> slot(pair_list.size(), numbers::invalid_unsigned_int);
+      unsigned int              n_needed = 0;
+      for (unsigned int k = 0; k < pair_list.size(); ++k)
+        if (needed[k])
+          slot[k] = n_needed++;
+      std::vector<PairIntegrals<PairAD>> ad_integrals(n_needed);
+      const auto integrals = [&](const unsigned int k) -> PairIntegrals<PairAD> & {
+        Assert(slot[k] != numbers::invalid_unsigned_int, ExcInternalError());
+        return ad_integrals[slot[k]];
+      };
       for (unsigned int k = 0; k < pair_list.size(); ++k)
         if (needed[k])
           {
@@ -690,13 +769,13 @@ namespace evar
                 }
             try
               {
-                pair_integrals(as, am, s.x_old, m.x_old, segment_degree, integrals[k]);
+                pair_integrals(as, am, s.x_old, m.x_old, segment_degree, integrals(k));
               }
             catch (const std::exception &)
               {
                 // Projected in plain numbers, not here (round-off at a steep angle): as above.
-                integrals[k]         = PairIntegrals<PairAD>();
-                integrals[k].overlap = false;
+                integrals(k)         = PairIntegrals<PairAD>();
+                integrals(k).overlap = false;
                 ++unprojected_pairs;
               }
           }
@@ -723,12 +802,12 @@ namespace evar
           ContactPoint cp;
           for (const auto &pa : node.second)
             {
-              if (!integrals[pa.first].overlap)
+              if (!needed[pa.first] || !integrals(pa.first).overlap)
                 continue;
               const SurfaceFace &s = slave_faces[pair_list[pa.first].first];
               const SurfaceFace &m = master_faces[master_index.at(pair_list[pa.first].second)];
               NodePair           np;
-              np.integrals = &integrals[pa.first];
+              np.integrals = &integrals(pa.first);
               np.a         = pa.second;
               for (unsigned int i = 0; i < 12; ++i)
                 {
@@ -749,7 +828,7 @@ namespace evar
                       cp.x[d]    = s.x[pa.second][d];
                     }
                 }
-              cp.areas.emplace_back(s.boundary, integrals[pa.first].area[pa.second].val());
+              cp.areas.emplace_back(s.boundary, integrals(pa.first).area[pa.second].val());
             }
           if (around.empty())
             continue;
