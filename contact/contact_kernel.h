@@ -83,6 +83,65 @@ namespace evar
       bool                                               overlap = false;
     };
 
+    namespace internal
+    {
+      /** out += sign a b; the PairAD version below is the hot loop of the contact assembly. */
+      template <typename Number>
+      inline void
+      add_product(Number &out, const Number &a, const Number &b, const double sign)
+      {
+        out += sign * (a * b);
+      }
+
+      /**
+       * out += sign a b for the pair's AD numbers as one fixed-length loop
+       * over the 24 derivatives (Sacado's expression loops run to the
+       * runtime size and build a temporary for every product). @p out has
+       * all 24 derivatives (zero_like()); an operand without derivatives (a
+       * constant) contributes its value only.
+       */
+      inline void
+      add_product(PairAD &out, const PairAD &a, const PairAD &b, const double sign)
+      {
+        const double av = sign * a.val(), bv = sign * b.val();
+        double *     o  = &out.fastAccessDx(0);
+        if (a.size() > 0 && b.size() > 0)
+          {
+            const double *ad = &a.fastAccessDx(0), *bd = &b.fastAccessDx(0);
+            for (unsigned int i = 0; i < 24; ++i)
+              o[i] += av * bd[i] + bv * ad[i];
+          }
+        else if (b.size() > 0)
+          {
+            const double *bd = &b.fastAccessDx(0);
+            for (unsigned int i = 0; i < 24; ++i)
+              o[i] += av * bd[i];
+          }
+        else if (a.size() > 0)
+          {
+            const double *ad = &a.fastAccessDx(0);
+            for (unsigned int i = 0; i < 24; ++i)
+              o[i] += bv * ad[i];
+          }
+        out.val() += av * b.val();
+      }
+
+      /** A zero with room for the derivatives that add_product() writes. */
+      template <typename Number>
+      inline Number
+      zero_like()
+      {
+        return Number(0.);
+      }
+
+      template <>
+      inline PairAD
+      zero_like<PairAD>()
+      {
+        return PairAD(24, 0.);
+      }
+    } // namespace internal
+
     template <typename Number>
     void
     pair_integrals(const BilinearFace<Number> &   s,
@@ -92,20 +151,27 @@ namespace evar
                    const unsigned int             degree,
                    PairIntegrals<Number> &        out)
     {
+      using internal::add_product;
+      const Number zero = internal::zero_like<Number>();
       for (unsigned int a = 0; a < 4; ++a)
         {
-          out.gap[a]    = 0.;
-          out.area[a]   = 0.;
-          out.normal[a] = Tensor<1, 3, Number>();
-          out.slip[a]   = Tensor<1, 3, Number>();
+          out.gap[a]  = zero;
+          out.area[a] = zero;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              out.normal[a][d] = zero;
+              out.slip[a][d]   = zero;
+            }
           for (unsigned int b = 0; b < 8; ++b)
             {
-              out.phi[a][b] = Tensor<1, 3, Number>();
-              out.psi[a][b] = 0.;
+              for (unsigned int d = 0; d < 3; ++d)
+                out.phi[a][b][d] = zero;
+              out.psi[a][b] = zero;
             }
         }
       const auto pts = segment_integration_points(s, m, degree);
       out.overlap    = !pts.empty();
+      std::array<Number, 4> wN;
       for (const auto &q : pts)
         {
           const Tensor<1, 3, Number> xs = s.point(q.slave_xi), xm = m.point(q.master_xi);
@@ -118,28 +184,40 @@ namespace evar
             for (unsigned int d = 0; d < 3; ++d)
               du[d] += Ns[b] * (s.x[b][d] - s_old[b][d]) - Nm[b] * (m.x[b][d] - m_old[b][d]);
           for (unsigned int a = 0; a < 4; ++a)
+            wN[a] = q.weight * Ns[a];
+          for (unsigned int a = 0; a < 4; ++a)
             {
-              const Number wN = q.weight * Ns[a];
-              out.gap[a] += wN * g;
-              out.area[a] += wN;
+              add_product(out.gap[a], wN[a], g, 1.);
+              out.area[a] += wN[a];
               for (unsigned int d = 0; d < 3; ++d)
                 {
-                  out.normal[a][d] += wN * n[d];
-                  out.slip[a][d] += wN * du[d];
+                  add_product(out.normal[a][d], wN[a], n[d], 1.);
+                  add_product(out.slip[a][d], wN[a], du[d], 1.);
+                }
+              // The slave-slave block int N_a N_b (n) dA is symmetric in
+              // (a, b): b >= a here, the rest copied after the loop.
+              for (unsigned int b = a; b < 4; ++b)
+                {
+                  const Number ws = wN[a] * Ns[b];
+                  out.psi[a][b] += ws;
+                  for (unsigned int d = 0; d < 3; ++d)
+                    add_product(out.phi[a][b][d], ws, n[d], 1.);
                 }
               for (unsigned int b = 0; b < 4; ++b)
                 {
-                  const Number ws = wN * Ns[b], wm = wN * Nm[b];
-                  out.psi[a][b] += ws;
-                  out.psi[a][4 + b] -= wm;
+                  add_product(out.psi[a][4 + b], wN[a], Nm[b], -1.);
+                  const Number wm = wN[a] * Nm[b];
                   for (unsigned int d = 0; d < 3; ++d)
-                    {
-                      out.phi[a][b][d] += ws * n[d];
-                      out.phi[a][4 + b][d] -= wm * n[d];
-                    }
+                    add_product(out.phi[a][4 + b][d], wm, n[d], -1.);
                 }
             }
         }
+      for (unsigned int a = 0; a < 4; ++a)
+        for (unsigned int b = 0; b < a; ++b)
+          {
+            out.psi[a][b] = out.psi[b][a];
+            out.phi[a][b] = out.phi[b][a];
+          }
     }
 
     /** One pair around a slave node: its integrals, the node's vertex a in the slave face, and

@@ -43,9 +43,10 @@
  * Differentiability: every operation on coordinates is done in Number; the code branches only
  * on values (internal::value()). With Number = Sacado::Fad::DFad<double> seeded on the 24
  * nodal coordinates, the derivatives of xi and weights are exact for fixed clipping
- * combinatorics. The Newton iterations of project_along take one extra step after the values
- * converged, so the derivatives of the converged solution have converged too (the error of the
- * derivative of a Newton iterate contracts with the error of the value).
+ * combinatorics. project_along iterates in plain numbers (to convergence, plus one extra step)
+ * and then takes one Newton step in Number from the converged values: the derivative of that
+ * step is -J^{-1} dr/dx, the implicit-function derivative of the solution, which Newton
+ * iterations in Number would only converge to (and cost about twice the whole pair integral).
  */
 #pragma once
 
@@ -62,6 +63,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 namespace evar
@@ -282,8 +284,9 @@ namespace evar
       /** Point of the face that projects onto p along direction d (solve point(xi) + s d = p
           by Newton for (xi, s)); returns false if it did not converge; xi may lie outside
           [0,1]^2. Starts at xi = (1/2, 1/2), s = 0; converged when |dxi|_inf < 1e-13 and
-          |ds| < 1e-13 (1 + face size / |d|_inf); then one more Newton step is taken (for the
-          derivatives when Number is an AD type). */
+          |ds| < 1e-13 (1 + face size / |d|_inf); then one more Newton step is taken. For an
+          AD Number the iterations are done in plain numbers and one step in Number follows
+          from the converged values (its derivatives are those of the solution). */
       bool
       project_along(const Tensor<1, 3, Number> &p,
                     const Tensor<1, 3, Number> &d,
@@ -291,6 +294,39 @@ namespace evar
                     Number                     &s) const
       {
         using internal::value;
+        if constexpr (!std::is_same_v<Number, double>)
+          {
+            // Newton in plain numbers to convergence, then one Newton step
+            // in Number from there: at a converged xi the step's derivative
+            // is -J^{-1} dr/dx, the implicit-function derivative that the
+            // iterations in Number converge to, at a fraction of their cost.
+            BilinearFace<double> plain;
+            Tensor<1, 3>         pv, dv;
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                for (unsigned int a = 0; a < 4; ++a)
+                  plain.x[a][c] = value(x[a][c]);
+                pv[c] = value(p[c]);
+                dv[c] = value(d[c]);
+              }
+            Tensor<1, 2> xv;
+            double       sv = 0.;
+            if (!plain.project_along(pv, dv, xv, sv))
+              return false;
+            xi[0] = xv[0];
+            xi[1] = xv[1];
+            s     = sv;
+            const Tensor<1, 3, Number> r   = point(xi) + s * d - p;
+            const Tensor<1, 3, Number> t0  = tangent(xi, 0), t1 = tangent(xi, 1);
+            const Tensor<1, 3, Number> c12 = internal::cross(t1, d);
+            const Number               det = t0 * c12;
+            const Tensor<1, 3, Number> c20 = internal::cross(d, t0);
+            const Tensor<1, 3, Number> c01 = internal::cross(t0, t1);
+            xi[0] -= (r * c12) / det;
+            xi[1] -= (r * c20) / det;
+            s -= (r * c01) / det;
+            return true;
+          }
         double size = 0.;
         for (unsigned int a = 1; a < 4; ++a)
           for (unsigned int c = 0; c < 3; ++c)
