@@ -7,7 +7,10 @@
 //   evar --help
 #include <deal.II/base/mpi.h>
 
+#include <modules/core/fatal_error.h>
 #include <modules/solver/simulation.h>
+
+#include <sstream>
 
 #include <iostream>
 
@@ -32,6 +35,8 @@ main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const bool root = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  // An exception on some ranks only must not hang the others (FatalError).
+  const evar::FatalError errors(MPI_COMM_WORLD);
   // Kept outside the try block so that it is not destroyed while an
   // exception unwinds (its timers synchronise over MPI when destroyed).
   std::unique_ptr<evar::Simulation> sim;
@@ -75,19 +80,13 @@ main(int argc, char **argv)
     }
   catch (const ExceptionBase &e)
     {
-      if (root)
-        {
-          std::cerr << "\nevar stopped: ";
-          e.print_info(std::cerr);
-          std::cerr << std::endl;
-        }
-      return 1;
+      std::ostringstream message;
+      e.print_info(message);
+      return errors.end_run("\nevar stopped: ", message.str());
     }
   catch (const std::exception &e)
     {
-      if (root)
-        std::cerr << "\nevar stopped: " << e.what() << std::endl;
-      return 1;
+      return errors.end_run("\nevar stopped: ", e.what());
     }
   return 0;
 }

@@ -5,6 +5,7 @@ evar_add_library(modules
   core/boundary_load.cc
   core/cell_kernel.cc
   core/dirichlet_conditions.cc
+  core/fatal_error.cc
   core/distributed_quantile.cc
   core/geometry_ids.cc
   core/material_law.cc

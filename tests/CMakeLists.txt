@@ -176,3 +176,10 @@ add_test(NAME report_sg_in_tube
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.sh $<TARGET_FILE:evar> ${CMAKE_BINARY_DIR}/tests/report_sg_in_tube)
 set_tests_properties(report_sg_in_tube PROPERTIES LABELS "report" ENVIRONMENT "${EVAR_MPI_ENV}" PROCESSORS 1
   TIMEOUT 900)
+
+# An exception on one rank of two ends the job (message once, non-zero exit,
+# no hang); on every rank it ends cleanly (modules/core/fatal_error.h).
+add_test(NAME fatal_error_on_some_ranks
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fatal_error_test.sh $<TARGET_FILE:evar> ${CMAKE_SOURCE_DIR})
+set_tests_properties(fatal_error_on_some_ranks PROPERTIES LABELS "regression;mpi" ENVIRONMENT "${EVAR_MPI_ENV}"
+  PROCESSORS 2 TIMEOUT 900)

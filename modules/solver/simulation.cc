@@ -3,6 +3,7 @@
 
 #include <modules/core/cell_kernel.h>
 #include <modules/core/coupling.h>
+#include <modules/core/fatal_error.h>
 #include <modules/core/material_field_provider.h>
 #include <modules/core/parameter_tools.h>
 #include <modules/solver/simulation.h>
@@ -646,6 +647,7 @@ namespace evar
                            " was asked for, stage " + std::to_string(next_stage) + " is next."));
     ++next_stage;
     current_stage             = index;
+    FatalError::injected_failure(mpi_communicator, "the start of stage '" + stage_list[index]->settings().name + "'");
     Stage &              stage = *stage_list[index];
     const StageSettings &set   = stage.settings();
     SolidSystem<3> &     s     = *solid;
