@@ -7,6 +7,7 @@
 #include <modules/geometry/hounsfield_field.h>
 
 #include <fstream>
+#include <sstream>
 
 namespace evar
 {
@@ -28,6 +29,73 @@ namespace evar
       AssertThrow(!file.empty() && in,
                   ExcMessage(context + ": the file '" + file + "' named by parameter '" + parameter +
                              "' does not exist or cannot be read. Check the path."));
+    }
+
+    /**
+     * Number of nodes in an ASCII .msh file (format 2: the line after
+     * $Nodes; format 4: the second number of that line), or -1 if it cannot
+     * be read (a binary file).
+     */
+    long
+    nodes_in_msh_file(const std::string &file)
+    {
+      std::ifstream in(file);
+      std::string   line;
+      int           file_type = 1;
+      double        version   = 0.;
+      while (std::getline(in, line))
+        {
+          if (line.rfind("$MeshFormat", 0) == 0)
+            in >> version >> file_type;
+          else if (line.rfind("$Nodes", 0) == 0)
+            {
+              if (file_type != 0)
+                return -1;
+              long first = -1, second = -1;
+              in >> first;
+              if (version < 4.)
+                return in ? first : -1;
+              in >> second;
+              return in ? second : -1;
+            }
+        }
+      return -1;
+    }
+
+    /**
+     * The boundary faces of @p mesh with id 0, i.e. in no physical surface of
+     * the .msh file (Gmsh tags start at 1): a message naming how many, where
+     * the first is, and, if the file has nodes that no cell uses, that cause
+     * (deal.II drops such nodes and the surface elements on them, so a
+     * physical surface meshed apart from the volume labels nothing). Empty
+     * if there are none.
+     */
+    std::string
+    unlabelled_faces(const CoarseMesh &mesh, const std::string &file, const std::string &context)
+    {
+      unsigned int n_unlabelled = 0;
+      Point<3>     first;
+      for (const auto &face : mesh.boundary_faces)
+        if (face.boundary_id == 0)
+          {
+            if (n_unlabelled++ == 0)
+              for (const auto v : face.vertices)
+                first += 0.25 * mesh.vertices[v];
+          }
+      if (n_unlabelled == 0)
+        return "";
+      std::ostringstream m;
+      m << context << " '" << file << "': " << n_unlabelled << " of " << mesh.boundary_faces.size()
+        << " boundary faces belong to no physical surface (id 0), the first with its centre at (" << first[0]
+        << ", " << first[1] << ", " << first[2] << ") mm. ";
+      const long in_file = nodes_in_msh_file(file);
+      if (in_file > static_cast<long>(mesh.vertices.size()))
+        m << in_file - static_cast<long>(mesh.vertices.size()) << " of the file's " << in_file
+          << " nodes belong to no cell: surface elements on nodes of their own, not on the "
+             "hexahedra's faces (mesh the surfaces with the volume, or 'Coherence Mesh;' in Gmsh), so "
+             "their physical surfaces label no face. ";
+      m << "Every boundary face needs a physical surface (Gmsh: Physical Surface).";
+      return m.str();
     }
   } // namespace
 
@@ -57,13 +125,13 @@ namespace evar
                                  " is not in the parameter 'Body map'."));
           cell.material_id = it->second;
         }
+    // Every mesh path: a face without a physical surface would get id 0 and
+    // silently no load, support or coupling.
+    const std::string unlabelled = unlabelled_faces(mesh, mesh_file, context);
+    AssertThrow(unlabelled.empty(), ExcMessage(unlabelled));
     if (boundary_map != nullptr)
       for (auto &face : mesh.boundary_faces)
         {
-          AssertThrow(face.boundary_id != 0,
-                      ExcMessage(context + " '" + mesh_file +
-                                 "': a boundary face belongs to no physical surface (tag 0); every "
-                                 "boundary face needs one listed in 'Boundary map'."));
           const auto it = boundary_map->find(face.boundary_id);
           AssertThrow(it != boundary_map->end(),
                       ExcMessage(context + " '" + mesh_file + "': physical surface " +

@@ -11,9 +11,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <set>
 
 using namespace evar;
@@ -202,4 +206,144 @@ TEST(GmshImport, MeshTypeGmshReadsTheSameFileKeepingTheTags)
       EXPECT_NE(m.find("no_such_mesh.msh"), std::string::npos) << m;
       EXPECT_NE(m.find("'Mesh/File name'"), std::string::npos) << m;
     }
+}
+
+namespace
+{
+  /**
+   * The format-2 tube mesh rewritten: the quads of physical surface
+   * @p surface either dropped (@p orphan false: their faces have no physical
+   * surface) or moved onto nodes of their own, copies of theirs (@p orphan
+   * true: a surface meshed apart from the volume, whose quads are on nodes
+   * no hexahedron uses). Returns the new file's name and sets @p n_quads.
+   */
+  std::string
+  rewritten_tube(const int surface, const bool orphan, unsigned int &n_quads)
+  {
+    std::ifstream            in(mesh_tube());
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);)
+      lines.push_back(l);
+    const auto find = [&](const std::string &key) {
+      return static_cast<std::size_t>(std::find(lines.begin(), lines.end(), key) - lines.begin());
+    };
+    const std::size_t nodes = find("$Nodes"), end_nodes = find("$EndNodes");
+    const std::size_t elements = find("$Elements"), end_elements = find("$EndElements");
+    EXPECT_LT(end_elements, lines.size());
+    long max_node = 0;
+    std::map<long, std::string> coordinates;
+    for (std::size_t i = nodes + 2; i < end_nodes; ++i)
+      {
+        std::istringstream s(lines[i]);
+        long               tag;
+        s >> tag;
+        max_node = std::max(max_node, tag);
+        coordinates[tag] = lines[i].substr(lines[i].find(' '));
+      }
+    std::vector<std::string> new_nodes, kept;
+    n_quads = 0;
+    for (std::size_t i = elements + 2; i < end_elements; ++i)
+      {
+        std::istringstream s(lines[i]);
+        long               number, type, n_tags;
+        s >> number >> type >> n_tags;
+        std::vector<long> tags(n_tags);
+        for (auto &t : tags)
+          s >> t;
+        if (type != 3 || tags[0] != surface)
+          {
+            kept.push_back(lines[i]);
+            continue;
+          }
+        ++n_quads;
+        if (!orphan)
+          continue;
+        std::ostringstream e;
+        e << number << ' ' << type << ' ' << n_tags;
+        for (const auto t : tags)
+          e << ' ' << t;
+        for (long v; s >> v;)
+          {
+            new_nodes.push_back(std::to_string(++max_node) + coordinates.at(v));
+            e << ' ' << max_node;
+          }
+        kept.push_back(e.str());
+      }
+    std::vector<std::string> out(lines.begin(), lines.begin() + nodes + 1);
+    out.push_back(std::to_string(end_nodes - nodes - 2 + new_nodes.size()));
+    out.insert(out.end(), lines.begin() + nodes + 2, lines.begin() + end_nodes);
+    out.insert(out.end(), new_nodes.begin(), new_nodes.end());
+    out.insert(out.end(), lines.begin() + end_nodes, lines.begin() + elements + 1);
+    out.push_back(std::to_string(kept.size()));
+    out.insert(out.end(), kept.begin(), kept.end());
+    out.insert(out.end(), lines.begin() + end_elements, lines.end());
+    const std::string name = std::string("gmsh_import_tube_") + (orphan ? "orphan" : "unlabelled") + ".msh";
+    std::ofstream     o(name);
+    for (const auto &l : out)
+      o << l << '\n';
+    return name;
+  }
+
+  /** The message with which Mesh/Type = gmsh refuses @p msh (empty if accepted). */
+  std::string
+  mesh_type_gmsh_refuses(const std::string &msh)
+  {
+    ParameterHandler prm;
+    MeshGenerator::declare_parameters(prm);
+    prm.enter_subsection("Mesh");
+    prm.set("Type", "gmsh");
+    prm.set("File name", msh);
+    prm.leave_subsection();
+    try
+      {
+        MeshGenerator generator;
+        generator.parse_parameters(prm);
+      }
+    catch (const std::exception &e)
+      {
+        return flat(e.what());
+      }
+    return "";
+  }
+} // namespace
+
+TEST(GmshImport, BoundaryFacesWithoutPhysicalSurfaceAreRefused)
+{
+  // Issue 15: faces without a physical surface got id 0 and silently no
+  // load or coupling. The abluminal quads (surface 12: 4 x 4 x 10 = 160)
+  // dropped: Mesh/Type = gmsh and the vessel import refuse, with the count.
+  unsigned int      n_quads = 0;
+  const std::string msh     = rewritten_tube(12, false, n_quads);
+  EXPECT_EQ(n_quads, 160u);
+  const std::string m = mesh_type_gmsh_refuses(msh);
+  EXPECT_NE(m.find("160 of"), std::string::npos) << m;
+  EXPECT_NE(m.find("belong to no physical surface (id 0)"), std::string::npos) << m;
+  EXPECT_NE(m.find(msh), std::string::npos) << m;
+  EXPECT_EQ(m.find("belong to no cell"), std::string::npos) << m; // not the cause here
+  try
+    {
+      importer(msh).build();
+      FAIL() << "unlabelled faces accepted by the vessel import";
+    }
+  catch (const std::exception &e)
+    {
+      EXPECT_NE(flat(e.what()).find("160 of"), std::string::npos) << flat(e.what());
+    }
+}
+
+TEST(GmshImport, SurfaceOnNodesNoCellUsesIsRefused)
+{
+  // The lumen quads (surface 11: 160) on nodes of their own: deal.II drops
+  // those nodes and quads, so the lumen faces would have had id 0. The
+  // message names both counts and the cause.
+  unsigned int      n_quads = 0;
+  const std::string msh     = rewritten_tube(11, true, n_quads);
+  EXPECT_EQ(n_quads, 160u);
+  const std::string m = mesh_type_gmsh_refuses(msh);
+  EXPECT_NE(m.find("160 of"), std::string::npos) << m;
+  EXPECT_NE(m.find("belong to no physical surface (id 0)"), std::string::npos) << m;
+  EXPECT_NE(m.find("640 of the file's"), std::string::npos) << m; // 160 quads x 4 new nodes
+  EXPECT_NE(m.find("belong to no cell"), std::string::npos) << m;
+  // The unmodified file is accepted.
+  EXPECT_EQ(mesh_type_gmsh_refuses(mesh_tube()), "");
 }
