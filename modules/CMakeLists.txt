@@ -2,6 +2,7 @@
 # core: system, state, loads, constraints, output, plugin interfaces
 # elements: element kernels; geometry: meshes and ids; solver: Newton, stages
 evar_add_library(modules
+  core/atomic_file.cc
   core/boundary_load.cc
   core/cell_kernel.cc
   core/dirichlet_conditions.cc

@@ -1,6 +1,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <modules/core/atomic_file.h>
 #include <modules/core/geometry_ids.h>
 #include <modules/core/output_writer.h>
 
@@ -10,6 +11,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace evar
 {
@@ -149,21 +151,42 @@ namespace evar
       }
     data_out.build_patches(system.reference_mapping(), system.fe.degree);
 
-    const std::string pvtu = data_out.write_vtu_with_pvtu_record(
-      directory + "/", base_name, records.size(), comm, 4, 8);
+    // Whole files or none (an interrupted run leaves no truncated file that
+    // a reader takes for complete): the pieces and the .pvtu are written
+    // into a hidden directory of their own, moved next to the others once
+    // every rank has finished its piece (pieces first, the .pvtu last), and
+    // the .pvd index is replaced in one piece (AtomicFile).
+    const unsigned int counter = records.size();
+    const bool         root    = Utilities::MPI::this_mpi_process(comm) == 0;
+    const std::string  partial = directory + "/.partial_" + base_name + "_" + Utilities::int_to_string(counter, 4);
+    if (root)
+      std::filesystem::create_directories(partial);
+    MPI_Barrier(comm);
+    const std::string pvtu = data_out.write_vtu_with_pvtu_record(partial + "/", base_name, counter, comm, 4, 8);
+    MPI_Barrier(comm);
+    if (root)
+      {
+        for (const auto &entry : std::filesystem::directory_iterator(partial))
+          if (entry.path().filename() != pvtu)
+            std::filesystem::rename(entry.path(), directory + "/" + entry.path().filename().string());
+        std::filesystem::rename(partial + "/" + pvtu, directory + "/" + pvtu);
+        std::filesystem::remove(partial);
+      }
     records.emplace_back(time, pvtu);
     if (!series.empty())
       series_records[series].emplace_back(time, pvtu);
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
+    if (root)
       {
-        std::ofstream pvd(directory + "/" + base_name + ".pvd");
+        std::ostringstream pvd;
         DataOutBase::write_pvd_record(pvd, records);
+        AtomicFile::write(directory + "/" + base_name + ".pvd", pvd.str());
         if (!series.empty())
           {
             std::string name = series;
             std::replace(name.begin(), name.end(), ' ', '_');
-            std::ofstream stage_pvd(directory + "/" + base_name + "_" + name + ".pvd");
+            std::ostringstream stage_pvd;
             DataOutBase::write_pvd_record(stage_pvd, series_records[series]);
+            AtomicFile::write(directory + "/" + base_name + "_" + name + ".pvd", stage_pvd.str());
           }
       }
     return pvtu;

@@ -2,6 +2,7 @@
 // contact pressure under every stent limb per converged step.
 #include <deal.II/base/mpi.h>
 
+#include <modules/core/atomic_file.h>
 #include <modules/core/geometry_ids.h>
 #include <modules/core/surface_measures.h>
 #include <modules/geometry/model_geometry.h>
@@ -76,7 +77,7 @@ namespace evar
         }
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) != 0)
         return;
-      std::ofstream out(get_output_directory() + "/" + file_name);
+      AtomicFile out(get_output_directory() + "/" + file_name);
       out << "stage,step,t,xi";
       for (unsigned int k = 1; k <= limbs.size(); ++k)
         out << ",F_" << k << ",p_max_" << k << ",p_mean_" << k << ",A_contact_" << k << ",A_" << k;
@@ -103,7 +104,7 @@ namespace evar
         }
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) != 0)
         return;
-      std::ofstream out(get_output_directory() + "/" + file_name, std::ios::app);
+      AtomicFile out(get_output_directory() + "/" + file_name, AtomicFile::append);
       out << r.stage << ',' << r.step << std::setprecision(12) << ',' << r.time << ',' << r.xi;
       for (const auto &v : values)
         for (const double x : v)

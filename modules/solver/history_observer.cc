@@ -1,6 +1,7 @@
 // Step observer "history": history.csv, one row per converged step.
 #include <deal.II/base/mpi.h>
 
+#include <modules/core/atomic_file.h>
 #include <modules/solver/step_observer.h>
 
 #include <fstream>
@@ -21,7 +22,7 @@ namespace evar
     {
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) != 0)
         return;
-      std::ofstream h(get_output_directory() + "/history.csv");
+      AtomicFile h(get_output_directory() + "/history.csv");
       h << "stage,step,time,newton_iterations,residual,wall_time,cutbacks,max_displacement\n";
     }
 
@@ -30,7 +31,7 @@ namespace evar
     {
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) != 0)
         return;
-      std::ofstream h(get_output_directory() + "/history.csv", std::ios::app);
+      AtomicFile h(get_output_directory() + "/history.csv", AtomicFile::append);
       h << r.stage << ',' << r.step << ',' << std::setprecision(12) << r.time << ',' << r.newton_iterations << ','
         << r.residual << ',' << r.wall_time << ',' << r.cutbacks << ',' << r.max_displacement << '\n';
     }

@@ -1,6 +1,7 @@
 // Step observer "results": results.csv, the EVAR quantities of every converged step.
 #include <deal.II/base/mpi.h>
 
+#include <modules/core/atomic_file.h>
 #include <modules/core/geometry_ids.h>
 #include <modules/core/parameter_tools.h>
 #include <modules/geometry/model_geometry.h>
@@ -75,7 +76,7 @@ namespace evar
         AssertThrow(find_coupling(contact) != nullptr,
                     ExcMessage("Step observer results/Contact coupling: '" + contact + "' is not one of the 'Couplings'."));
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) == 0)
-        std::ofstream(get_output_directory() + "/results.csv")
+        AtomicFile(get_output_directory() + "/results.csv")
           << "stage,step,t,xi,oversizing,F_prox,F_dist,normal_force,max_penetration,active_contact_nodes,"
              "slipping_contact_nodes,constrained_sg_dofs,newton_iterations,linear_iterations,wall_time,force_level,"
              "stabilisation_force,stabilisation_work\n";
@@ -114,7 +115,7 @@ namespace evar
       const unsigned int linear = std::accumulate(r.linear_iterations.begin(), r.linear_iterations.end(), 0u);
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) != 0)
         return;
-      std::ofstream out(get_output_directory() + "/results.csv", std::ios::app);
+      AtomicFile out(get_output_directory() + "/results.csv", AtomicFile::append);
       out << r.stage << ',' << r.step << std::setprecision(12) << ',' << r.time << ',' << r.xi << ','
           << get_result("oversizing", nominal_oversizing) << ',' << f_prox << ',' << f_dist << ',' << force << ','
           << penetration << ',' << active << ',' << slipping << ',' << constrained << ',' << r.newton_iterations << ','

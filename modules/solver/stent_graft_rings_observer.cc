@@ -2,6 +2,7 @@
 // measure of every graft ring and stent limb along the deployed SG centreline.
 #include <deal.II/base/mpi.h>
 
+#include <modules/core/atomic_file.h>
 #include <modules/core/geometry_ids.h>
 #include <modules/core/ring_fit.h>
 #include <modules/geometry/model_geometry.h>
@@ -145,7 +146,7 @@ namespace evar
             }
         }
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) == 0)
-        std::ofstream(get_output_directory() + "/" + prefix + ".csv") << "index,stage,step,t,file\n";
+        AtomicFile(get_output_directory() + "/" + prefix + ".csv") << "index,stage,step,t,file\n";
       n_written = 0;
       write("initial", 0);
     }
@@ -272,7 +273,7 @@ namespace evar
       char number[16];
       std::snprintf(number, sizeof(number), "%04u", index);
       const std::string file = prefix + "_" + number + ".csv";
-      std::ofstream     out(get_output_directory() + "/" + file);
+      AtomicFile        out(get_output_directory() + "/" + file);
       out << "body,ring,z_mesh,s,mean_diameter,min_diameter,max_diameter,ovality,fit_diameter,"
              "max_radial_deviation,max_out_of_plane,centre_x,centre_y,centre_z,normal_x,normal_y,normal_z,n_points\n"
           << std::setprecision(12);
@@ -291,7 +292,7 @@ namespace evar
         row("graft", k, graft_rings[k].z, s[k], graft[k]);
       for (unsigned int l = 0; l < stent.size(); ++l)
         row("stent", l, stent_rings[l].z, stent_s[l], stent[l]);
-      std::ofstream(get_output_directory() + "/" + prefix + ".csv", std::ios::app)
+      AtomicFile(get_output_directory() + "/" + prefix + ".csv", AtomicFile::append)
         << index << ',' << stage << ',' << step << ',' << std::setprecision(12) << get_time() << ',' << file << '\n';
     }
 

@@ -3,6 +3,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/fe/fe_values.h>
 
+#include <modules/core/atomic_file.h>
 #include <modules/core/geometry_ids.h>
 #include <modules/core/output_writer.h>
 #include <modules/core/parameter_tools.h>
@@ -234,7 +235,7 @@ namespace evar
           slices.push_back(std::move(sl));
         }
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) == 0)
-        std::ofstream(get_output_directory() + "/" + prefix + ".csv")
+        AtomicFile(get_output_directory() + "/" + prefix + ".csv")
           << "index,stage,step,t,slice,s,x_C,y_C,z_C,t_x,t_y,t_z,file\n";
       n_written = 0;
       write("initial", 0);
@@ -437,7 +438,7 @@ namespace evar
         return (d - (d * sl.normal) * sl.normal).norm();
       };
       {
-        std::ofstream csv(dir + base + ".csv");
+        AtomicFile csv(dir + base + ".csv");
         csv << "surface,loop,point,x,y,z,X,Y,Z,angle,radius,von_mises,max_principal_green_lagrange\n"
             << std::setprecision(12);
         std::vector<unsigned int> counter(n_loops, 0);
@@ -454,7 +455,7 @@ namespace evar
           }
       }
       {
-        std::ofstream vtu(dir + base + ".vtu");
+        AtomicFile vtu(dir + base + ".vtu");
         vtu << std::setprecision(12)
             << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
                "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\""
@@ -497,7 +498,7 @@ namespace evar
         array("surface", [](const OutPoint &p) { return double(p.kind); });
         vtu << "</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
       }
-      std::ofstream(dir + prefix + ".csv", std::ios::app)
+      AtomicFile(dir + prefix + ".csv", AtomicFile::append)
         << index << ',' << stage << ',' << step << ',' << std::setprecision(12) << get_time() << ',' << sl.name
         << ',' << sl.s << ',' << sl.origin[0] << ',' << sl.origin[1] << ',' << sl.origin[2] << ','
         << sl.normal[0] << ',' << sl.normal[1] << ',' << sl.normal[2] << ',' << base << ".csv\n";

@@ -3,6 +3,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/fe/fe_values.h>
 
+#include <modules/core/atomic_file.h>
 #include <modules/core/distributed_quantile.h>
 #include <modules/core/output_writer.h>
 #include <modules/core/parameter_tools.h>
@@ -170,7 +171,7 @@ namespace evar
       nn << percentile;
       std::string tag = nn.str();
       std::replace(tag.begin(), tag.end(), '.', '_');
-      std::ofstream out(get_output_directory() + "/" + file_name);
+      AtomicFile out(get_output_directory() + "/" + file_name);
       out << "stage,step,t,xi";
       for (const auto &r : regions)
         for (const std::string q : {"von_mises", "E", "Eu"})
@@ -230,7 +231,7 @@ namespace evar
       Utilities::MPI::sum(count, comm, global_count);
       if (Utilities::MPI::this_mpi_process(comm) != 0)
         return;
-      std::ofstream out(get_output_directory() + "/" + file_name, std::ios::app);
+      AtomicFile out(get_output_directory() + "/" + file_name, AtomicFile::append);
       out << rec.stage << ',' << rec.step << std::setprecision(12) << ',' << rec.time << ',' << rec.xi;
       for (unsigned int r = 0; r < n_r; ++r)
         for (unsigned int k = 0; k < n_q; ++k)
