@@ -46,6 +46,17 @@ namespace evar
                       "often far above the load residual it starts from, by design of Newton). Not "
                       "applied to an increment that closes a gap of prescribed dofs (a morphing or "
                       "Dirichlet target moved). A stage may set its own. Dimensionless. Range: 0 or >= 1.");
+    prm.declare_entry("Tangent check", "false", Patterns::Bool(),
+                      "Diagnosis of a Newton iteration that stalls: after every linear solve, the "
+                      "residual is evaluated at u + a du for a = 1e-2, 1e-4, 1e-6 and compared with "
+                      "its linearisation (1 - a) R(u) on the free dofs. The defect "
+                      "|R(u + a du) - (1 - a) R(u)| / a falls linearly with a for a consistent tangent "
+                      "of a differentiable residual; a defect that stays at a fraction of |R| as a "
+                      "falls means a wrong tangent or a kink or jump of the residual (a contact or "
+                      "friction switch) at the dof printed with it. Then the curvature R''(du, du) / 2 "
+                      "by finite differences, split into each coupling and the cells and loads: where a "
+                      "stalling iteration's nonlinearity sits. 3 + 3 (couplings + 1) residual assemblies "
+                      "per iteration; printed with 'Verbose'. A stage may switch it on for itself.");
     prm.leave_subsection();
   }
 
@@ -60,6 +71,7 @@ namespace evar
     max_cutbacks          = prm.get_integer("Maximum cutbacks");
     max_step_halvings     = prm.get_integer("Maximum step halvings");
     residual_growth_limit = prm.get_double("Residual growth limit");
+    tangent_check         = prm.get_bool("Tangent check");
     AssertThrow(residual_growth_limit == 0. || residual_growth_limit >= 1.,
                 ExcMessage("Nonlinear solver/Residual growth limit: 0 (off) or at least 1, got " +
                            prm.get("Residual growth limit") + "."));
@@ -76,7 +88,9 @@ namespace evar
     void
     print_largest_increment(const SolidSystem<3> &                s,
                             const TrilinosWrappers::MPI::Vector &du,
-                            const ConditionalOStream &           pcout)
+                            const ConditionalOStream &           pcout,
+                            const std::string &                  label = "largest increment",
+                            const std::string &                  unit  = "mm")
     {
       struct
       {
@@ -101,10 +115,115 @@ namespace evar
       if (global.value < 0.)
         return;
       MPI_Bcast(where.data(), 4, MPI_DOUBLE, global.rank, s.mpi_communicator);
-      pcout << "           largest increment " << std::scientific << std::setprecision(3) << global.value
-            << " mm in body " << s.body(static_cast<types::material_id>(where[3])).name << " at ("
+      pcout << "           " << label << " " << std::scientific << std::setprecision(3) << global.value
+            << " " << unit << " in body " << s.body(static_cast<types::material_id>(where[3])).name << " at ("
             << std::defaultfloat << std::setprecision(4) << where[0] << ", " << where[1] << ", " << where[2]
             << ")" << std::endl;
+    }
+
+    /**
+     * 'Tangent check' along the Newton increment du (after the linear solve,
+     * so K du = -R on the free dofs):
+     * - the defect of the linearisation |R(u + a du) - (1 - a) R(u)| / a for
+     *   a = 1e-2, 1e-4, 1e-6, and where the largest entry of the last one
+     *   sits. It falls linearly with a for a consistent tangent of a smooth
+     *   residual (down to round-off / a); one that does not fall means a
+     *   wrong tangent or a kink (a contact or friction switch) within a du;
+     * - where a large defect comes from: the curvature R''(du, du) / 2 ~
+     *   (R(u) - 2 R(u + b du) + R(u + 2b du)) / (2 b^2), b = 1e-2, which
+     *   needs no tangent and so splits by contribution: of everything, of
+     *   each coupling (everything minus everything without it) and of the
+     *   cells and loads (the rest). A curvature far above |R| means Newton
+     *   is outside its convergence radius along du (a soft, strongly
+     *   nonlinear mode: a near-degenerate element, a buckling graft).
+     * Leaves the solution at u; the residual vector and cell states are
+     * those of the last evaluation (the next iteration assembles anew).
+     * 3 + 3 (couplings + 1) residual assemblies.
+     */
+    void
+    check_tangent(SolidSystem<3> &                    s,
+                  const TrilinosWrappers::MPI::Vector &du,
+                  const AffineConstraints<double> &    constraints,
+                  const AffineConstraints<double> &    zero_constraints,
+                  const std::vector<BoundaryLoad> &    loads,
+                  const std::vector<double> &          load_values,
+                  const ConditionalOStream &           pcout)
+    {
+      const MPI_Comm                comm = s.mpi_communicator;
+      TrilinosWrappers::MPI::Vector u0(s.locally_owned_dofs, comm), r0(s.locally_owned_dofs, comm),
+        u(s.locally_owned_dofs, comm), v(s.locally_owned_dofs, comm), r1(s.locally_owned_dofs, comm),
+        r2(s.locally_owned_dofs, comm);
+      u0 = s.solution;
+      r0 = s.residual;
+      // R(u0 + c du) into r; false (on every rank) if not evaluable there.
+      const auto evaluate = [&](const double c, TrilinosWrappers::MPI::Vector &r) {
+        u = u0;
+        u.add(c, du);
+        s.set_solution(u);
+        const bool ok = s.assemble(loads, load_values, constraints, zero_constraints, false);
+        r             = s.residual;
+        return !Utilities::MPI::logical_or(!ok, comm);
+      };
+      const auto free_dofs_only = [&](TrilinosWrappers::MPI::Vector &r) {
+        for (const auto i : r.locally_owned_elements())
+          if (zero_constraints.is_constrained(i))
+            r[i] = 0.;
+      };
+
+      pcout << "           tangent check, |R| " << std::scientific << std::setprecision(3) << r0.l2_norm()
+            << ", defect |R(u + a du) - (1 - a) R(u)| / a:";
+      for (const double a : {1e-2, 1e-4, 1e-6})
+        {
+          if (!evaluate(a, v))
+            {
+              pcout << "  a = " << std::setprecision(0) << a << ": not evaluable";
+              continue;
+            }
+          v.add(-(1. - a), r0);
+          v /= a;
+          free_dofs_only(v);
+          pcout << "  a = " << std::setprecision(0) << a << ": " << std::setprecision(3) << v.l2_norm();
+        }
+      pcout << std::defaultfloat << std::endl;
+      print_largest_increment(s, v, pcout, "largest defect (a = 1e-6)", "N");
+
+      const double b         = 1e-2;
+      const auto   curvature = [&](TrilinosWrappers::MPI::Vector &k) {
+        if (!(evaluate(0., k) && evaluate(b, r1) && evaluate(2. * b, r2)))
+          return false;
+        k.add(-2., r1, 1., r2);
+        k /= 2. * b * b;
+        free_dofs_only(k);
+        return true;
+      };
+      TrilinosWrappers::MPI::Vector all(s.locally_owned_dofs, comm);
+      if (curvature(all))
+        {
+          pcout << "           curvature |R''(du, du)| / 2 of everything: " << std::scientific
+                << std::setprecision(3) << all.l2_norm() << std::defaultfloat << std::endl;
+          print_largest_increment(s, all, pcout, "  largest", "N");
+          TrilinosWrappers::MPI::Vector rest(all);
+          // The flag is set directly: switching a coupling off and on through
+          // the system would reset its state.
+          for (auto &c : s.couplings)
+            if (c->active)
+              {
+                c->active     = false;
+                const bool ok = curvature(v);
+                c->active     = true;
+                if (!ok)
+                  continue;
+                v.sadd(-1., 1., all); // everything minus everything without it
+                rest -= v;
+                pcout << "           curvature of coupling '" << c->name << "': " << std::scientific
+                      << std::setprecision(3) << v.l2_norm() << std::defaultfloat << std::endl;
+                print_largest_increment(s, v, pcout, "  largest", "N");
+              }
+          pcout << "           curvature of the cells and loads: " << std::scientific << std::setprecision(3)
+                << rest.l2_norm() << std::defaultfloat << std::endl;
+          print_largest_increment(s, rest, pcout, "  largest", "N");
+        }
+      s.set_solution(u0);
     }
   } // namespace
 
@@ -288,6 +407,8 @@ namespace evar
         increment_ref = std::max(increment_ref, last_increment);
         if (verbose)
           print_largest_increment(s, du, pcout);
+        if (verbose && parameters.tangent_check)
+          check_tangent(s, du, constraints, zero_constraints, loads, load_values, pcout);
         u_accepted    = s.solution;
         u             = u_accepted;
         u += du;

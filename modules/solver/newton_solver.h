@@ -37,6 +37,8 @@ namespace evar
     unsigned int max_step_halvings = 0;
     /** A Newton iterate whose residual exceeds this times the previous one is halved back. */
     double residual_growth_limit = 0.;
+    /** Diagnosis: after every linear solve, R(u + a du) against (1 - a) R(u) (see the parameter). */
+    bool tangent_check = false;
 
     static void
     declare_parameters(ParameterHandler &prm);

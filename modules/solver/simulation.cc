@@ -197,6 +197,8 @@ namespace evar
                       "control of Newton); 0: that one. A thin free body (the graft in predeformation) "
                       "needs a tight one (2); contact stages converge faster with a loose one. "
                       "Dimensionless. Range: 0 or >= 1.");
+    prm.declare_entry("Tangent check", "false", Patterns::Bool(),
+                      "'Nonlinear solver/Tangent check' in this stage only (with 'Verbose').");
     prm.declare_entry("Stabilisation factor", "0", Patterns::Double(0.),
                       "Automatic stabilisation of the stage's steps (a viscous regularisation in "
                       "pseudo-time, as Abaqus' automatic stabilization): every free dof of the "
@@ -255,6 +257,7 @@ namespace evar
     stabilised_bodies     = get_names(prm, "Stabilised bodies");
     stabilisation_relaxation_steps     = prm.get_integer("Stabilisation relaxation steps");
     stabilisation_relaxation_tolerance = prm.get_double("Stabilisation relaxation tolerance");
+    tangent_check         = prm.get_bool("Tangent check");
     residual_growth_limit = prm.get_double("Residual growth limit");
     AssertThrow(residual_growth_limit == 0. || residual_growth_limit >= 1.,
                 ExcMessage("Stage " + stage_name + "/Residual growth limit: 0 or at least 1, got " +
@@ -531,6 +534,7 @@ namespace evar
     NewtonParameters stage_newton = newton_parameters;
     if (stage.settings().residual_growth_limit > 0.)
       stage_newton.residual_growth_limit = stage.settings().residual_growth_limit;
+    stage_newton.tangent_check = stage_newton.tangent_check || stage.settings().tangent_check;
     const NewtonSolver newton(stage_newton, linear_solver, timer, pcout, output.verbose);
     const auto         targets = constraint_targets(stage, t, xi);
     const auto         values  = load_values(stage, t, xi);

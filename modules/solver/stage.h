@@ -38,6 +38,8 @@ namespace evar
     std::vector<std::string> held_bodies;
     /** The Newton step-length control of this stage; 0: 'Nonlinear solver/Residual growth limit'. */
     double residual_growth_limit = 0.;
+    /** 'Tangent check' of Newton in this stage (NewtonParameters::tangent_check). */
+    bool tangent_check = false;
     /** Automatic stabilisation (SolidSystem::Stabilisation): the factor c (MPa/mm); 0: off. */
     double stabilisation_factor = 0.;
     /** Bodies the stabilisation acts on; empty: every body. */
