@@ -183,3 +183,10 @@ add_test(NAME fatal_error_on_some_ranks
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fatal_error_test.sh $<TARGET_FILE:evar> ${CMAKE_SOURCE_DIR})
 set_tests_properties(fatal_error_on_some_ranks PROPERTIES LABELS "regression;mpi" ENVIRONMENT "${EVAR_MPI_ENV}"
   PROCESSORS 2 TIMEOUT 900)
+
+# Newton's 'Tangent check' diagnosis: the linearisation defect falls linearly
+# along the increment (consistent tangent of follower pressure and finite
+# strain) and the printed curvature matches it.
+add_test(NAME tangent_check
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tangent_check_test.sh $<TARGET_FILE:evar> ${CMAKE_SOURCE_DIR})
+set_tests_properties(tangent_check PROPERTIES LABELS "regression" TIMEOUT 600)
