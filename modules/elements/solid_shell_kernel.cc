@@ -196,12 +196,21 @@ namespace evar
                         "length; the cell is accepted only if that length is at most this ratio times "
                         "the second shortest (otherwise the run stops naming the cell: it is not a "
                         "thin cell). Dimensionless. Range: (0, 1).");
+      prm.declare_entry("Membrane enhanced modes", "true", Patterns::Bool(),
+                        "Whether the four membrane EAS modes (E_11 ~ r_1, E_22 ~ r_2, E_12 ~ r_1, r_2: "
+                        "in-plane bending without shear locking) are used besides the thickness mode "
+                        "(E_33 ~ r_3, always). The enhanced Green-Lagrange strain is additive, C = I + "
+                        "2 (E_u + E~), so a large membrane mode can take det C at a Gauss point towards "
+                        "zero where the compatible field is far from inverting (a coarse graft cell "
+                        "folded in deployment): there the volumetric energy's curvature explodes and "
+                        "Newton stalls (see 'Tangent check'). false: thickness mode only.");
     }
 
     void
     parse_parameters(ParameterHandler &prm) override
     {
       thickness_axis_ratio = prm.get_double("Thickness axis ratio");
+      n_active_modes       = prm.get_bool("Membrane enhanced modes") ? n_modes : 1;
     }
 
     std::any
@@ -540,7 +549,7 @@ namespace evar
           // Enhanced covariant strain (normalised centre basis).
           Tensor<2, 3, Number> E_enh;
           const double         scale = geo.j0 / geo.j[q];
-          for (unsigned int m = 0; m < n_modes; ++m)
+          for (unsigned int m = 0; m < n_active_modes; ++m)
             {
               const Number e = scale * rq[modes[m].p] * alpha[m];
               E_enh[modes[m].k][modes[m].l] += e;
@@ -585,12 +594,16 @@ namespace evar
                                    c[6] * dE_s[6][v][a] + c[7] * dE_s[7][v][a]);
               r[i] += ri * dV;
             }
-          for (unsigned int m = 0; m < n_modes; ++m)
+          for (unsigned int m = 0; m < n_active_modes; ++m)
             {
               const double f = (modes[m].k == modes[m].l ? 1. : 2.) * scale * rq[modes[m].p] * dV;
               r_a[m] += f * S_0[modes[m].k][modes[m].l];
             }
         }
+      // An unused mode: R_alpha = alpha (so alpha = 0, and K_aa stays
+      // regular with no coupling to u: the condensation drops it exactly).
+      for (unsigned int m = n_active_modes; m < n_modes; ++m)
+        r_a[m] = alpha[m];
       return true;
     }
 
@@ -653,6 +666,8 @@ namespace evar
     std::array<double, 8>                         weight_q;
     std::map<CellId, std::array<double, n_modes>> alphas;
     double                                        thickness_axis_ratio = 0.7;
+    /** The modes used: the first n_active_modes of 'modes' (the thickness mode first); the others stay 0. */
+    unsigned int                                  n_active_modes = n_modes;
   };
 
   EVAR_REGISTER_CELL_KERNEL(SolidShellKernel,

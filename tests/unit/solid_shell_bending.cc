@@ -142,6 +142,48 @@ TEST(SolidShellCantilever, ThinBeamBendingMatchesEulerBernoulli)
     }
 }
 
+// Without the membrane EAS modes ('Membrane enhanced modes = false') the
+// out-of-plane bending of a thin plate is unchanged: transverse shear and
+// thickness locking are removed by ANS and the thickness mode, which stay.
+TEST(SolidShellCantilever, ThicknessModeOnlyBendsLikeEulerBernoulli)
+{
+  const double       width    = 2.;
+  const unsigned int n_length = 5;
+  const std::string  kernel   = "solid-shell\n subsection solid-shell\n  set Membrane enhanced modes = false\n end";
+  for (const double h : {1., 0.2, 0.1})
+    {
+      const double I    = width * h * h * h / 12.;
+      const double P    = 3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
+      const double w_eb = P * length * length * length / (3. * youngs_modulus() * I);
+      const double ss   = tip_displacement(h, width, n_length, P, kernel).w / w_eb;
+      std::cout << "thickness mode only, L/h = " << length / h << ": w/w_EB = " << ss << '\n';
+      EXPECT_NEAR(ss, 1., 0.05) << "L/h = " << length / h;
+    }
+}
+
+// In-plane bending (the cantilever 0.1 mm thin in y, 2 mm deep in z, loaded
+// in z: bending in the shell's own plane, one element over the depth) is
+// what the membrane modes are for: with them the tip deflection is within
+// 5 % of beam theory, without them the element shows Q1's parasitic shear
+// (too stiff by about 1 + (l_e/d)^2 / (2 (1 - nu)) ~ 1.9 at l_e/d = 1).
+TEST(SolidShellCantilever, MembraneModesRemoveInPlaneBendingLocking)
+{
+  const double       thin = 0.1, depth = 2.;
+  const unsigned int n_length = 5;
+  const double       I    = thin * depth * depth * depth / 12.;
+  const double       P    = 3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
+  const double       w_eb = P * length * length * length / (3. * youngs_modulus() * I);
+  const double       with = tip_displacement(depth, thin, n_length, P, "solid-shell").w / w_eb;
+  const double       without =
+    tip_displacement(depth, thin, n_length, P,
+                     "solid-shell\n subsection solid-shell\n  set Membrane enhanced modes = false\n end")
+      .w /
+    w_eb;
+  std::cout << "in-plane bending, w/w_EB: all modes " << with << ", thickness mode only " << without << '\n';
+  EXPECT_NEAR(with, 1., 0.05);
+  EXPECT_LT(without, 0.8);
+}
+
 // Trapezoidal elements (MacNeal 1987): every 8-node element passing the
 // patch test locks in thin bending on them, EAS included; ANS on the
 // transverse shear removes the worst of it. For information, plus a

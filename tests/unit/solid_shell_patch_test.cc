@@ -287,3 +287,15 @@ TEST(SolidShellKernel, UsesTheStressFreeReferenceConfiguration)
   // Same stress, same nodal forces up to round-off (1e-16 x a few hundred operations).
   EXPECT_LT(diff / scale, 1e-12);
 }
+
+// 'Membrane enhanced modes = false' (thickness mode only, the unused modes
+// held at zero by R_alpha = alpha): still passes the patch test exactly.
+TEST(SolidShellPatchTest, ThicknessModeOnlyReproducesHomogeneousDeformation)
+{
+  const auto r = run_patch("solid-shell\n subsection solid-shell\n  set Membrane enhanced modes = false\n end", 0.);
+  std::cout << "solid-shell, thickness EAS mode only: max |u - A X| = " << r.max_node_error
+            << " mm, max |sigma - sigma(I + A)| / |sigma(I + A)| = " << r.max_stress_error << '\n';
+  ASSERT_EQ(r.n_interior, 9u);
+  EXPECT_LT(r.max_node_error, 1e-10);
+  EXPECT_LT(r.max_stress_error, 1e-9);
+}
