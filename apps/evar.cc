@@ -1,9 +1,12 @@
 // evar: staged quasi-static finite-strain solve driven by a parameter file.
 //   evar case.prm                 run the case
 //   evar --parse-only case.prm    read and check the parameters, then stop
+//   evar --check case.prm [...]   also build the mesh, bodies, dofs and
+//                                 observers, then stop without solving
 //   evar --print-parameters [case.prm]   every parameter with default and
-//                                 documentation, in .prm form (bodies, loads and
-//                                 stages named in case.prm, else one of each)
+//                                 documentation, in .prm form (bodies, loads
+//                                 and stages named in case.prm, else one of
+//                                 each)
 //   evar --help
 #include <deal.II/base/mpi.h>
 
@@ -21,12 +24,57 @@ namespace
   void
   print_help()
   {
-    std::cout << "Usage: evar [--parse-only | --print-parameters] [case.prm]\n"
+    std::cout << "Usage: evar [--parse-only | --check | --print-parameters] [case.prm]\n"
                  "  case.prm              run the case (MPI: mpirun -np N evar case.prm)\n"
                  "  --parse-only case.prm check the parameter file and stop\n"
+                 "  --check case.prm [more.prm ...]\n"
+                 "                        check the parameters and the input files, build the\n"
+                 "                        mesh and the system (bodies, dofs, observers), stop\n"
+                 "                        before the first stage; several files: one line each\n"
+                 "                        ('ok' or the error), exit 1 if any is bad (one rank)\n"
                  "  --print-parameters [case.prm]\n"
                  "                        print all parameters, defaults and documentation\n"
                  "Output goes to the case's 'Output directory' (solution.pvd, history.csv).\n";
+  }
+
+  /**
+   * --check of several files on one rank: for each file a line
+   * "evar --check: <file>: checking", then "...: ok" or "...: error:" and the
+   * message (the checking line names the file if the process dies on it).
+   * Returns 1 if any file is bad.
+   */
+  int
+  check_each(const std::vector<std::string> &files)
+  {
+    int exit_code = 0;
+    for (const auto &file : files)
+      {
+        std::cout << "evar --check: " << file << ": checking" << std::endl;
+        std::string error;
+        try
+          {
+            evar::Simulation sim(MPI_COMM_WORLD, file);
+            sim.setup();
+          }
+        catch (const ExceptionBase &e)
+          {
+            std::ostringstream message;
+            e.print_info(message);
+            error = message.str();
+          }
+        catch (const std::exception &e)
+          {
+            error = e.what();
+          }
+        if (error.empty())
+          std::cout << "evar --check: " << file << ": ok" << std::endl;
+        else
+          {
+            std::cout << "evar --check: " << file << ": error: " << error << std::endl;
+            exit_code = 1;
+          }
+      }
+    return exit_code;
   }
 } // namespace
 
@@ -73,6 +121,22 @@ main(int argc, char **argv)
           if (root)
             std::cout << "evar: " << args[1] << " is a valid parameter file." << std::endl;
           return 0;
+        }
+      if (args[0] == "--check")
+        {
+          AssertThrow(args.size() >= 2, ExcMessage("--check needs at least one parameter file."));
+          if (args.size() == 2)
+            {
+              sim = std::make_unique<evar::Simulation>(MPI_COMM_WORLD, args[1]);
+              sim->setup();
+              if (root)
+                std::cout << "evar: " << args[1]
+                          << " is a valid case (mesh and system built, nothing solved)." << std::endl;
+              return 0;
+            }
+          AssertThrow(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1,
+                      ExcMessage("--check with several parameter files runs on one MPI rank."));
+          return check_each(std::vector<std::string>(args.begin() + 1, args.end()));
         }
       AssertThrow(args.size() == 1, ExcMessage("Give exactly one parameter file (see --help)."));
       sim = std::make_unique<evar::Simulation>(MPI_COMM_WORLD, args[0]);
