@@ -1,28 +1,51 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/utilities.h>
+
 #include <deal.II/lac/vector.h>
 
 #include <modules/core/parameter_tools.h>
 
+#include <cmath>
 #include <fstream>
+#include <sstream>
 
 namespace evar
 {
+  namespace
+  {
+    /** What the parser said, without deal.II's file, line and stack trace. */
+    std::string
+    parser_message(const std::exception &e)
+    {
+      if (const auto *d = dynamic_cast<const ExceptionBase *>(&e))
+        {
+          std::ostringstream info;
+          d->print_info(info);
+          return Utilities::trim(info.str());
+        }
+      return e.what();
+    }
+  } // namespace
+
   std::shared_ptr<FunctionParser<1>>
   make_time_function(const std::string &expression, const std::string &parameter_name)
   {
     auto f = std::make_shared<FunctionParser<1>>(1);
+    double value = 0.;
     try
       {
         f->initialize("t", expression, std::map<std::string, double>(), false);
-        (void)f->value(Point<1>(0.));
+        value = f->value(Point<1>(0.));
       }
     catch (const std::exception &e)
       {
         AssertThrow(false,
                     ExcMessage("Parameter '" + parameter_name + "': cannot parse the expression '" +
-                               expression + "' as a function of t (" + e.what() + ")."));
+                               expression + "' as a function of t (" + parser_message(e) + ")."));
       }
+    AssertThrow(std::isfinite(value),
+                ExcMessage("Parameter '" + parameter_name + "': the expression '" + expression +
+                           "' is not finite at t = 0 (" + std::to_string(value) + ")."));
     return f;
   }
 
@@ -31,20 +54,25 @@ namespace evar
                            const unsigned int n_components,
                            const std::string &parameter_name)
   {
-    auto f = std::make_shared<FunctionParser<3>>(n_components);
+    auto           f = std::make_shared<FunctionParser<3>>(n_components);
+    Vector<double> v(n_components);
     try
       {
         f->initialize("x,y,z,t", expression, std::map<std::string, double>(), true);
-        Vector<double> v(n_components);
         f->vector_value(Point<3>(), v);
       }
     catch (const std::exception &e)
       {
         AssertThrow(false,
-                    ExcMessage("Parameter '" + parameter_name + "': cannot parse '" + expression +
-                               "' as " + std::to_string(n_components) +
-                               " ';'-separated functions of x,y,z,t (" + e.what() + ")."));
+                    ExcMessage("Parameter '" + parameter_name + "': cannot parse '" + expression + "' as " +
+                               std::to_string(n_components) + " ';'-separated functions of x,y,z,t (" +
+                               parser_message(e) + ")."));
       }
+    for (unsigned int c = 0; c < n_components; ++c)
+      AssertThrow(std::isfinite(v[c]),
+                  ExcMessage("Parameter '" + parameter_name + "': component " + std::to_string(c) + " of '" +
+                             expression + "' is not finite at x = y = z = t = 0 (" + std::to_string(v[c]) +
+                             ")."));
     return f;
   }
 
