@@ -80,4 +80,14 @@ namespace evar
                                                    targets, prescribed_mask);
       }
   }
+  std::vector<std::pair<types::boundary_id, std::string>>
+  DirichletConditions::constrained_surfaces() const
+  {
+    std::vector<std::pair<types::boundary_id, std::string>> out;
+    for (const auto &f : fixed)
+      out.emplace_back(f.first, "Dirichlet boundary conditions/Fixed components");
+    for (const auto id : prescribed_ids)
+      out.emplace_back(id, "Dirichlet boundary conditions/Prescribed boundary ids");
+    return out;
+  }
 } // namespace evar

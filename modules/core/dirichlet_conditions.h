@@ -40,6 +40,11 @@ namespace evar
             const DoFHandler<3> &                       dof_handler,
             std::map<types::global_dof_index, double> &targets) const;
 
+    /** Every constrained boundary id with the parameter that names it (for
+     * checks against the mesh). */
+    std::vector<std::pair<types::boundary_id, std::string>>
+    constrained_surfaces() const;
+
   private:
     std::vector<std::pair<types::boundary_id, ComponentMask>> fixed;
     std::set<types::boundary_id>                              prescribed_ids;

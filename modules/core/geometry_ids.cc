@@ -84,7 +84,11 @@ namespace evar
     const std::string prefix = "graft_outer_limb_";
     if (name.compare(0, prefix.size(), prefix) == 0)
       {
-        const unsigned int k = std::stoul(name.substr(prefix.size()));
+        const std::string digits = name.substr(prefix.size());
+        AssertThrow(!digits.empty() && digits.size() <= 3 &&
+                      digits.find_first_not_of("0123456789") == std::string::npos,
+                    dealii::ExcMessage("Boundary name '" + name + "': '" + prefix + "' needs a limb number."));
+        const unsigned int k = std::stoul(digits);
         AssertThrow(k < max_limbs, dealii::ExcMessage("Limb index too large in '" + name + "'."));
         return graft_outer_limb(k);
       }
@@ -134,10 +138,10 @@ namespace evar
       {
         if (!item.empty() && item.find_first_not_of("0123456789") == std::string::npos)
           {
-            const unsigned long id = std::stoul(item);
-            AssertThrow(id < dealii::numbers::internal_face_boundary_id,
+            // At most 9 digits: std::stoul of more could overflow.
+            AssertThrow(item.size() <= 9 && std::stoul(item) < dealii::numbers::internal_face_boundary_id,
                         dealii::ExcMessage(parameter + ": boundary id " + item + " is too large."));
-            ids.insert(static_cast<dealii::types::boundary_id>(id));
+            ids.insert(static_cast<dealii::types::boundary_id>(std::stoul(item)));
             continue;
           }
         bool found = false;
@@ -150,7 +154,7 @@ namespace evar
         if (!found && item.compare(0, limb_prefix.size(), limb_prefix) == 0)
           {
             const std::string k = item.substr(limb_prefix.size());
-            AssertThrow(!k.empty() && k.find_first_not_of("0123456789") == std::string::npos &&
+            AssertThrow(!k.empty() && k.size() <= 3 && k.find_first_not_of("0123456789") == std::string::npos &&
                           std::stoul(k) >= 1 && std::stoul(k) <= BoundaryIds::max_limbs,
                         dealii::ExcMessage(parameter + ": '" + item + "' needs a limb number 1.." +
                                            std::to_string(BoundaryIds::max_limbs) + "."));

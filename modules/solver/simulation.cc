@@ -13,15 +13,43 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <sstream>
 
 namespace evar
 {
   namespace
   {
+    /** Throws at the first control character (other than tab and CR) of a parameter file or text. */
+    void
+    check_characters(std::istream &in, const std::string &what)
+    {
+      std::string  line;
+      unsigned int line_no = 0;
+      while (std::getline(in, line))
+        {
+          ++line_no;
+          for (const unsigned char c : line)
+            AssertThrow((c >= 0x20 && c != 0x7f) || c == '\t' || c == '\r',
+                        ExcMessage(what + ", line " + std::to_string(line_no) + ": control character " +
+                                   std::to_string(static_cast<unsigned int>(c)) +
+                                   " (a binary or damaged file?): parameter files are text."));
+        }
+    }
+
     void
     parse_text_or_file(ParameterHandler &prm, const std::string &source, const bool is_text,
                        const bool skip_undefined)
     {
+      if (is_text)
+        {
+          std::istringstream in(source);
+          check_characters(in, "Parameter text");
+        }
+      else
+        {
+          std::ifstream in(source);
+          check_characters(in, "Parameter file '" + source + "'");
+        }
       if (!is_text)
         {
           if (skip_undefined)
@@ -91,6 +119,9 @@ namespace evar
       l.couplings = get_names(first, "Couplings");
       l.observers = get_names(first, "Step observers");
     }
+    AssertThrow(!l.stages.empty(),
+                ExcMessage("'Stages' is empty: name at least one stage (each has a "
+                           "subsection 'Stage <name>'); nothing would be solved."));
     check_unique(l.bodies, "Bodies");
     check_unique(l.loads, "Loads");
     check_unique(l.stages, "Stages");
@@ -288,8 +319,14 @@ namespace evar
     for (const auto &name : lists.bodies)
       {
         prm.enter_subsection("Body " + name);
-        body_ids[name] = prm.get_integer("Material id");
+        const types::material_id id = prm.get_integer("Material id");
         prm.leave_subsection();
+        for (const auto &[other, other_id] : body_ids)
+          AssertThrow(other_id != id,
+                      ExcMessage("Body " + name + "/Material id = " + std::to_string(id) +
+                                 " is also the material id of Body " + other +
+                                 ": each body needs its own id."));
+        body_ids[name] = id;
       }
 
     stage_load_functions.resize(loads.size());
@@ -437,6 +474,7 @@ namespace evar
       mesh_builder(solid->triangulation);
     else
       mesh.create(solid->triangulation);
+    check_mesh_against_parameters();
     for (const auto &name : lists.bodies)
       {
         prm.enter_subsection("Body " + name);
@@ -481,9 +519,20 @@ namespace evar
           }
         prm.leave_subsection();
       }
+    // Rank 0 creates the directory; every rank learns whether it could.
+    std::string directory_error;
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-      std::filesystem::create_directories(output.directory);
-    MPI_Barrier(mpi_communicator);
+      try
+        {
+          std::filesystem::create_directories(output.directory);
+        }
+      catch (const std::exception &e)
+        {
+          directory_error = e.what();
+        }
+    directory_error = Utilities::MPI::broadcast(mpi_communicator, directory_error, 0);
+    AssertThrow(directory_error.empty(), ExcMessage("Output directory '" + output.directory +
+                                                    "': cannot be created (" + directory_error + ")."));
     pcout << "evar: " << solid->triangulation.n_global_active_cells() << " cells, " << solid->dof_handler.n_dofs()
           << " dofs, " << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI ranks" << std::endl;
     for (auto &s : stage_list)
@@ -494,6 +543,53 @@ namespace evar
         o->initialize();
       }
     is_set_up = true;
+  }
+
+  void
+  Simulation::check_mesh_against_parameters() const
+  {
+    // Material and boundary ids of the whole mesh (every rank sees its own
+    // cells).
+    std::vector<unsigned int> cells(256, 0), faces(256, 0);
+    for (const auto &cell : solid->triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          if (cell->material_id() < 256)
+            ++cells[cell->material_id()];
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() < 256)
+              ++faces[cell->face(f)->boundary_id()];
+        }
+    Utilities::MPI::sum(cells, mpi_communicator, cells);
+    Utilities::MPI::sum(faces, mpi_communicator, faces);
+    const auto present = [](const std::vector<unsigned int> &count) {
+      std::string list;
+      for (unsigned int i = 0; i < count.size(); ++i)
+        if (count[i] > 0)
+          list += (list.empty() ? "" : ", ") + std::to_string(i);
+      return list.empty() ? std::string("none") : list;
+    };
+    for (const auto &[name, id] : body_ids)
+      AssertThrow(cells[id] > 0,
+                  ExcMessage("Body " + name + "/Material id = " + std::to_string(id) +
+                             ": no cell of the mesh has this material id (the mesh has " + present(cells) +
+                             ")."));
+    // Stages of the EVAR model relabel faces (e.g. the covered lumen): ids
+    // may appear later there; any other mesh keeps its ids.
+    if (mesh.model_geometry() != nullptr)
+      return;
+    const auto check_surface = [&](const types::boundary_id id, const std::string &parameter) {
+      AssertThrow(id < 256 && faces[id] > 0,
+                  ExcMessage(parameter + ": no boundary face of the mesh has id " + std::to_string(id) +
+                             " (the mesh has boundary ids " + present(faces) +
+                             "): the load or "
+                             "support would act nowhere."));
+    };
+    for (unsigned int l = 0; l < loads.size(); ++l)
+      for (const auto id : loads[l].boundary_ids)
+        check_surface(id, "Load " + lists.loads[l] + "/Boundary ids");
+    for (const auto &[id, parameter] : dirichlet.constrained_surfaces())
+      check_surface(id, parameter);
   }
 
   std::vector<double>

@@ -153,6 +153,11 @@ namespace evar
     TimerOutput timer;
 
   private:
+    /** Every body has cells; every load and support acts on faces of the mesh
+     * (names the parameter). */
+    void
+    check_mesh_against_parameters() const;
+
     friend class SimulatorAccess;
 
     /** Magnitudes of the loads at pseudo-time t in the stage (its 'Load values' or the held ones). */
