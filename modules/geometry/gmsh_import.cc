@@ -1,13 +1,18 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/utilities.h>
+
 #include <deal.II/grid/grid_in.h>
 
 #include <modules/core/geometry_ids.h>
+#include <modules/geometry/coarse_mesh.h>
 #include <modules/geometry/gmsh_import.h>
 #include <modules/geometry/hounsfield_field.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <unordered_set>
 
 namespace evar
 {
@@ -97,6 +102,141 @@ namespace evar
       m << "Every boundary face needs a physical surface (Gmsh: Physical Surface).";
       return m.str();
     }
+
+    /** The whitespace-separated integers of @p line; false if one does not read as an integer. */
+    bool
+    integers(const std::string &line, std::vector<long> &out)
+    {
+      out.clear();
+      std::istringstream in(line);
+      std::string        token;
+      while (in >> token)
+        {
+          char *     end = nullptr;
+          const long v   = std::strtol(token.c_str(), &end, 10);
+          if (end != token.c_str() + token.size())
+            return false;
+          out.push_back(v);
+        }
+      return true;
+    }
+
+    /**
+     * Throws at the first element of the ASCII Gmsh file (format 2 or 4)
+     * that references a node the $Nodes section does not define (deal.II's
+     * reader checks this for cells, not for faces, and then crashes). Any
+     * other irregularity is left to the reader, which reports it.
+     */
+    void
+    check_node_references(const std::string &file, const std::string &context, const std::string &parameter)
+    {
+      std::ifstream           in(file);
+      std::string             line;
+      unsigned int            line_no = 0;
+      double                  version = 0.;
+      std::unordered_set<long> nodes;
+      std::vector<long>       v;
+      const auto              next = [&]() {
+        ++line_no;
+        return static_cast<bool>(std::getline(in, line));
+      };
+      while (next())
+        {
+          const std::string section = Utilities::trim(line);
+          if (section == "$MeshFormat")
+            {
+              if (!next())
+                return;
+              std::istringstream(line) >> version;
+            }
+          else if (section == "$Nodes")
+            {
+              if (!next() || !integers(line, v) || v.empty())
+                return;
+              if (version < 4.)
+                for (long i = 0; i < v[0]; ++i)
+                  {
+                    if (!next())
+                      return;
+                    std::istringstream fields(line);
+                    long               tag = 0;
+                    std::string        x[3];
+                    if (!(fields >> tag >> x[0] >> x[1] >> x[2]))
+                      return;
+                    for (const auto &c : x)
+                      {
+                        char *       end = nullptr;
+                        const double value = std::strtod(c.c_str(), &end);
+                        AssertThrow(end == c.c_str() + c.size() && std::isfinite(value),
+                                    ExcMessage(context + " '" + file + "' (parameter '" + parameter +
+                                               "'), line " + std::to_string(line_no) + ": node " +
+                                               std::to_string(tag) + " has the coordinate '" + c +
+                                               "', not a finite number."));
+                      }
+                    nodes.insert(tag);
+                  }
+              else
+                for (long b = 0, n_blocks = v[0]; b < n_blocks; ++b)
+                  {
+                    if (!next() || !integers(line, v) || v.size() != 4)
+                      return;
+                    const long n = v[3];
+                    for (long i = 0; i < n; ++i)
+                      {
+                        if (!next() || !integers(line, v) || v.size() != 1)
+                          return;
+                        nodes.insert(v[0]);
+                      }
+                    for (long i = 0; i < n; ++i)
+                      if (!next())
+                        return;
+                  }
+            }
+          else if (section == "$Elements")
+            {
+              if (!next() || !integers(line, v) || v.empty())
+                return;
+              const auto check = [&](const std::size_t first_node) {
+                for (std::size_t j = first_node; j < v.size(); ++j)
+                  AssertThrow(nodes.count(v[j]) > 0,
+                              ExcMessage(context + " '" + file + "' (parameter '" + parameter + "'), line " +
+                                         std::to_string(line_no) + ": element " + std::to_string(v[0]) +
+                                         " references node " + std::to_string(v[j]) +
+                                         ", which the $Nodes section does not define."));
+              };
+              if (version < 4.)
+                for (long i = 0, n = v[0]; i < n; ++i)
+                  {
+                    if (!next() || !integers(line, v))
+                      return;
+                    const std::string where = context + " '" + file + "' (parameter '" + parameter +
+                                              "'), line " + std::to_string(line_no);
+                    AssertThrow(v.size() >= 3 && v[2] >= 0 && v.size() >= 3 + static_cast<std::size_t>(v[2]),
+                                ExcMessage(where + ": an element line is 'number type n_tags tags... "
+                                                   "nodes...' with n_tags >= 0 tags present."));
+                    // The physical tag of a hex is its material id (0..254), of a face its boundary id.
+                    AssertThrow(v[2] == 0 || (v[3] >= 0 && (v[1] != 5 || v[3] <= 254)),
+                                ExcMessage(where + ": element " + std::to_string(v[0]) + " has physical tag " +
+                                           std::to_string(v[3]) +
+                                           "; physical tags are >= 0, those of volumes at most 254."));
+                    check(3 + v[2]);
+                  }
+              else
+                for (long b = 0, n_blocks = v[0]; b < n_blocks; ++b)
+                  {
+                    if (!next() || !integers(line, v) || v.size() != 4)
+                      return;
+                    for (long i = 0, n = v[3]; i < n; ++i)
+                      {
+                        if (!next() || !integers(line, v) || v.empty())
+                          return;
+                        check(1);
+                      }
+                  }
+              return;
+            }
+        }
+    }
   } // namespace
 
   CoarseMesh
@@ -107,14 +247,57 @@ namespace evar
                  const std::string &                               parameter)
   {
     require_file(mesh_file, parameter, context);
+    check_node_references(mesh_file, context, parameter);
     Triangulation<3> serial;
-    {
-      GridIn<3> grid_in;
-      grid_in.attach_triangulation(serial);
-      std::ifstream in(mesh_file);
-      grid_in.read_msh(in);
-    }
-    CoarseMesh mesh = coarse_mesh_from_triangulation(serial);
+    try
+      {
+        GridIn<3> grid_in;
+        grid_in.attach_triangulation(serial);
+        std::ifstream in(mesh_file);
+        grid_in.read_msh(in);
+      }
+    catch (const ExceptionBase &e)
+      {
+        std::ostringstream info;
+        e.print_info(info);
+        // deal.II's long explanation of an I/O error says nothing about this
+        // file.
+        std::string reason = Utilities::trim(info.str());
+        if (reason.rfind("An input/output error", 0) == 0)
+          reason = "it ends early or a number does not read as one (an input/output error of the reader)";
+        AssertThrow(false,
+                    ExcMessage(context + " '" + mesh_file + "' (parameter '" + parameter +
+                               "') is not a valid Gmsh mesh: " + reason +
+                               " Write it with Gmsh as ASCII format 2.2 or 4.1 (hexahedra)."));
+      }
+    CoarseMesh mesh;
+    try
+      {
+        mesh = coarse_mesh_from_triangulation(serial);
+      }
+    catch (const ExceptionBase &e)
+      {
+        std::ostringstream info;
+        e.print_info(info);
+        AssertThrow(false, ExcMessage(context + " '" + mesh_file + "' (parameter '" + parameter +
+                                      "'): " + Utilities::trim(info.str())));
+      }
+    // Cells inverted or flattened beyond what the reader's reordering fixes.
+    for (unsigned int c = 0; c < mesh.cells.size(); ++c)
+      {
+        std::array<Point<3>, 8> v;
+        for (unsigned int i = 0; i < 8; ++i)
+          v[i] = mesh.vertices[mesh.cells[c].vertices[i]];
+        const double q = scaled_jacobian(v);
+        if (!(q > 0.))
+          {
+            std::ostringstream msg;
+            msg << context << " '" << mesh_file << "': cell " << c << " (of " << mesh.cells.size()
+                << ", in the order of the file) is inverted, tangled or of zero volume (scaled Jacobian " << q
+                << " <= 0); its first vertex is at (" << v[0] << ") mm. Fix the mesh in Gmsh.";
+            AssertThrow(false, ExcMessage(msg.str()));
+          }
+      }
     if (body_map != nullptr)
       for (auto &cell : mesh.cells)
         {
