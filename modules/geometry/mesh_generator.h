@@ -61,6 +61,19 @@ namespace evar
     }
 
   private:
+    /**
+     * Refuses (naming @p origin, the parameters that set the size) a mesh of
+     * @p coarse_cells cells, times 8^'Global refinements', whose memory would
+     * exceed this machine's, before anything is allocated.
+     */
+    void
+    check_memory(ParameterHandler &prm, const double coarse_cells, const std::string &origin) const;
+
+    /** Hexes of the EVAR model the parameters ask for (0: a Gmsh vessel only).
+     */
+    static double
+    model_coarse_cells(ParameterHandler &prm, std::string &origin);
+
     std::shared_ptr<const ModelGeometry> geometry;
     /** The mesh read at parse time (Type = gmsh), else null. */
     std::shared_ptr<const CoarseMesh> gmsh_mesh;

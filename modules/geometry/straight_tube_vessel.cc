@@ -44,6 +44,10 @@ namespace evar
       AssertThrow(value > 0., ExcMessage("Tube vessel: parameter '" + name + "' must be positive."));
     AssertThrow(inlet_length < length,
                 ExcMessage("Tube vessel: 'Inlet length' must be shorter than 'Length'."));
+    AssertThrow(axial_size <= 0.5 * length,
+                ExcMessage("Tube vessel: 'Axial element size' (" + std::to_string(axial_size) +
+                           " mm) leaves fewer than two elements along the 'Length' (" + std::to_string(length) +
+                           " mm)."));
   }
 
   VesselGeometry

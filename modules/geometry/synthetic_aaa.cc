@@ -280,6 +280,10 @@ namespace evar
                                                      {"ILT end thickness", ilt_end_thickness},
                                                      {"Axial element size", axial_size}})
       AssertThrow(value > 0., ExcMessage(p + name + "' must be positive, is " + fmt(value) + "."));
+    AssertThrow(axial_size <= 0.5 * centreline_length(),
+                ExcMessage(p + "Axial element size' (" + fmt(axial_size) +
+                           " mm) leaves fewer than two elements along the vessel (centreline length " +
+                           fmt(centreline_length()) + " mm)."));
     AssertThrow(transition_proximal + transition_distal <= sac_length + 1e-12,
                 ExcMessage(p + "Proximal transition length' + 'Distal transition length' (" +
                            fmt(transition_proximal + transition_distal) +
