@@ -27,6 +27,19 @@ add_test(NAME bad_input_missing_parameter_file
           $<TARGET_FILE:evar> no_such_case.prm)
 set_tests_properties(bad_input_missing_parameter_file PROPERTIES LABELS "regression")
 
+# Hostile input (issue 15, item 6; tests/hostile_input/): a table of bad
+# inputs (prm, Gmsh mesh, CSV, memory), each rejected with exit 1 and a
+# message naming the parameter, file or line; and a seeded fuzz test of 520
+# mutated inputs through 'evar --check' (no crash, no hang, benign ones
+# accepted, messages naming the mutated file or entry).
+add_test(NAME hostile_input_table
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile_input/bad_input_table.py $<TARGET_FILE:evar>)
+set_tests_properties(hostile_input_table PROPERTIES LABELS "regression" ENVIRONMENT "${EVAR_MPI_ENV}" TIMEOUT 600)
+add_test(NAME hostile_input_fuzz
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile_input/fuzz_input.py $<TARGET_FILE:evar>
+          --seed 20261221 --cases 520)
+set_tests_properties(hostile_input_fuzz PROPERTIES LABELS "regression" ENVIRONMENT "${EVAR_MPI_ENV}" TIMEOUT 300)
+
 # The default case (scripts/run.sh) on 2 ranks.
 evar_add_case(default_case evar ${CMAKE_SOURCE_DIR}/prm/default.prm 2 regression mpi)
 
