@@ -1,6 +1,9 @@
 """Shared by tests/hostile_input/bad_input_table.py and fuzz_input.py: the
 valid base cases of this directory, a small editor of .prm text, and one run
-of evar classified as ok / rejected (exit 1 with a message) / crash / hang."""
+of evar classified as ok / rejected (exit 1 with a message) / crash / hang.
+tube.msh is tests/data/tube.geo with nl = 3 (3 layers along the axis),
+meshed by 'gmsh -3 -format msh2' (192 hexes: physical volumes 1 wall,
+2 ILT; surfaces 11 lumen, 12 abluminal, 13 inlet, 14 outlet)."""
 import os
 import re
 import shutil
