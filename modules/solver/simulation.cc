@@ -575,8 +575,10 @@ namespace evar
                              ": no cell of the mesh has this material id (the mesh has " + present(cells) +
                              ")."));
     // Stages of the EVAR model relabel faces (e.g. the covered lumen): ids
-    // may appear later there; any other mesh keeps its ids.
-    if (mesh.model_geometry() != nullptr)
+    // may appear later there; any other mesh of subsection Mesh keeps its
+    // ids. A mesh_builder (a test hook) builds what the parameters do not
+    // describe.
+    if (mesh.model_geometry() != nullptr || mesh_builder)
       return;
     const auto check_surface = [&](const types::boundary_id id, const std::string &parameter) {
       AssertThrow(id < 256 && faces[id] > 0,
