@@ -11,6 +11,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <modules/core/fatal_error.h>
+#include <modules/solver/check_mode.h>
 #include <modules/solver/simulation.h>
 
 #include <sstream>
@@ -125,6 +126,8 @@ main(int argc, char **argv)
       if (args[0] == "--check")
         {
           AssertThrow(args.size() >= 2, ExcMessage("--check needs at least one parameter file."));
+          // A check leaves the Output directory's files of an earlier run alone.
+          evar::set_setup_starts_observers(false);
           if (args.size() == 2)
             {
               sim = std::make_unique<evar::Simulation>(MPI_COMM_WORLD, args[1]);

@@ -6,6 +6,7 @@
 #include <modules/core/fatal_error.h>
 #include <modules/core/material_field_provider.h>
 #include <modules/core/parameter_tools.h>
+#include <modules/solver/check_mode.h>
 #include <modules/solver/simulation.h>
 
 #include <cmath>
@@ -86,6 +87,23 @@ namespace evar
                     ExcMessage("'" + entry + "' names '" + n + "' twice: names must be unique."));
     }
   } // namespace
+
+  namespace
+  {
+    bool starts_observers = true;
+  }
+
+  void
+  set_setup_starts_observers(const bool start)
+  {
+    starts_observers = start;
+  }
+
+  bool
+  setup_starts_observers()
+  {
+    return starts_observers;
+  }
 
   void
   ParameterLists::declare_parameters(ParameterHandler &prm)
@@ -540,7 +558,8 @@ namespace evar
     for (auto &o : observers)
       {
         o->initialize_simulator(*this);
-        o->initialize();
+        if (setup_starts_observers())
+          o->initialize();
       }
     is_set_up = true;
   }

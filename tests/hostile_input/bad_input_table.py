@@ -5,8 +5,8 @@ mesh, vessel.prm: Gmsh vessel with centreline and Hounsfield CSV, aaa.prm:
 synthetic AAA) and a regular expression the message must match (it names the
 parameter, file or line). Each case must end with exit code 1 (not a signal,
 not an abort), print the expected message and finish within the timeout; the
-base cases themselves must pass (exit 0), so a case cannot pass by a broken
-base.
+base cases themselves must pass (exit 0; --check must write nothing into their
+Output directory), so a case cannot pass by a broken base.
   bad_input_table.py EVAR [--mode check|run] [--only NAME] [--list]
 --list prints the table (kind, name, expected message) in Markdown;
 --markdown FILE writes the table with the message each case printed."""
@@ -235,9 +235,12 @@ def main():
             with open(os.path.join(d, "case.prm"), "w") as f:
                 f.write(set_entry(read_base(base + ".prm"), "Output directory", "out"))
             status, rc, out, sec = run_evar(evar, cmd, d, TIMEOUT)
-            ok = status == "ok"
+            # --check writes no output file (an earlier run's files stay).
+            written = os.listdir(os.path.join(d, "out")) if os.path.isdir(os.path.join(d, "out")) else []
+            ok = status == "ok" and (mode != "check" or not written)
             failures += not ok
-            print(("ok  " if ok else "FAIL") + " base %-8s exit %s, %.1f s" % (base, rc, sec))
+            print(("ok  " if ok else "FAIL") + " base %-8s exit %s, %.1f s%s" %
+                  (base, rc, sec, ", wrote " + " ".join(written) if written and mode == "check" else ""))
             if not ok:
                 print(out[-3000:])
     for case in CASES:
