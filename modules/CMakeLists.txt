@@ -28,6 +28,7 @@ evar_add_library(modules
   geometry/mesh_statistics.cc
   geometry/model_geometry.cc
   geometry/polyline.cc
+  geometry/ring_mesh.cc
   geometry/stent_graft_mesh.cc
   geometry/straight_tube_vessel.cc
   geometry/synthetic_aaa.cc

@@ -2,6 +2,7 @@
 #include <deal.II/base/quadrature_lib.h>
 
 #include <modules/core/geometry_ids.h>
+#include <modules/geometry/ring_mesh.h>
 #include <modules/geometry/synthetic_aaa.h>
 
 #include <algorithm>
@@ -450,34 +451,37 @@ namespace evar
     return p;
   }
 
-  VesselGeometry
-  SyntheticAAA::build() const
+  std::vector<double>
+  SyntheticAAA::ring_arc_lengths() const
   {
-    VesselGeometry     geo;
-    CoarseMesh &       mesh   = geo.mesh;
-    const double       length = centreline_length();
-    const unsigned int n_s    = static_cast<unsigned int>(std::ceil(length / axial_size - 1e-9));
-    const unsigned int n_t    = n_circ;
+    const double        length = centreline_length();
+    const unsigned int  n_s    = static_cast<unsigned int>(std::ceil(length / axial_size - 1e-9));
+    std::vector<double> s(n_s + 1);
+    for (unsigned int k = 0; k <= n_s; ++k)
+      s[k] = length * k / n_s;
+    return s;
+  }
+
+  std::vector<VesselRing>
+  SyntheticAAA::build_rings(Centreline &centreline) const
+  {
+    const std::vector<double> s   = ring_arc_lengths();
+    const unsigned int        n_s = s.size() - 1;
+    const unsigned int        n_t = n_circ;
 
     std::vector<Point<3>> points(n_s + 1);
-    std::vector<double>   s(n_s + 1);
     for (unsigned int k = 0; k <= n_s; ++k)
-      {
-        s[k]      = length * k / n_s;
-        points[k] = centreline_point(s[k]);
-      }
-    geo.centreline = Centreline(points, Tensor<1, 3>({0., 1., 0.}));
-    const Centreline &cl = geo.centreline;
+      points[k] = centreline_point(s[k]);
+    centreline            = Centreline(points, Tensor<1, 3>({0., 1., 0.}));
+    const Centreline &cl = centreline;
 
     std::vector<Section> sec(n_s + 1);
     for (unsigned int k = 0; k <= n_s; ++k)
       sec[k] = section(s[k]);
 
-    // Node numbering: wall nodes A(k,l,j), l = 0 (wall inner) .. wall_layers;
-    // ILT nodes B(k,i,j), i = 0 (lumen) .. ilt_layers-1 on ILT rings; i =
-    // ilt_layers is the shared interface node A(k,0,j).
     // Wall luminal surface W(k,j) and radial directions first, then the wall
-    // thickness offset from the discrete surface normal.
+    // thickness offset from the discrete surface normal; ILT nodes between
+    // the lumen circle and W.
     std::vector<std::vector<Point<3>>>     w_pos(n_s + 1, std::vector<Point<3>>(n_t));
     std::vector<std::vector<Tensor<1, 3>>> w_dir(n_s + 1, std::vector<Tensor<1, 3>>(n_t));
     for (unsigned int k = 0; k <= n_s; ++k)
@@ -488,13 +492,16 @@ namespace evar
           w_pos[k][j] = points[k] + sec[k].eccentricity * cl.normal(k) +
                         sec[k].wall_inner_radius * w_dir[k][j];
         }
-    std::vector<std::vector<unsigned int>> wall_node(n_s + 1), ilt_node(n_s + 1);
+    std::vector<VesselRing> rings(n_s + 1);
     for (unsigned int k = 0; k <= n_s; ++k)
       {
-        const Tensor<1, 3> n = cl.normal(k);
-        const Point<3>     c = points[k];
-        const Section &    q = sec[k];
-        wall_node[k].resize((wall_layers + 1) * n_t);
+        const Point<3> c = points[k];
+        const Section &q = sec[k];
+        VesselRing &   r = rings[k];
+        r.has_ilt        = q.has_ilt;
+        r.wall.assign(wall_layers + 1, std::vector<Point<3>>(n_t));
+        if (q.has_ilt)
+          r.lumen.resize(n_t);
         for (unsigned int j = 0; j < n_t; ++j)
           {
             const Tensor<1, 3> dir = w_dir[k][j];
@@ -511,87 +518,34 @@ namespace evar
                                    " mm; lengthen 'Proximal transition length' / 'Distal "
                                    "transition length' or the bend lengths."));
             for (unsigned int l = 0; l <= wall_layers; ++l)
-              wall_node[k][l * n_t + j] =
-                mesh.add_vertex(w + (wall_thickness * l / wall_layers) * nu);
+              r.wall[l][j] = w + (wall_thickness * l / wall_layers) * nu;
             if (q.has_ilt)
-              {
-                ilt_node[k].resize(ilt_layers * n_t);
-                const Point<3> lum = c + q.lumen_radius * dir;
-                for (unsigned int i = 0; i < ilt_layers; ++i)
-                  ilt_node[k][i * n_t + j] =
-                    mesh.add_vertex(lum + (double(i) / ilt_layers) * (w - lum));
-              }
+              r.lumen[j] = c + q.lumen_radius * dir;
           }
-        (void)n;
       }
-    const auto A = [&](unsigned int k, unsigned int l, unsigned int j) {
-      return wall_node[k][l * n_t + (j % n_t)];
-    };
-    const auto B = [&](unsigned int k, unsigned int i, unsigned int j) {
-      return i == ilt_layers ? A(k, 0, j) : ilt_node[k][i * n_t + (j % n_t)];
-    };
+    return rings;
+  }
 
-    for (unsigned int k = 0; k < n_s; ++k)
-      {
-        const bool ilt_slab = sec[k].has_ilt && sec[k + 1].has_ilt;
-        for (unsigned int j = 0; j < n_t; ++j)
-          {
-            for (unsigned int l = 0; l < wall_layers; ++l)
-              mesh.add_hex({{A(k, l, j), A(k, l, j + 1), A(k, l + 1, j), A(k, l + 1, j + 1),
-                             A(k + 1, l, j), A(k + 1, l, j + 1), A(k + 1, l + 1, j),
-                             A(k + 1, l + 1, j + 1)}},
-                           BodyIds::wall);
-            mesh.add_boundary_face({{A(k, wall_layers, j), A(k, wall_layers, j + 1),
-                                     A(k + 1, wall_layers, j), A(k + 1, wall_layers, j + 1)}},
-                                   BoundaryIds::abluminal);
-            if (!ilt_slab)
-              {
-                mesh.add_boundary_face({{A(k, 0, j), A(k, 0, j + 1), A(k + 1, 0, j),
-                                         A(k + 1, 0, j + 1)}},
-                                       BoundaryIds::lumen);
-                continue;
-              }
-            for (unsigned int i = 0; i < ilt_layers; ++i)
-              mesh.add_hex({{B(k, i, j), B(k, i, j + 1), B(k, i + 1, j), B(k, i + 1, j + 1),
-                             B(k + 1, i, j), B(k + 1, i, j + 1), B(k + 1, i + 1, j),
-                             B(k + 1, i + 1, j + 1)}},
-                           BodyIds::ilt);
-            mesh.add_boundary_face({{B(k, 0, j), B(k, 0, j + 1), B(k + 1, 0, j),
-                                     B(k + 1, 0, j + 1)}},
-                                   BoundaryIds::lumen);
-            // ILT end faces (the small lumen step at the ILT ends).
-            for (const unsigned int kk : {k, k + 1})
-              {
-                const bool end = (kk == k) ? (k == 0 || !sec[k - 1].has_ilt) :
-                                             (k + 2 > n_s || !sec[k + 2].has_ilt);
-                if (end)
-                  for (unsigned int i = 0; i < ilt_layers; ++i)
-                    mesh.add_boundary_face({{B(kk, i, j), B(kk, i, j + 1), B(kk, i + 1, j),
-                                             B(kk, i + 1, j + 1)}},
-                                           BoundaryIds::lumen);
-              }
-          }
-      }
-    for (unsigned int j = 0; j < n_t; ++j)
-      for (unsigned int l = 0; l < wall_layers; ++l)
-        {
-          mesh.add_boundary_face({{A(0, l, j), A(0, l, j + 1), A(0, l + 1, j), A(0, l + 1, j + 1)}},
-                                 BoundaryIds::inlet);
-          mesh.add_boundary_face({{A(n_s, l, j), A(n_s, l, j + 1), A(n_s, l + 1, j),
-                                   A(n_s, l + 1, j + 1)}},
-                                 BoundaryIds::outlet);
-        }
+  VesselGeometry
+  SyntheticAAA::build() const
+  {
+    VesselGeometry                geo;
+    const std::vector<VesselRing> rings  = build_rings(geo.centreline);
+    const std::vector<double>     s      = ring_arc_lengths();
+    const unsigned int            n_s    = s.size() - 1;
+    const double                  length = centreline_length();
+    std::vector<Section>          sec(n_s + 1);
+    for (unsigned int k = 0; k <= n_s; ++k)
+      sec[k] = section(s[k]);
     AssertThrow(!sec[0].has_ilt && !sec[n_s].has_ilt,
                 ExcMessage("Synthetic AAA: the ILT reaches the inlet or outlet; check 'Sac length'."));
-    for (const auto &c : mesh.cells)
-      {
-        std::array<Point<3>, 8> v;
-        for (unsigned int i = 0; i < 8; ++i)
-          v[i] = mesh.vertices[c.vertices[i]];
-        AssertThrow(scaled_jacobian(v) > 0.,
-                    ExcMessage("Synthetic AAA: the parameters produce an inverted cell; check "
-                               "'Neck angle', 'Iliac angle' and their bend lengths."));
-      }
+    geo.mesh = build_ring_mesh(rings,
+                               wall_layers,
+                               ilt_layers,
+                               geo.centreline,
+                               "Synthetic AAA (check 'Neck angle', 'Iliac angle' and their bend "
+                               "lengths)");
+    CoarseMesh &mesh = geo.mesh;
 
     // Regions.
     const double s0 = inlet_length + proximal_landing;

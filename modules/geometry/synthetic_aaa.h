@@ -3,6 +3,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <modules/geometry/hounsfield_field.h>
+#include <modules/geometry/ring_mesh.h>
 #include <modules/geometry/vessel_geometry.h>
 
 namespace evar
@@ -73,6 +74,15 @@ namespace evar
     VesselGeometry
     build() const;
 
+    /**
+     * The cross-section rings of build() (one per point of the returned
+     * @p centreline): wall nodes and, on ILT rings, the ILT luminal nodes.
+     * The surfaces of the model (lumen: ILT luminal nodes or wall luminal
+     * nodes; abluminal: outermost wall layer) are read off them.
+     */
+    std::vector<VesselRing>
+    build_rings(Centreline &centreline) const;
+
     /** Arc length (mm) of the proximal landing position (start of C_T). */
     double
     landing_start_arc_length() const
@@ -136,6 +146,9 @@ namespace evar
 
     double
     blend(const double s) const;
+    /** Arc lengths (mm) of the rings: 'Axial element size' rounded to an integer number. */
+    std::vector<double>
+    ring_arc_lengths() const;
     void
     validate() const;
   };

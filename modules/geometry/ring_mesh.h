@@ -1,0 +1,80 @@
+#pragma once
+
+#include <deal.II/base/function.h>
+
+#include <modules/geometry/centreline.h>
+#include <modules/geometry/coarse_mesh.h>
+
+#include <string>
+#include <vector>
+
+namespace evar
+{
+  /**
+   * One cross-section ring of a structured vessel O-grid (METHOD section 1:
+   * wall and ILT of the vessel body Ao), positions in mm. wall[l][j] is the
+   * wall node of layer l (0 = the wall's luminal side, which is the ILT's
+   * abluminal side where there is ILT; wall_layers = abluminal) at
+   * circumferential position j; lumen[j] is the ILT luminal node (only used
+   * if has_ilt). The ILT nodes lie on the straight segment from lumen[j] to
+   * wall[0][j], equidistant.
+   */
+  struct VesselRing
+  {
+    std::vector<std::vector<Point<3>>> wall;
+    std::vector<Point<3>>              lumen;
+    bool                               has_ilt = false;
+  };
+
+  /**
+   * The all-hex O-grid of a vessel from its rings (shared by SyntheticAAA
+   * and SurfaceVessel): wall cells (BodyIds::wall, @p wall_layers per ring
+   * segment and circumferential position), ILT cells (BodyIds::ilt,
+   * @p ilt_layers) between two consecutive rings that both have ILT, and the
+   * boundary faces lumen (ILT luminal faces, wall luminal faces where there
+   * is no ILT, the annular ILT end faces), abluminal, inlet (ring 0) and
+   * outlet (last ring). Vertex numbering: ring by ring, at each j the wall
+   * layers then the ILT layers. Throws, with @p context and the arc length of
+   * the ring (from @p centreline, one point per ring, plus
+   * @p arc_length_offset), if the first or last
+   * ring has ILT or if a cell is inverted (scaled Jacobian <= 0).
+   */
+  CoarseMesh
+  build_ring_mesh(const std::vector<VesselRing> &rings,
+                  const unsigned int             wall_layers,
+                  const unsigned int             ilt_layers,
+                  const Centreline              &centreline,
+                  const std::string             &context,
+                  const double                   arc_length_offset = 0.);
+
+  /**
+   * Relative ILT depth (E20) of a ring mesh whose ILT nodes lie on the
+   * segments lumen[j] -> wall[0][j]: at a point X, in the plane of each of
+   * the two rings bracketing X, the depth along the segment of the
+   * circumferential sector X lies in (angle about the centreline point in
+   * the ring frame), linear between the two segments of the sector; the two
+   * ring values blended by the signed distances of X to the ring planes.
+   * 0 on rings without ILT; clamped to [0, 1].
+   */
+  class RingIltDepth : public Function<3>
+  {
+  public:
+    RingIltDepth(const Centreline              &centreline,
+                 const std::vector<VesselRing> &rings);
+
+    double
+    value(const Point<3> &X, const unsigned int component = 0) const override;
+
+  private:
+    double
+    signed_distance(const Point<3> &X, const unsigned int k) const;
+    double
+    depth_in_ring(const Point<3> &X, const unsigned int k) const;
+
+    Centreline centreline;
+    /** Per ring and position j: in-plane (n, b) coordinates of lumen and
+     * wall-inner nodes. */
+    std::vector<std::vector<std::array<double, 4>>> segments;
+    std::vector<bool>                               has_ilt;
+  };
+} // namespace evar
