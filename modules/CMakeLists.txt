@@ -24,6 +24,7 @@ evar_add_library(modules
   geometry/coarse_mesh.cc
   geometry/gmsh_import.cc
   geometry/hounsfield_field.cc
+  geometry/image_hounsfield_field.cc
   geometry/mesh_generator.cc
   geometry/mesh_statistics.cc
   geometry/model_geometry.cc
@@ -32,6 +33,7 @@ evar_add_library(modules
   geometry/stent_graft_mesh.cc
   geometry/straight_tube_vessel.cc
   geometry/synthetic_aaa.cc
+  geometry/triangle_surface.cc
   solver/equilibrium_stage.cc
   solver/fixation_observer.cc
   solver/history_observer.cc
