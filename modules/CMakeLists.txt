@@ -32,6 +32,7 @@ evar_add_library(modules
   geometry/ring_mesh.cc
   geometry/stent_graft_mesh.cc
   geometry/straight_tube_vessel.cc
+  geometry/surface_vessel.cc
   geometry/synthetic_aaa.cc
   geometry/triangle_surface.cc
   solver/equilibrium_stage.cc

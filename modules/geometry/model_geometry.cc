@@ -67,16 +67,18 @@ namespace evar
   {
     prm.enter_subsection("Geometry");
     {
-      prm.declare_entry("Vessel source", "synthetic", Patterns::Selection("synthetic|tube|gmsh|none"),
+      prm.declare_entry("Vessel source", "synthetic", Patterns::Selection("synthetic|tube|gmsh|surfaces|none"),
                         "Where the vessel comes from: the synthetic AAA generator (subsection "
                         "'Synthetic AAA'), a straight tube (subsection 'Tube vessel'), a Gmsh "
-                        "import, or no vessel.");
+                        "import, lumen and outer-wall surfaces with a centreline and a CT "
+                        "volume (subsection 'Surface vessel'), or no vessel.");
       prm.declare_entry("Stent-graft", "true", Patterns::Bool(), "Whether to build the SG bodies.");
     }
     prm.leave_subsection();
     SyntheticAAA::declare_parameters(prm);
     StraightTubeVessel::declare_parameters(prm);
     GmshImport::declare_parameters(prm);
+    SurfaceVessel::declare_parameters(prm);
     StentGraftMesh::declare_parameters(prm);
   }
 
@@ -98,6 +100,11 @@ namespace evar
       tube.parse_parameters(prm);
     else if (vessel_source == "gmsh")
       gmsh.parse_parameters(prm, base);
+    else if (vessel_source == "surfaces")
+      {
+        surfaces.parse_parameters(prm, base);
+        calc_threshold = surfaces.calc_threshold;
+      }
     if (with_stent_graft)
       stent_graft.parse_parameters(prm);
     if (vessel_source == "tube" && with_stent_graft)
@@ -147,6 +154,11 @@ namespace evar
     else if (vessel_source == "gmsh")
       {
         geo.vessel     = gmsh.build();
+        geo.has_vessel = true;
+      }
+    else if (vessel_source == "surfaces")
+      {
+        geo.vessel     = surfaces.build();
         geo.has_vessel = true;
       }
     if (with_stent_graft)

@@ -7,6 +7,7 @@
 #include <modules/geometry/mesh_statistics.h>
 #include <modules/geometry/stent_graft_mesh.h>
 #include <modules/geometry/straight_tube_vessel.h>
+#include <modules/geometry/surface_vessel.h>
 #include <modules/geometry/synthetic_aaa.h>
 
 namespace evar
@@ -47,9 +48,10 @@ namespace evar
 
   /**
    * Reads the geometry parameters and builds a ModelGeometry:
-   * "Vessel source" (synthetic | tube | gmsh | none) and "Stent-graft" (true |
-   * false) in the subsection "Geometry", plus the subsections of
-   * SyntheticAAA, GmshImport and StentGraftMesh. For a synthetic vessel it
+   * "Vessel source" (synthetic | tube | gmsh | surfaces | none) and
+   * "Stent-graft" (true | false) in the subsection "Geometry", plus the
+   * subsections of SyntheticAAA, GmshImport, SurfaceVessel and
+   * StentGraftMesh. For a synthetic vessel it
    * checks that the SG fits: not longer than the vessel from the proximal
    * landing position, and its outer diameter narrower than the sac lumen
    * (METHOD 5: the SG, oversized by D / D_Ao, does not touch the sac).
@@ -71,6 +73,7 @@ namespace evar
     SyntheticAAA       synthetic;
     StraightTubeVessel tube;
     GmshImport         gmsh;
+    SurfaceVessel      surfaces;
     StentGraftMesh stent_graft;
     double         calc_threshold = 130.;
   };
