@@ -3,6 +3,10 @@
 // (body id, Hounsfield field, boundary ids) and mesh_stats.csv with the
 // measured geometry.
 //   mpirun -np N evar_mesh case.prm
+// With --write-surfaces it writes instead, for a synthetic vessel, the files
+// a clinical user would bring (lumen.stl, outer.stl, centreline.csv,
+// hounsfield.vtk: the inputs of 'Vessel source = surfaces', doc/patient.md):
+//   evar_mesh --write-surfaces DIR [--noise MM] [--seed N] [--voxel-size MM] [--ascii] case.prm
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/distributed/tria.h>
@@ -15,6 +19,7 @@
 
 #include <modules/core/geometry_ids.h>
 #include <modules/geometry/model_geometry.h>
+#include <modules/geometry/vessel_surface_export.h>
 
 #include <filesystem>
 #include <fstream>
@@ -53,10 +58,36 @@ main(int argc, char **argv)
       Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
       const MPI_Comm                   comm = MPI_COMM_WORLD;
       const bool root = Utilities::MPI::this_mpi_process(comm) == 0;
+      const std::string usage =
+        "usage: evar_mesh case.prm | evar_mesh --parse-only case.prm | evar_mesh "
+        "--write-surfaces DIR [--noise MM] [--seed N] [--voxel-size MM] [--ascii] case.prm";
       const bool parse_only = argc == 3 && std::string(argv[1]) == "--parse-only";
-      AssertThrow(argc == 2 || parse_only,
-                  ExcMessage("usage: evar_mesh case.prm | evar_mesh --parse-only case.prm"));
-      const std::string prm_file = argv[parse_only ? 2 : 1];
+      std::string         surfaces_dir;
+      VesselExportOptions export_options;
+      if (argc >= 4 && std::string(argv[1]) == "--write-surfaces")
+        {
+          surfaces_dir = argv[2];
+          for (int i = 3; i + 1 < argc; ++i)
+            {
+              const std::string a = argv[i];
+              if (a == "--ascii")
+                export_options.binary = false;
+              else
+                {
+                  AssertThrow(i + 2 < argc && (a == "--noise" || a == "--seed" || a == "--voxel-size"),
+                              ExcMessage("unknown or incomplete option '" + a + "'; " + usage));
+                  const std::string v = argv[++i];
+                  if (a == "--noise")
+                    export_options.noise = std::stod(v);
+                  else if (a == "--seed")
+                    export_options.seed = std::stoul(v);
+                  else
+                    export_options.voxel_size = std::stod(v);
+                }
+            }
+        }
+      AssertThrow(argc == 2 || parse_only || !surfaces_dir.empty(), ExcMessage(usage));
+      const std::string prm_file = argv[parse_only ? 2 : argc - 1];
       AssertThrow(std::filesystem::exists(prm_file),
                   ExcMessage("Parameter file '" + prm_file + "' not found."));
 
@@ -72,6 +103,22 @@ main(int argc, char **argv)
           check.parse_parameters(prm, std::filesystem::path(prm_file).parent_path().string());
           if (root)
             std::cout << "evar_mesh: " << prm_file << " is a valid parameter file." << std::endl;
+          return 0;
+        }
+      if (!surfaces_dir.empty())
+        {
+          ModelGeometryBuilder builder;
+          builder.parse_parameters(prm, std::filesystem::path(prm_file).parent_path().string());
+          AssertThrow(builder.vessel_source == "synthetic",
+                      ExcMessage("--write-surfaces needs 'Vessel source = synthetic' in '" +
+                                 prm_file + "'."));
+          if (root)
+            write_synthetic_vessel_files(builder.synthetic, surfaces_dir, export_options);
+          MPI_Barrier(comm);
+          if (root)
+            std::cout << "evar_mesh: wrote lumen.stl, outer.stl, centreline.csv, hounsfield.vtk "
+                         "into "
+                      << surfaces_dir << std::endl;
           return 0;
         }
       const std::string out_dir = prm.get("Output directory");

@@ -35,6 +35,7 @@ evar_add_library(modules
   geometry/surface_vessel.cc
   geometry/synthetic_aaa.cc
   geometry/triangle_surface.cc
+  geometry/vessel_surface_export.cc
   solver/equilibrium_stage.cc
   solver/fixation_observer.cc
   solver/history_observer.cc
