@@ -177,6 +177,14 @@ add_test(NAME report_sg_in_tube
 set_tests_properties(report_sg_in_tube PROPERTIES LABELS "report" ENVIRONMENT "${EVAR_MPI_ENV}" PROCESSORS 1
   TIMEOUT 900)
 
+# prm/patient_example.prm end to end (issue 16): its input files written from
+# the synthetic reference case, then meshed from them by evar_mesh on 2 ranks.
+add_test(NAME patient_example_mesh.mpirun=2
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_patient_example.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/tests/patient_example_mesh ${MPIEXEC_EXECUTABLE})
+set_tests_properties(patient_example_mesh.mpirun=2 PROPERTIES LABELS "regression;mpi" ENVIRONMENT "${EVAR_MPI_ENV}"
+  PROCESSORS 2 TIMEOUT 600)
+
 # An exception on one rank of two ends the job (message once, non-zero exit,
 # no hang); on every rank it ends cleanly (modules/core/fatal_error.h).
 add_test(NAME fatal_error_on_some_ranks
