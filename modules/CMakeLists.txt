@@ -24,13 +24,18 @@ evar_add_library(modules
   geometry/coarse_mesh.cc
   geometry/gmsh_import.cc
   geometry/hounsfield_field.cc
+  geometry/image_hounsfield_field.cc
   geometry/mesh_generator.cc
   geometry/mesh_statistics.cc
   geometry/model_geometry.cc
   geometry/polyline.cc
+  geometry/ring_mesh.cc
   geometry/stent_graft_mesh.cc
   geometry/straight_tube_vessel.cc
+  geometry/surface_vessel.cc
   geometry/synthetic_aaa.cc
+  geometry/triangle_surface.cc
+  geometry/vessel_surface_export.cc
   solver/equilibrium_stage.cc
   solver/fixation_observer.cc
   solver/history_observer.cc
