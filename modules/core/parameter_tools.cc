@@ -55,11 +55,17 @@ namespace evar
                            const std::string &parameter_name)
   {
     auto           f = std::make_shared<FunctionParser<3>>(n_components);
-    Vector<double> v(n_components);
+    Vector<double> v(n_components), w(n_components);
+    // Where a value is checked: at the origin and at a point off every axis
+    // and plane (an expression may be singular at the origin, e.g. x /
+    // sqrt(x^2 + z^2) on a tube around the y axis, and be fine on the mesh);
+    // refused only if not finite at both (e.g. '0/0').
+    const Point<3> off_axis(1.7, 2.3, 3.1);
     try
       {
         f->initialize("x,y,z,t", expression, std::map<std::string, double>(), true);
         f->vector_value(Point<3>(), v);
+        f->vector_value(off_axis, w);
       }
     catch (const std::exception &e)
       {
@@ -69,10 +75,10 @@ namespace evar
                                parser_message(e) + ")."));
       }
     for (unsigned int c = 0; c < n_components; ++c)
-      AssertThrow(std::isfinite(v[c]),
+      AssertThrow(std::isfinite(v[c]) || std::isfinite(w[c]),
                   ExcMessage("Parameter '" + parameter_name + "': component " + std::to_string(c) + " of '" +
-                             expression + "' is not finite at x = y = z = t = 0 (" + std::to_string(v[c]) +
-                             ")."));
+                             expression + "' is not finite at t = 0, neither at x = y = z = 0 (" +
+                             std::to_string(v[c]) + ") nor at (1.7, 2.3, 3.1) (" + std::to_string(w[c]) + ")."));
     return f;
   }
 
