@@ -515,6 +515,7 @@ namespace evar
     {
       tying_points.clear();
       pairs.clear();
+      unprojected_pairs = 0;
       std::vector<std::pair<BoundingBox<3>, unsigned int>> leaves;
       for (unsigned int i = 0; i < master_faces.size(); ++i)
         leaves.emplace_back(master_faces[i].search_box(), i);
@@ -530,8 +531,25 @@ namespace evar
               const SurfaceFace &m = master_faces[h.second];
               if (m.body == slave_faces[s].body)
                 continue;
-              const auto fm  = bilinear<double>(m.x);
-              const auto pts = segment_integration_points(fs, fm, segment_degree);
+              const auto         fm = bilinear<double>(m.x);
+              const Tensor<1, 2> centre({0.5, 0.5});
+              // Only faces that face each other are tied (not, e.g., the
+              // graft's luminal face and a wire's side face).
+              if (fs.unit_normal(centre) * fm.unit_normal(centre) >= 0.)
+                continue;
+              std::vector<MortarPoint<double>> pts;
+              try
+                {
+                  pts = segment_integration_points(fs, fm, segment_degree);
+                }
+              catch (const std::exception &)
+                {
+                  // The slave's points do not project along its normal onto
+                  // the master face (a face at a steep angle, far outside
+                  // the slave face's reach): the faces are not in contact.
+                  ++unprojected_pairs;
+                  continue;
+                }
               for (const auto &p : pts)
                 {
                   TyingPoint t;
@@ -1028,6 +1046,9 @@ namespace evar
       if (type == Type::tying)
         {
           out << "tying, " << Utilities::MPI::sum(tying_points.size(), comm) << " mortar points";
+          const unsigned int n_unprojected = Utilities::MPI::sum(unprojected_pairs, comm);
+          if (n_unprojected > 0)
+            out << "; " << n_unprojected << " facing pairs did not project (not tied)";
           return out.str();
         }
       unsigned int n_slip = 0;

@@ -232,7 +232,7 @@ namespace evar
       std::map<std::array<types::global_dof_index, 4>, unsigned int> master_index;
       std::set<std::pair<unsigned int, std::array<types::global_dof_index, 4>>> pairs;
       mutable std::set<std::pair<unsigned int, std::array<types::global_dof_index, 4>>> previous_pairs; // in the pattern
-      /** Candidate pairs of the last assembly whose mortar points did not project (counted as not touching). */
+      /** Candidate pairs whose mortar points did not project: of the last assembly (contact, counted as not touching) or of the set-up (tying, not tied). */
       unsigned int unprojected_pairs = 0;
       /** Contact: the pairs in a fixed order, and for each owned slave node (by its x dof) its pairs and vertex. */
       std::vector<std::pair<unsigned int, std::array<types::global_dof_index, 4>>> pair_list;
