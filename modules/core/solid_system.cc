@@ -184,11 +184,28 @@ namespace evar
       if (cell->is_locally_owned())
         for (const auto &state : quadrature_point_states.get_data(cell))
           s.prestress_deformation_gradients.push_back(state->prestress_deformation_gradient);
-    for (const auto &b : bodies)
-      s.kernel_states[b.first] = b.second.kernel->save_state();
+    s.kernel_states = kernel_states();
     for (const auto &c : couplings)
       s.coupling_states.push_back(c->save_state());
     return s;
+  }
+
+  template <int dim>
+  std::map<types::material_id, std::any>
+  SolidSystem<dim>::kernel_states() const
+  {
+    std::map<types::material_id, std::any> states;
+    for (const auto &b : bodies)
+      states[b.first] = b.second.kernel->save_state();
+    return states;
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::restore_kernel_states(const std::map<types::material_id, std::any> &states)
+  {
+    for (auto &b : bodies)
+      b.second.kernel->restore_state(states.at(b.first));
   }
 
   template <int dim>
@@ -203,8 +220,7 @@ namespace evar
       if (cell->is_locally_owned())
         for (const auto &state : quadrature_point_states.get_data(cell))
           state->prestress_deformation_gradient = s.prestress_deformation_gradients.at(k++);
-    for (auto &b : bodies)
-      b.second.kernel->restore_state(s.kernel_states.at(b.first));
+    restore_kernel_states(s.kernel_states);
     for (unsigned int i = 0; i < couplings.size(); ++i)
       couplings[i]->restore_state(s.coupling_states.at(i));
   }

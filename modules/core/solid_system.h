@@ -182,6 +182,21 @@ namespace evar
     void
     restore(const Snapshot &snapshot);
 
+    /**
+     * The element kernels' state alone (the enhanced parameters of the EAS
+     * and solid-shell kernels, per body). Newton's step-length control takes
+     * it back to that of the last accepted iterate before it tries a shorter
+     * step, so that a kernel's local solve at the shorter step starts from
+     * the state that belongs to a nearby displacement, not from the one the
+     * rejected trial left behind. An in-memory copy on this rank.
+     */
+    std::map<types::material_id, std::any>
+    kernel_states() const;
+
+    /** Go back to kernel states from kernel_states() (not collective). */
+    void
+    restore_kernel_states(const std::map<types::material_id, std::any> &states);
+
     /** Set u from an owned (non-ghosted) vector and update ghosts. */
     void
     set_solution(const TrilinosWrappers::MPI::Vector &owned_u);

@@ -203,7 +203,9 @@ namespace evar
      * strain): below 1e-10 one more step is taken (quadratic convergence
      * takes it to round-off) so the condensed residual is a function of u
      * to round-off, which the finite-difference test of the tangent needs.
-     * Returns false on an inverted point or no convergence in 25 steps.
+     * A step that inverts a point is halved back (up to
+     * max_local_backtracks times). Returns false on a point inverted at the
+     * start or no convergence in 25 steps.
      */
     bool
     solve_local(const CellContext<dim> &ctx, const std::vector<double> &u, std::array<double, n_modes> &alpha)
@@ -212,9 +214,11 @@ namespace evar
       std::vector<ADNumber> u_ad(n), r(n, ADNumber(0.));
       for (unsigned int i = 0; i < n; ++i)
         u_ad[i] = u[i];
-      const double h = ctx.cell->diameter();
-      bool         converged = false;
-      for (unsigned int it = 0; it < 25; ++it)
+      const double                h         = ctx.cell->diameter();
+      bool                        converged = false;
+      std::array<double, n_modes> step{};
+      unsigned int                backtracks = 0;
+      for (unsigned int it = 0; it < 25 + max_local_backtracks; ++it)
         {
           std::array<ADNumber, n_modes> a_ad, r_a;
           for (unsigned int k = 0; k < n_modes; ++k)
@@ -222,7 +226,19 @@ namespace evar
           for (auto &x : r)
             x = 0.;
           if (!residual<ADNumber>(ctx, *ctx.law_ad, u_ad, a_ad, r, r_a))
-            return false;
+            {
+              // The last local step inverted a point: go back half of it.
+              if (it == 0 || backtracks == max_local_backtracks)
+                return false;
+              ++backtracks;
+              converged = false;
+              for (unsigned int k = 0; k < n_modes; ++k)
+                {
+                  step[k] *= 0.5;
+                  alpha[k] -= step[k];
+                }
+              continue;
+            }
           LAPACKFullMatrix<double> K_aa(n_modes, n_modes);
           Vector<double>           rhs(n_modes);
           double                   r_norm = 0.;
@@ -242,7 +258,8 @@ namespace evar
             {
               AssertThrow(std::isfinite(rhs[k]), ExcMessage("EAS: local solve for alpha produced NaN."));
               alpha[k] += rhs[k];
-              da = std::max(da, std::abs(rhs[k]));
+              step[k] = rhs[k];
+              da      = std::max(da, std::abs(rhs[k]));
             }
           if (converged)
             return true;
@@ -345,6 +362,9 @@ namespace evar
     std::unique_ptr<FEValues<dim>>                  fe_values, fe_center;
     std::vector<unsigned int>                       component;
     std::vector<Point<dim>>                         xi;
+    /** Halvings of one local Newton step that inverted a point. */
+    static constexpr unsigned int max_local_backtracks = 10;
+
     std::map<CellId, std::array<double, n_modes>>   alphas;
   };
 

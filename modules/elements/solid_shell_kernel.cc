@@ -610,8 +610,9 @@ namespace evar
     /**
      * Local Newton on R_alpha(u, alpha) = 0 at fixed u (alpha in/out, a
      * dimensionless strain): converged when the increment is below 1e-12,
-     * then one more step (to round-off). False on an inverted point or no
-     * convergence in 25 steps.
+     * then one more step (to round-off). A step that takes a point to
+     * det C <= 0 is halved back (up to max_local_backtracks times). False on
+     * a point inverted at the start or no convergence in 25 steps.
      */
     bool
     solve_local(const CellContext<dim> &            ctx,
@@ -622,14 +623,29 @@ namespace evar
       std::array<ADNumber, n_dofs> u_ad, r;
       for (unsigned int i = 0; i < n_dofs; ++i)
         u_ad[i] = u[i];
-      bool converged = false;
-      for (unsigned int it = 0; it < 25; ++it)
+      bool                        converged = false;
+      std::array<double, n_modes> step{};
+      unsigned int                backtracks = 0;
+      for (unsigned int it = 0; it < 25 + max_local_backtracks; ++it)
         {
           std::array<ADNumber, n_modes> a_ad, r_a;
           for (unsigned int k = 0; k < n_modes; ++k)
             a_ad[k] = ADNumber(n_modes, k, alpha[k]);
           if (!residual<ADNumber>(ctx, *ctx.law_ad, geo, u_ad, a_ad, r, r_a, nullptr, false))
-            return false;
+            {
+              // The last local step took a point to det C <= 0 (the enhanced
+              // strain is additive): go back half of it.
+              if (it == 0 || backtracks == max_local_backtracks)
+                return false;
+              ++backtracks;
+              converged = false;
+              for (unsigned int k = 0; k < n_modes; ++k)
+                {
+                  step[k] *= 0.5;
+                  alpha[k] -= step[k];
+                }
+              continue;
+            }
           LAPACKFullMatrix<double> K_aa(n_modes, n_modes);
           Vector<double>           rhs(n_modes);
           double                   r_norm = 0.;
@@ -650,7 +666,8 @@ namespace evar
               AssertThrow(std::isfinite(rhs[k]),
                           ExcMessage("solid-shell: local solve for the EAS parameters produced NaN."));
               alpha[k] += rhs[k];
-              da = std::max(da, std::abs(rhs[k]));
+              step[k] = rhs[k];
+              da      = std::max(da, std::abs(rhs[k]));
             }
           if (converged)
             return true;
@@ -659,6 +676,9 @@ namespace evar
         }
       return converged;
     }
+
+    /** Halvings of one local Newton step that inverted a point. */
+    static constexpr unsigned int max_local_backtracks = 10;
 
     const Mapping<dim> *                          reference_mapping = nullptr;
     std::array<unsigned int, n_dofs>              component, vertex;

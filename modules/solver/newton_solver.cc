@@ -263,6 +263,8 @@ namespace evar
     TrilinosWrappers::MPI::Vector u_accepted(s.locally_owned_dofs, comm);
     double                        alpha = 1., accepted_res = 0.;
     unsigned int                  halvings = 0;
+    // The kernels' state (enhanced parameters) at the last accepted iterate.
+    std::map<types::material_id, std::any> accepted_kernel_states;
     bool                          increment_moves_constraints = false;
 
     for (unsigned int it = 0;; ++it)
@@ -298,6 +300,7 @@ namespace evar
             u = u_accepted;
             u.add(alpha, du);
             s.set_solution(u);
+            s.restore_kernel_states(accepted_kernel_states);
             if (verbose)
               {
                 std::string what = "residual grew";
@@ -331,6 +334,8 @@ namespace evar
         alpha        = 1.;
         halvings     = 0;
         accepted_res = res;
+        if (parameters.max_step_halvings > 0)
+          accepted_kernel_states = s.kernel_states();
         residual_ref = std::max(residual_ref, res);
         r.residual_history.push_back(res);
         r.residual = res;
