@@ -25,6 +25,7 @@ evar_add_library(modules
   geometry/gmsh_import.cc
   geometry/hounsfield_field.cc
   geometry/image_hounsfield_field.cc
+  geometry/input_files.cc
   geometry/mesh_generator.cc
   geometry/mesh_statistics.cc
   geometry/model_geometry.cc

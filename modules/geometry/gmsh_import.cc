@@ -6,6 +6,7 @@
 #include <modules/core/geometry_ids.h>
 #include <modules/geometry/coarse_mesh.h>
 #include <modules/geometry/gmsh_import.h>
+#include <modules/geometry/input_files.h>
 #include <modules/geometry/hounsfield_field.h>
 
 #include <cmath>
@@ -18,24 +19,6 @@ namespace evar
 {
   namespace
   {
-    std::string
-    resolve(const std::string &file, const std::string &base)
-    {
-      if (file.empty() || file[0] == '/' || base.empty())
-        return file;
-      return base + "/" + file;
-    }
-
-    void
-    require_file(const std::string &file, const std::string &parameter,
-                 const std::string &context = "Gmsh vessel")
-    {
-      std::ifstream in(file);
-      AssertThrow(!file.empty() && in,
-                  ExcMessage(context + ": the file '" + file + "' named by parameter '" + parameter +
-                             "' does not exist or cannot be read. Check the path."));
-    }
-
     /**
      * Number of nodes in an ASCII .msh file (format 2: the line after
      * $Nodes; format 4: the second number of that line), or -1 if it cannot
@@ -246,7 +229,7 @@ namespace evar
                  const std::string &                               context,
                  const std::string &                               parameter)
   {
-    require_file(mesh_file, parameter, context);
+    require_input_file(mesh_file, parameter, context);
     check_node_references(mesh_file, context, parameter);
     Triangulation<3> serial;
     try
@@ -363,9 +346,9 @@ namespace evar
   {
     prm.enter_subsection("Gmsh vessel");
     {
-      mesh_file             = resolve(prm.get("Mesh file"), base);
-      centreline_file       = resolve(prm.get("Centreline file"), base);
-      hounsfield_file       = resolve(prm.get("Hounsfield file"), base);
+      mesh_file             = resolve_input_file(prm.get("Mesh file"), base);
+      centreline_file       = resolve_input_file(prm.get("Centreline file"), base);
+      hounsfield_file       = resolve_input_file(prm.get("Hounsfield file"), base);
       background_hounsfield = prm.get_double("Background Hounsfield value");
       for (const auto &[name, range] :
            {std::make_pair(std::string("Proximal landing zone"), &regions.proximal_landing),
@@ -395,9 +378,9 @@ namespace evar
   {
     VesselGeometry geo;
     geo.mesh = read_gmsh_mesh(mesh_file, &body_map, &boundary_map, "Gmsh vessel", "Mesh file");
-    require_file(centreline_file, "Centreline file");
+    require_input_file(centreline_file, "Centreline file", "Gmsh vessel");
     if (!hounsfield_file.empty())
-      require_file(hounsfield_file, "Hounsfield file");
+      require_input_file(hounsfield_file, "Hounsfield file", "Gmsh vessel");
     geo.centreline = Centreline::read_csv(centreline_file);
     geo.regions    = regions;
     for (const auto *r : {&regions.proximal_landing, &regions.distal_landing})

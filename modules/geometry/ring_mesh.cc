@@ -1,6 +1,7 @@
 #include <deal.II/base/exceptions.h>
 
 #include <modules/core/geometry_ids.h>
+#include <modules/geometry/input_files.h>
 #include <modules/geometry/ring_mesh.h>
 
 #include <algorithm>
@@ -11,14 +12,41 @@ namespace evar
 {
   namespace
   {
-    std::string
-    fmt(const double x)
-    {
-      std::ostringstream s;
-      s << x;
-      return s.str();
-    }
   } // namespace
+
+  void
+  offset_wall_layers(const std::vector<std::vector<Point<3>>>       &w_pos,
+                     const std::vector<std::vector<Tensor<1, 3>>>   &w_dir,
+                     const double                                    thickness,
+                     const unsigned int                              wall_layers,
+                     const std::function<std::string(unsigned int)> &inclined,
+                     std::vector<VesselRing>                         &rings)
+  {
+    const unsigned int n_s = w_pos.size() - 1;
+    const unsigned int n_t = w_pos[0].size();
+    rings.resize(n_s + 1);
+    for (unsigned int k = 0; k <= n_s; ++k)
+      {
+        VesselRing &r = rings[k];
+        r.wall.assign(wall_layers + 1, std::vector<Point<3>>(n_t));
+        for (unsigned int j = 0; j < n_t; ++j)
+          {
+            const Tensor<1, 3> dir = w_dir[k][j];
+            const Point<3>     w   = w_pos[k][j];
+            const Tensor<1, 3> m =
+              w_pos[std::min(k + 1, n_s)][j] - w_pos[k == 0 ? 0 : k - 1][j];
+            const Tensor<1, 3> ct =
+              w_pos[k][(j + 1) % n_t] - w_pos[k][(j + n_t - 1) % n_t];
+            Tensor<1, 3> nu = cross_product_3d(ct, m);
+            nu /= nu.norm();
+            if (nu * dir < 0.)
+              nu = -nu;
+            AssertThrow(nu * dir > 0.3, ExcMessage(inclined(k)));
+            for (unsigned int l = 0; l <= wall_layers; ++l)
+              r.wall[l][j] = w + (thickness * l / wall_layers) * nu;
+          }
+      }
+  }
 
   CoarseMesh
   build_ring_mesh(const std::vector<VesselRing> &rings,

@@ -5,6 +5,7 @@
 #include <modules/geometry/centreline.h>
 #include <modules/geometry/coarse_mesh.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,25 @@ namespace evar
     std::vector<Point<3>>              lumen;
     bool                               has_ilt = false;
   };
+
+  /**
+   * The wall layers of the rings from the wall's luminal surface (shared by
+   * SyntheticAAA and SurfaceVessel): rings[k].wall[l][j] =
+   * W + (t l / @p wall_layers) nu, W = @p w_pos[k][j], t = @p thickness, nu
+   * the discrete unit normal of the surface W (cross product of the central
+   * differences over the neighbouring positions j +- 1 and rings k +- 1,
+   * one-sided at the end rings), oriented along the ray direction
+   * @p w_dir[k][j]. Throws ExcMessage(@p inclined(k)) where nu . w_dir <= 0.3
+   * (the wall inclined by more than 72 deg against the cross-section).
+   * Resizes rings[k].wall; the rest of the rings is left alone.
+   */
+  void
+  offset_wall_layers(const std::vector<std::vector<Point<3>>>     &w_pos,
+                     const std::vector<std::vector<Tensor<1, 3>>> &w_dir,
+                     const double                                  thickness,
+                     const unsigned int                            wall_layers,
+                     const std::function<std::string(unsigned int)> &inclined,
+                     std::vector<VesselRing>                       &rings);
 
   /**
    * The all-hex O-grid of a vessel from its rings (shared by SyntheticAAA

@@ -1,6 +1,7 @@
 #include <deal.II/base/exceptions.h>
 
 #include <modules/core/geometry_ids.h>
+#include <modules/geometry/input_files.h>
 #include <modules/geometry/stent_graft_mesh.h>
 
 #include <cmath>
@@ -10,13 +11,6 @@ namespace evar
 {
   namespace
   {
-    std::string
-    fmt(const double x)
-    {
-      std::ostringstream s;
-      s << x;
-      return s.str();
-    }
   } // namespace
 
   void

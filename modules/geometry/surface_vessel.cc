@@ -2,6 +2,7 @@
 
 #include <modules/core/geometry_ids.h>
 #include <modules/core/ring_fit.h>
+#include <modules/geometry/input_files.h>
 #include <modules/geometry/image_hounsfield_field.h>
 #include <modules/geometry/ring_mesh.h>
 #include <modules/geometry/surface_vessel.h>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 namespace evar
@@ -18,28 +20,221 @@ namespace evar
   {
     const std::string context = "Surface vessel";
 
-    std::string
-    fmt(const double x)
+    /**
+     * The distance r along the ray c + r e, inward from the surface crossing
+     * at r_o, at which the unsigned distance from @p rays' surface first
+     * reaches t: the ray's crossing with the surface offset inward by t.
+     * Newton on d(r) - t (d'(r) = -nu . e, nu the unit vector to the closest
+     * point; exact in one step against a planar facet), safeguarded by
+     * bisection in the bracket [r_in, r_out] (d(r_in) >= t > d(r_out)); starts
+     * at r_o - t, where d <= t. Throws @p message(why) if no point of the ray
+     * inside r_o is t from the surface.
+     */
+    double
+    wall_offset_on_ray(
+      const SurfaceRayCaster                                &rays,
+      const Point<3>                                        &c,
+      const Tensor<1, 3>                                    &e,
+      const double                                           r_o,
+      const double                                           t,
+      const std::function<std::string(const std::string &)> &message)
     {
-      std::ostringstream s;
-      s << x;
-      return s.str();
+      const double tol = 1e-9 * (1. + t);
+      const auto   distance = [&](const double r, Tensor<1, 3> &nu) {
+        const Point<3>     x  = c + r * e;
+        const Tensor<1, 3> to = rays.closest_point(x) - x;
+        const double       d  = to.norm();
+        nu                    = d > 0. ? to / d : e;
+        return d;
+      };
+      double       r_out = r_o, r_in = -1.; // r_in < 0: no bracket yet
+      double       r     = std::max(r_o - t, 0.);
+      Tensor<1, 3> nu;
+      for (unsigned int it = 0; it < 200; ++it)
+        {
+          const double d = distance(r, nu);
+          if (std::abs(d - t) <= tol)
+            return r;
+          if (d < t)
+            r_out = r;
+          else
+            r_in = r;
+          const double g = nu * e;
+          double       next =
+            g > 0.05 ? r - (t - d) / g : r - (t - d); // Newton; else Lipschitz
+          const double lo = r_in < 0. ? 0. : r_in;
+          if (!(next > lo && next < r_out))
+            next = 0.5 * (lo + r_out);
+          if (r_in < 0. && r_out <= tol)
+            break;
+          if (r_in >= 0. && r_out - r_in <= tol)
+            return 0.5 * (r_in + r_out);
+          r = next;
+        }
+      AssertThrow(r_in >= 0.,
+                  ExcMessage(message(
+                    "no point of the ray inside the outer-wall surface is "
+                    "'Wall thickness' away from it (the vessel is too narrow "
+                    "for the wall)")));
+      return 0.5 * (r_in + r_out);
     }
 
-    std::string
-    fmt(const Point<3> &p)
+    /** Lower and upper corner of the bounding box of @p points. */
+    std::pair<Point<3>, Point<3>>
+    bounding_box(const std::vector<Point<3>> &points)
     {
-      std::ostringstream s;
-      s << '(' << p[0] << ", " << p[1] << ", " << p[2] << ')';
-      return s.str();
+      Point<3> lo = points.front(), hi = points.front();
+      for (const Point<3> &p : points)
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            lo[d] = std::min(lo[d], p[d]);
+            hi[d] = std::max(hi[d], p[d]);
+          }
+      return {lo, hi};
     }
 
-    std::string
-    resolve(const std::string &file, const std::string &base)
+    /** Largest edge of the bounding box of @p points. */
+    double
+    extent(const std::vector<Point<3>> &points)
     {
-      if (file.empty() || file[0] == '/' || base.empty())
-        return file;
-      return base + "/" + file;
+      const auto [lo, hi] = bounding_box(points);
+      return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    }
+
+    /**
+     * The unit a length @p value (in mm if the file were right) was most
+     * likely written in, given that it should lie in [@p lo, @p hi] mm: the
+     * factor f of m, cm or um whose f value falls in that range, closest to
+     * its geometric middle; "" if none does.
+     */
+    std::string
+    likely_unit(const double value, const double lo, const double hi, double &factor)
+    {
+      std::string best;
+      double      best_off = std::numeric_limits<double>::max();
+      for (const auto &[unit, f] : {std::make_pair("metres", 1e3),
+                                    std::make_pair("centimetres", 10.),
+                                    std::make_pair("micrometres", 1e-3)})
+        if (f * value >= lo && f * value <= hi &&
+            std::abs(std::log(f * value / std::sqrt(lo * hi))) < best_off)
+          {
+            best_off = std::abs(std::log(f * value / std::sqrt(lo * hi)));
+            best     = unit;
+            factor   = f;
+          }
+      return best;
+    }
+
+    /**
+     * A vessel surface in mm has a mean diameter, surface area over pi times
+     * its length (taken as the largest edge of its bounding box, within a
+     * factor of about 2 for the curved vessels here), of some mm to some cm:
+     * refused outside 1..300 mm (the aorta and the arteries meshed here are
+     * 2..100 mm wide), naming the unit the file was most likely written in.
+     */
+    double
+    check_surface_units(const TriangleSurface &s,
+                        const std::string     &file,
+                        const std::string     &parameter)
+    {
+      double area = 0.;
+      for (const auto &t : s.triangles)
+        area += 0.5 * cross_product_3d(s.vertices[t[1]] - s.vertices[t[0]],
+                                       s.vertices[t[2]] - s.vertices[t[0]])
+                        .norm();
+      const double length   = extent(s.vertices);
+      const double diameter = length > 0. ? area / (M_PI * length) : 0.;
+      if (diameter >= 1. && diameter <= 300.)
+        return diameter;
+      double            f    = 1.;
+      const std::string unit = likely_unit(diameter, 2., 100., f);
+      AssertThrow(
+        false,
+        ExcMessage(
+          context + ": mismatched units? The surface '" + file +
+          "' (parameter '" + parameter + "') has a mean diameter (area / (pi "
+          "x length)) of " + fmt(diameter) + " and a length of " + fmt(length) +
+          " file units, far outside the 2..100 mm of an aorta or artery; "
+          "lengths must be in mm. " +
+          (unit.empty() ?
+             std::string("Check the scale of the segmentation.") :
+             "The file looks like it is in " + unit + " (scaled by " + fmt(f) +
+               " it would be " + fmt(f * diameter) +
+               " mm wide): export it in mm or scale it by " + fmt(f) + ".")));
+      return diameter;
+    }
+
+    /**
+     * The centreline in the units of the surfaces (taken to be mm: they
+     * passed check_surface_units()). It runs inside the lumen from one end
+     * of the vessel to the other, so in the same units it is longer than the
+     * lumen's mean diameter @p lumen_diameter, no longer than the outer
+     * surface's bounding box (largest edge; 2x allowed) and, if shorter than
+     * a third of it, still inside that box (enlarged by a tenth). Else the
+     * units differ (the likely one from the ratio of the extents); a
+     * centreline of similar extent outside the box is in another frame.
+     */
+    void
+    check_centreline_units(const Centreline     &centreline,
+                           const std::string     &file,
+                           const TriangleSurface &outer,
+                           const std::string     &outer_file,
+                           const double           lumen_diameter)
+    {
+      const std::vector<Point<3>> &points = centreline.get_points();
+      const auto   box   = bounding_box(outer.vertices);
+      const double e_s   = extent(outer.vertices), e_c = extent(points);
+      const double pad   = 0.1 * e_s;
+      unsigned int n_out = 0;
+      for (const Point<3> &p : points)
+        for (unsigned int d = 0; d < 3; ++d)
+          if (p[d] < box.first[d] - pad || p[d] > box.second[d] + pad)
+            {
+              ++n_out;
+              break;
+            }
+      const bool   outside = 2 * n_out > points.size();
+      const double ratio   = e_c / e_s;
+      const bool   mismatch =
+        centreline.length() < lumen_diameter || ratio > 2. || (ratio < 1. / 3. && outside);
+      const std::string where = context + ": the centreline '" + file +
+                                "' (parameter 'Centreline file') ";
+      AssertThrow(mismatch || !outside,
+                  ExcMessage(where + "lies outside the bounding box of the "
+                             "outer-wall surface '" + outer_file + "' (" +
+                             std::to_string(n_out) + " of " +
+                             std::to_string(points.size()) +
+                             " points), with a similar extent (" +
+                             fmt(e_c) + " against " + fmt(e_s) +
+                             " mm): it is in another frame than the "
+                             "surfaces (e.g. LPS against RAS, or another "
+                             "origin). Export both from the same scene."));
+      if (!mismatch)
+        return;
+      // The smaller of the two is in the larger unit.
+      const bool        centreline_small = ratio < 1.;
+      double            f                = 1.;
+      const std::string unit =
+        likely_unit(centreline_small ? ratio : 1. / ratio, 1. / 3., 3., f);
+      AssertThrow(
+        false,
+        ExcMessage(
+          where + "and the outer-wall surface '" + outer_file +
+          "' have mismatched units: the centreline is " +
+          fmt(centreline.length()) + " long and spans " + fmt(e_c) +
+          " file units (largest edge of its bounding box), the surface spans " +
+          fmt(e_s) + " and its lumen is " + fmt(lumen_diameter) +
+          " wide (area / (pi x length)); " + std::to_string(n_out) + " of " +
+          std::to_string(points.size()) +
+          " centreline points lie outside the surface's bounding box. " +
+          (unit.empty() ?
+             std::string("Check the scales of the centreline and the "
+                         "surfaces; all lengths are in mm.") :
+             (centreline_small ?
+                "The centreline looks like it is in " + unit +
+                  " (scale it by " + fmt(f) + " to mm)." :
+                "The surfaces look like they are in " + unit +
+                  " (scale them by " + fmt(f) + " to mm)."))));
     }
 
     /**
@@ -231,10 +426,10 @@ namespace evar
   {
     prm.enter_subsection("Surface vessel");
     {
-      lumen_file            = resolve(prm.get("Lumen surface file"), base);
-      outer_file            = resolve(prm.get("Outer surface file"), base);
-      centreline_file       = resolve(prm.get("Centreline file"), base);
-      volume_file           = resolve(prm.get("Hounsfield volume file"), base);
+      lumen_file            = resolve_input_file(prm.get("Lumen surface file"), base);
+      outer_file            = resolve_input_file(prm.get("Outer surface file"), base);
+      centreline_file       = resolve_input_file(prm.get("Centreline file"), base);
+      volume_file           = resolve_input_file(prm.get("Hounsfield volume file"), base);
       background_hounsfield = prm.get_double("Background Hounsfield value");
       calc_threshold        = prm.get_double("Calcification threshold");
       wall_thickness        = prm.get_double("Wall thickness");
@@ -301,16 +496,16 @@ namespace evar
   SurfaceVessel::build() const
   {
     VesselGeometry geo;
-    {
-      std::ifstream in(centreline_file);
-      AssertThrow(
-        in,
-        ExcMessage(
-          context + ": the file '" + centreline_file +
-          "' named by parameter 'Centreline file' does not exist or cannot "
-          "be read. Check the path."));
-    }
-    const Centreline input = Centreline::read_csv(centreline_file);
+    require_input_file(centreline_file, "Centreline file", context);
+    const Centreline      input = Centreline::read_csv(centreline_file);
+    const TriangleSurface lumen = read_stl(lumen_file, "Lumen surface file");
+    const TriangleSurface outer = read_stl(outer_file, "Outer surface file");
+    // Units first: in metres or centimetres every later check would fail
+    // with a message that does not say why.
+    const double lumen_diameter =
+      check_surface_units(lumen, lumen_file, "Lumen surface file");
+    check_surface_units(outer, outer_file, "Outer surface file");
+    check_centreline_units(input, centreline_file, outer, outer_file, lumen_diameter);
     AssertThrow(input.length() > 2. * end_inset + axial_size,
                 ExcMessage(context + ": the centreline '" + centreline_file +
                            "' (" + fmt(input.length()) +
@@ -329,8 +524,6 @@ namespace evar
     }
     const Centreline &cl = geo.centreline;
 
-    const TriangleSurface lumen = read_stl(lumen_file, "Lumen surface file");
-    const TriangleSurface outer = read_stl(outer_file, "Outer surface file");
     check_closed(lumen, lumen_file, "Lumen surface file", cl, max_radius);
     check_closed(outer, outer_file, "Outer surface file", cl, max_radius);
     const SurfaceRayCaster lumen_rays(lumen), outer_rays(outer);
@@ -376,8 +569,7 @@ namespace evar
     std::vector<std::vector<Tensor<1, 3>>> dir(n_s + 1,
                                                std::vector<Tensor<1, 3>>(n_t));
     std::vector<std::vector<double>> r_lumen(n_s + 1, std::vector<double>(n_t));
-    std::vector<std::vector<Point<3>>> o_pos(n_s + 1,
-                                             std::vector<Point<3>>(n_t));
+    std::vector<std::vector<double>> r_outer(n_s + 1, std::vector<double>(n_t));
     for (unsigned int k = 0; k <= n_s; ++k)
       for (unsigned int j = 0; j < n_t; ++j)
         {
@@ -397,55 +589,57 @@ namespace evar
                                  outer_file + "' (lumen at " +
                                  fmt(r_lumen[k][j]) + " mm, outer wall at " +
                                  fmt(r_o) + " mm from the centreline)."));
-          o_pos[k][j] = cl.get_points()[k] + r_o * dir[k][j];
+          r_outer[k][j] = r_o;
         }
 
-    // Wall from the outer surface inward; ILT between lumen and wall inner
-    // surface.
-    std::vector<VesselRing> rings(n_s + 1);
+    // Wall from the outer surface inward: its luminal surface W is the outer
+    // surface offset inward by t (closest-point distance), on the rays; the
+    // layers along W's normal, as the synthetic AAA's. ILT between lumen and
+    // W.
+    std::vector<std::vector<Point<3>>> w_pos(n_s + 1,
+                                             std::vector<Point<3>>(n_t));
     std::vector<double> sep_max(n_s + 1, -std::numeric_limits<double>::max());
+    const auto at = [&](const unsigned int k, const unsigned int j) {
+      return " at s = " + fmt(cl.arc_length(k) + end_inset) + " mm, ray at " +
+             fmt(360. * j / n_t) + " deg";
+    };
     for (unsigned int k = 0; k <= n_s; ++k)
-      {
-        VesselRing &r = rings[k];
-        r.wall.assign(wall_layers + 1, std::vector<Point<3>>(n_t));
-        for (unsigned int j = 0; j < n_t; ++j)
-          {
-            const Tensor<1, 3> m =
-              o_pos[std::min(k + 1, n_s)][j] - o_pos[k == 0 ? 0 : k - 1][j];
-            const Tensor<1, 3> ct =
-              o_pos[k][(j + 1) % n_t] - o_pos[k][(j + n_t - 1) % n_t];
-            Tensor<1, 3> nu = cross_product_3d(ct, m);
-            nu /= nu.norm();
-            if (nu * dir[k][j] < 0.)
-              nu = -nu;
-            AssertThrow(
-              nu * dir[k][j] > 0.3,
-              ExcMessage(
-                context + ": the outer-wall surface '" + outer_file +
-                "' is inclined by more than 72 deg against the cross-section "
-                "at s = " +
-                fmt(cl.arc_length(k) + end_inset) + " mm, ray at " +
-                fmt(360. * j / n_t) +
-                " deg; smooth the surface or the "
-                "centreline there."));
-            // Wall inner node in the ring plane, at normal distance t from the
-            // (locally planar) outer surface; the layers along nu from there.
-            const double   cos_a = nu * dir[k][j];
-            const Point<3> w =
-              o_pos[k][j] - (wall_thickness / cos_a) * dir[k][j];
-            for (unsigned int l = 0; l <= wall_layers; ++l)
-              r.wall[l][j] = w + (wall_thickness * l / wall_layers) * nu;
-            const double r_w = (w - cl.get_points()[k]) * dir[k][j];
-            AssertThrow(r_w > ilt_end_thickness,
-                        ExcMessage(
-                          context + ": 'Wall thickness' (" +
-                          fmt(wall_thickness) + " mm) leaves no lumen at s = " +
-                          fmt(cl.arc_length(k) + end_inset) + " mm, ray at " +
-                          fmt(360. * j / n_t) + " deg."));
-            sep_max[k] = std::max(sep_max[k], r_w - r_lumen[k][j]);
-          }
-        r.has_ilt = sep_max[k] > ilt_min_thickness;
-      }
+      for (unsigned int j = 0; j < n_t; ++j)
+        {
+          const Point<3> &c   = cl.get_points()[k];
+          const double    r_w = wall_offset_on_ray(
+            outer_rays,
+            c,
+            dir[k][j],
+            r_outer[k][j],
+            wall_thickness,
+            [&](const std::string &why) {
+              return context + ": " + why + at(k, j) + " (outer-wall surface '" +
+                     outer_file + "').";
+            });
+          AssertThrow(r_w > ilt_end_thickness,
+                      ExcMessage(context + ": 'Wall thickness' (" +
+                                 fmt(wall_thickness) + " mm) leaves no lumen" +
+                                 at(k, j) + "."));
+          w_pos[k][j] = c + r_w * dir[k][j];
+          sep_max[k]  = std::max(sep_max[k], r_w - r_lumen[k][j]);
+        }
+    std::vector<VesselRing> rings(n_s + 1);
+    offset_wall_layers(
+      w_pos,
+      dir,
+      wall_thickness,
+      wall_layers,
+      [&](const unsigned int k) {
+        return context + ": the outer-wall surface '" + outer_file +
+               "' is inclined by more than 72 deg against the cross-section "
+               "at s = " +
+               fmt(cl.arc_length(k) + end_inset) +
+               " mm; smooth the surface or the centreline there.";
+      },
+      rings);
+    for (unsigned int k = 0; k <= n_s; ++k)
+      rings[k].has_ilt = sep_max[k] > ilt_min_thickness;
     for (unsigned int k = 0; k <= n_s; ++k)
       if (rings[k].has_ilt && !(k > 0 && sep_max[k - 1] > ilt_min_thickness) &&
           !(k < n_s && sep_max[k + 1] > ilt_min_thickness))
@@ -511,6 +705,20 @@ namespace evar
         auto field =
           std::make_shared<ImageHounsfieldField>(volume_file,
                                                  "Hounsfield volume file");
+        const ScalarImage &img      = field->image();
+        const double       e_volume = std::max(
+          {img.upper()[0] - img.origin[0], img.upper()[1] - img.origin[1],
+           img.upper()[2] - img.origin[2]});
+        const double e_vessel = extent(geo.mesh.vertices);
+        double            f    = 1.;
+        const std::string unit = likely_unit(e_volume / e_vessel, 1. / 3., 3., f);
+        const std::string units_hint =
+          (e_volume < e_vessel / 3. || e_volume > 3. * e_vessel) && !unit.empty() ?
+            " Mismatched units? The volume spans " + fmt(e_volume) +
+              " file units, the vessel " + fmt(e_vessel) +
+              " mm: the volume's origin and spacing look like they are in " +
+              unit + " (scale them by " + fmt(f) + " to mm)." :
+            std::string();
         for (const Point<3> &v : geo.mesh.vertices)
           if (!field->covers(v))
             {
@@ -525,7 +733,8 @@ namespace evar
                   " mm) does not cover the vessel: the mesh vertex " + fmt(v) +
                   " near s = " + fmt(s) +
                   " mm lies outside. Export a volume that contains the "
-                  "whole vessel, in the frame of the surfaces."));
+                  "whole vessel, in the frame of the surfaces." +
+                  units_hint));
             }
         geo.hounsfield = field;
       }

@@ -35,15 +35,16 @@ namespace evar
    * radius').
    *
    * Wall: constant thickness t = 'Wall thickness' inward from the outer
-   * surface, measured along its discrete normal nu at the ray crossing O
-   * (central differences of the crossings of the neighbouring rays and
-   * rings). The wall inner node W lies on the ray, in the ring plane, at
-   * normal distance t from the outer surface's tangent plane at O:
-   * W = O - t / (nu . e) e (e the ray direction); the wall layers lie along
-   * nu from W, W + (t l / 'Wall layers') nu, as the synthetic AAA offsets
-   * its wall outward from the in-plane W (so where the wall is inclined
-   * against the cross-section the abluminal nodes leave the ring plane,
-   * staying on the outer surface to first order).
+   * surface, as its offset surface: the wall inner node W is the point of
+   * the ray, inward from the outer crossing, whose distance from the outer
+   * triangle surface (closest point, SurfaceRayCaster::closest_point()) is
+   * t; the wall layers lie along nu, the unit vector from W to its closest
+   * point O on the outer surface, W + (t l / 'Wall layers') nu, so the
+   * abluminal node is O, on the outer surface. This is the synthetic AAA's
+   * construction (the wall along the normal of the luminal surface W, which
+   * is normal to the offset surface at O) read from the other side, and what
+   * mesh_statistics measures (the distance of each abluminal node from the
+   * luminal faces).
    *
    * ILT: a ring has ILT where the lumen crossing L lies inside W (both on
    * the ray) by more

@@ -2,6 +2,7 @@
 #include <deal.II/base/quadrature_lib.h>
 
 #include <modules/core/geometry_ids.h>
+#include <modules/geometry/input_files.h>
 #include <modules/geometry/ring_mesh.h>
 #include <modules/geometry/synthetic_aaa.h>
 
@@ -99,13 +100,6 @@ namespace evar
       return (gen() >> 11) * (1.0 / 9007199254740992.0);
     }
 
-    std::string
-    fmt(const double x)
-    {
-      std::ostringstream s;
-      s << x;
-      return s.str();
-    }
 
     /** Trilinear map and its Jacobian determinant on a lexicographic hex. */
     Point<3>
@@ -497,34 +491,23 @@ namespace evar
                         sec[k].wall_inner_radius * w_dir[k][j];
         }
     std::vector<VesselRing> rings(n_s + 1);
+    offset_wall_layers(w_pos, w_dir, wall_thickness, wall_layers,
+                       [&](const unsigned int k) {
+                         return "Synthetic AAA: the wall is inclined by more than 72 deg "
+                                "against the cross-section at s = " + fmt(s[k]) +
+                                " mm; lengthen 'Proximal transition length' / 'Distal "
+                                "transition length' or the bend lengths.";
+                       },
+                       rings);
     for (unsigned int k = 0; k <= n_s; ++k)
       {
-        const Point<3> c = points[k];
         const Section &q = sec[k];
-        VesselRing &   r = rings[k];
-        r.has_ilt        = q.has_ilt;
-        r.wall.assign(wall_layers + 1, std::vector<Point<3>>(n_t));
+        rings[k].has_ilt = q.has_ilt;
         if (q.has_ilt)
-          r.lumen.resize(n_t);
-        for (unsigned int j = 0; j < n_t; ++j)
           {
-            const Tensor<1, 3> dir = w_dir[k][j];
-            const Point<3>     w   = w_pos[k][j];
-            const Tensor<1, 3> m   = w_pos[std::min(k + 1, n_s)][j] - w_pos[k == 0 ? 0 : k - 1][j];
-            const Tensor<1, 3> ct  = w_pos[k][(j + 1) % n_t] - w_pos[k][(j + n_t - 1) % n_t];
-            Tensor<1, 3>       nu  = cross_product_3d(ct, m);
-            nu /= nu.norm();
-            if (nu * dir < 0.)
-              nu = -nu;
-            AssertThrow(nu * dir > 0.3,
-                        ExcMessage("Synthetic AAA: the wall is inclined by more than 72 deg "
-                                   "against the cross-section at s = " + fmt(s[k]) +
-                                   " mm; lengthen 'Proximal transition length' / 'Distal "
-                                   "transition length' or the bend lengths."));
-            for (unsigned int l = 0; l <= wall_layers; ++l)
-              r.wall[l][j] = w + (wall_thickness * l / wall_layers) * nu;
-            if (q.has_ilt)
-              r.lumen[j] = c + q.lumen_radius * dir;
+            rings[k].lumen.resize(n_t);
+            for (unsigned int j = 0; j < n_t; ++j)
+              rings[k].lumen[j] = points[k] + q.lumen_radius * w_dir[k][j];
           }
       }
     return rings;

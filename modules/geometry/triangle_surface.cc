@@ -374,4 +374,90 @@ namespace evar
         merged.push_back(h);
     return merged;
   }
+
+  namespace
+  {
+    /** Closest point of the triangle (a, b, c) to p (Ericson, Real-Time
+     * Collision Detection, 5.1.5: Voronoi regions of corners, edges, face). */
+    Point<3>
+    closest_on_triangle(const Point<3> &p,
+                        const Point<3> &a,
+                        const Point<3> &b,
+                        const Point<3> &c)
+    {
+      const Tensor<1, 3> ab = b - a, ac = c - a, ap = p - a;
+      const double       d1 = ab * ap, d2 = ac * ap;
+      if (d1 <= 0. && d2 <= 0.)
+        return a;
+      const Tensor<1, 3> bp = p - b;
+      const double       d3 = ab * bp, d4 = ac * bp;
+      if (d3 >= 0. && d4 <= d3)
+        return b;
+      const double vc = d1 * d4 - d3 * d2;
+      if (vc <= 0. && d1 >= 0. && d3 <= 0.)
+        return a + (d1 / (d1 - d3)) * ab;
+      const Tensor<1, 3> cp = p - c;
+      const double       d5 = ab * cp, d6 = ac * cp;
+      if (d6 >= 0. && d5 <= d6)
+        return c;
+      const double vb = d5 * d2 - d1 * d6;
+      if (vb <= 0. && d2 >= 0. && d6 <= 0.)
+        return a + (d2 / (d2 - d6)) * ac;
+      const double va = d3 * d6 - d5 * d4;
+      if (va <= 0. && d4 - d3 >= 0. && d5 - d6 >= 0.)
+        return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+      const double denom = 1. / (va + vb + vc);
+      return a + (vb * denom) * ab + (vc * denom) * ac;
+    }
+  } // namespace
+
+  Point<3>
+  SurfaceRayCaster::closest_point(const Point<3> &p) const
+  {
+    AssertThrow(!nodes.empty(),
+                ExcMessage("closest_point() on a surface without triangles."));
+    const auto box_distance2 = [&](const Node &node) {
+      double d2 = 0.;
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          const double e = std::max({node.lower[d] - p[d], 0., p[d] - node.upper[d]});
+          d2 += e * e;
+        }
+      return d2;
+    };
+    Point<3>                  best;
+    double                    best2 = std::numeric_limits<double>::max();
+    std::vector<unsigned int> stack{0};
+    while (!stack.empty())
+      {
+        const Node &node = nodes[stack.back()];
+        stack.pop_back();
+        if (box_distance2(node) >= best2)
+          continue;
+        if (node.count == 0)
+          {
+            // Nearer child last, so it is searched first.
+            const bool left_nearer =
+              box_distance2(nodes[node.left]) < box_distance2(nodes[node.right]);
+            stack.push_back(left_nearer ? node.right : node.left);
+            stack.push_back(left_nearer ? node.left : node.right);
+            continue;
+          }
+        for (unsigned int i = node.first; i < node.first + node.count; ++i)
+          {
+            const auto    &t = surf.triangles[order[i]];
+            const Point<3> q = closest_on_triangle(p,
+                                                   surf.vertices[t[0]],
+                                                   surf.vertices[t[1]],
+                                                   surf.vertices[t[2]]);
+            const double   d2 = (q - p).norm_square();
+            if (d2 < best2)
+              {
+                best2 = d2;
+                best  = q;
+              }
+          }
+      }
+    return best;
+  }
 } // namespace evar

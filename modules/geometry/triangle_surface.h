@@ -60,9 +60,9 @@ namespace evar
   surface_topology(const TriangleSurface &surface);
 
   /**
-   * Ray casting on a surface with a bounding volume hierarchy (axis-aligned
-   * boxes, median split, a few triangles per leaf): O(log n) per ray, so
-   * clinical surfaces of 10^5-10^6 triangles are fine.
+   * Ray casting and closest-point queries on a surface with a bounding volume
+   * hierarchy (axis-aligned boxes, median split, a few triangles per leaf):
+   * O(log n) per query, so clinical surfaces of 10^5-10^6 triangles are fine.
    */
   class SurfaceRayCaster
   {
@@ -79,6 +79,14 @@ namespace evar
     intersections(const Point<3>     &origin,
                   const Tensor<1, 3> &direction,
                   const double        t_max) const;
+
+    /**
+     * The point of the surface (a triangle's interior, edge or corner)
+     * closest to @p p; its distance from @p p is the unsigned distance field
+     * of the surface at @p p.
+     */
+    Point<3>
+    closest_point(const Point<3> &p) const;
 
     const TriangleSurface &
     surface() const

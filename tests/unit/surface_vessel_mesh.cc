@@ -185,15 +185,15 @@ TEST(SurfaceVessel, RoundTripMatchesTheSyntheticModel)
         << row << ": synthetic " << a << ", rebuilt " << b;
     }
   {
-    // The thinnest spot: on the inner side of the neck bend, where the wall
-    // is inclined and curved, the offset from the tangent plane of the
-    // outer surface (5 mm central differences at 2.5 mm rings) is first
-    // order only; 15 % there, the mean above is within 2 %.
+    // The thinnest spot (the inner side of the neck bend, where the wall is
+    // inclined and curved): both walls are offsets along the normal (the
+    // synthetic one outward from its luminal surface, the rebuilt one inward
+    // from the outer surface, by closest points), measured the same way.
     const double a = synthetic.stats.get("wall_thickness_min_mm"),
                  b = rebuilt.stats.get("wall_thickness_min_mm");
     std::cout << "wall_thickness_min_mm," << a << ',' << b << ','
               << 100. * rel(b, a) << '\n';
-    EXPECT_LT(rel(b, a), 0.15);
+    EXPECT_LT(rel(b, a), 0.02);
   }
   {
     const double a = synthetic.stats.get("calc_volume_fraction"),
@@ -429,4 +429,123 @@ TEST(SurfaceVessel, VolumeIsTrilinear)
       EXPECT_TRUE(f.covers(x));
       EXPECT_FALSE(f.covers(Point<3>(1.1, 3., 1.)));
     }
+}
+
+namespace
+{
+  /** @p surface with every vertex scaled by @p f about the origin. */
+  void
+  write_scaled_stl(const std::string &from, const std::string &to, const double f)
+  {
+    TriangleSurface s = read_stl(from, "test");
+    for (Point<3> &v : s.vertices)
+      v *= f;
+    write_stl(s, to);
+  }
+
+  /** The message of building the demo vessel from @p overrides. */
+  std::string
+  build_message(const std::map<std::string, std::string> &overrides)
+  {
+    return message_of([&] {
+      mesh_testing::make_builder(mesh_testing::preset("demo"), overrides).build();
+    });
+  }
+} // namespace
+
+TEST(SurfaceVessel, SurfacesInMetres)
+{
+  // A vessel 22.5 mm wide written in metres (0.0225) against a centreline in
+  // mm: refused before any ray is cast, naming the file and the unit.
+  const std::string dir = exported("plain", VesselExportOptions());
+  const std::string bad = export_dir("metres");
+  std::filesystem::create_directories(bad);
+  write_scaled_stl(dir + "/lumen.stl", bad + "/lumen.stl", 1e-3);
+  write_scaled_stl(dir + "/outer.stl", bad + "/outer.stl", 1e-3);
+  auto overrides                                 = surface_overrides(dir);
+  overrides["Surface vessel/Lumen surface file"] = bad + "/lumen.stl";
+  overrides["Surface vessel/Outer surface file"] = bad + "/outer.stl";
+  const std::string msg                          = build_message(overrides);
+  EXPECT_NE(msg.find("mismatched units"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(bad + "/lumen.stl"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Lumen surface file"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("in metres"), std::string::npos) << msg;
+}
+
+TEST(SurfaceVessel, CentrelineInOtherUnits)
+{
+  // The surfaces in mm, the centreline in metres or centimetres.
+  const std::string dir = exported("plain", VesselExportOptions());
+  const std::string bad = export_dir("centreline_units");
+  std::filesystem::create_directories(bad);
+  const Centreline c = Centreline::read_csv(dir + "/centreline.csv");
+  for (const auto &[f, unit] :
+       {std::make_pair(1e-3, "metres"), std::make_pair(0.1, "centimetres")})
+    {
+      std::vector<Point<3>> p = c.get_points();
+      for (Point<3> &x : p)
+        x *= f;
+      const std::string file = bad + "/centreline_" + unit + ".csv";
+      Centreline(p).write_csv(file);
+      auto overrides                              = surface_overrides(dir);
+      overrides["Surface vessel/Centreline file"] = file;
+      const std::string msg                       = build_message(overrides);
+      EXPECT_NE(msg.find("mismatched units"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(file), std::string::npos) << msg;
+      EXPECT_NE(msg.find(std::string("centreline looks like it is in ") + unit),
+                std::string::npos)
+        << msg;
+    }
+  // The surfaces in centimetres (2.25 wide: a plausible width on its own),
+  // the centreline in mm: the surfaces are named.
+  write_scaled_stl(dir + "/lumen.stl", bad + "/lumen.stl", 0.1);
+  write_scaled_stl(dir + "/outer.stl", bad + "/outer.stl", 0.1);
+  auto overrides                                 = surface_overrides(dir);
+  overrides["Surface vessel/Lumen surface file"] = bad + "/lumen.stl";
+  overrides["Surface vessel/Outer surface file"] = bad + "/outer.stl";
+  const std::string msg                          = build_message(overrides);
+  EXPECT_NE(msg.find("mismatched units"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(bad + "/outer.stl"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("surfaces look like they are in centimetres"), std::string::npos)
+    << msg;
+}
+
+TEST(SurfaceVessel, VolumeInMetres)
+{
+  const std::string dir = exported("plain", VesselExportOptions());
+  const std::string bad = export_dir("volume_metres");
+  std::filesystem::create_directories(bad);
+  ScalarImage img = read_vtk_structured_points(dir + "/hounsfield.vtk", "test");
+  for (unsigned int d = 0; d < 3; ++d)
+    {
+      img.origin[d] *= 1e-3;
+      img.spacing[d] *= 1e-3;
+    }
+  write_vtk_structured_points(img, bad + "/hounsfield.vtk");
+  auto overrides                                     = surface_overrides(dir);
+  overrides["Surface vessel/Hounsfield volume file"] = bad + "/hounsfield.vtk";
+  const std::string msg                              = build_message(overrides);
+  EXPECT_NE(msg.find("does not cover the vessel"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(bad + "/hounsfield.vtk"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Mismatched units"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("in metres"), std::string::npos) << msg;
+}
+
+TEST(SurfaceVessel, VolumeInAnotherFormat)
+{
+  // VTK XML image data (it may carry a Direction the legacy format cannot):
+  // refused with what to do, not read as something else.
+  const std::string dir = export_dir("image");
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream out(dir + "/volume.vti");
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"0.1\">\n"
+           "<ImageData WholeExtent=\"0 1 0 1 0 1\" Origin=\"0 0 0\" Spacing=\"1 1 1\" "
+           "Direction=\"0 -1 0 1 0 0 0 0 1\">\n</ImageData>\n</VTKFile>\n";
+  }
+  const std::string msg = message_of(
+    [&] { ImageHounsfieldField f(dir + "/volume.vti", "Hounsfield volume file"); });
+  EXPECT_NE(msg.find(dir + "/volume.vti"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("VTK XML"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("axis-aligned"), std::string::npos) << msg;
 }
