@@ -198,3 +198,13 @@ set_tests_properties(fatal_error_on_some_ranks PROPERTIES LABELS "regression;mpi
 add_test(NAME tangent_check
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tangent_check_test.sh $<TARGET_FILE:evar> ${CMAKE_SOURCE_DIR})
 set_tests_properties(tangent_check PROPERTIES LABELS "regression" TIMEOUT 600)
+
+# Vessels from surfaces (issue 16): the MULF prestress of the vessel rebuilt
+# from the synthetic model's own files against the synthetic model's
+# (tests/patient/surface_vessel_prestress.cc; coarse, 2 ranks).
+evar_add_gtest_executable(${CMAKE_CURRENT_SOURCE_DIR}/patient/surface_vessel_prestress.cc)
+add_test(NAME surface_vessel_prestress.mpirun=2
+  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:surface_vessel_prestress>
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+set_tests_properties(surface_vessel_prestress.mpirun=2 PROPERTIES LABELS "mpi;patient"
+  ENVIRONMENT "${EVAR_MPI_ENV}" PROCESSORS 2 TIMEOUT 600)
