@@ -317,8 +317,10 @@ namespace evar
         Patterns::FileName(),
         "CT-like volume as legacy VTK STRUCTURED_POINTS (ASCII or BINARY), "
         "values in HU, positions in mm in the frame of the surfaces; sampled by "
-        "trilinear interpolation; it must cover the whole vessel. Empty: "
-        "constant 'Background Hounsfield value'.");
+        "trilinear interpolation; it must cover the whole vessel and be axis "
+        "aligned (the legacy format has no direction matrix: resample an "
+        "oblique CT first, doc/patient.md). Empty: constant 'Background "
+        "Hounsfield value'.");
       prm.declare_entry(
         "Background Hounsfield value",
         "40",

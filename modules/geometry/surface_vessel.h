@@ -38,13 +38,16 @@ namespace evar
    * surface, as its offset surface: the wall inner node W is the point of
    * the ray, inward from the outer crossing, whose distance from the outer
    * triangle surface (closest point, SurfaceRayCaster::closest_point()) is
-   * t; the wall layers lie along nu, the unit vector from W to its closest
-   * point O on the outer surface, W + (t l / 'Wall layers') nu, so the
-   * abluminal node is O, on the outer surface. This is the synthetic AAA's
-   * construction (the wall along the normal of the luminal surface W, which
-   * is normal to the offset surface at O) read from the other side, and what
-   * mesh_statistics measures (the distance of each abluminal node from the
-   * luminal faces).
+   * t (Newton along the ray, safeguarded by bisection). The wall layers lie
+   * along the discrete normal nu of the surface W, W + (t l / 'Wall layers')
+   * nu (offset_wall_layers(), the synthetic AAA's construction: there W is
+   * the analytic luminal surface); the normal of an offset surface is that
+   * of the outer surface at the foot point, so the abluminal nodes lie on
+   * the outer surface up to the discretisation. (The foot points themselves
+   * are not used: where the outer surface is concave as seen from W they
+   * jump between facets under round-off.) Both models are measured the same
+   * way (mesh_statistics: the distance of each abluminal node from the
+   * wall's luminal faces).
    *
    * ILT: a ring has ILT where the lumen crossing L lies inside W (both on
    * the ray) by more
