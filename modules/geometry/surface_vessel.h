@@ -35,15 +35,19 @@ namespace evar
    * radius').
    *
    * Wall: constant thickness t = 'Wall thickness' inward from the outer
-   * surface, measured along its discrete normal nu at the ray crossing O
-   * (central differences of the crossings of the neighbouring rays and
-   * rings). The wall inner node W lies on the ray, in the ring plane, at
-   * normal distance t from the outer surface's tangent plane at O:
-   * W = O - t / (nu . e) e (e the ray direction); the wall layers lie along
-   * nu from W, W + (t l / 'Wall layers') nu, as the synthetic AAA offsets
-   * its wall outward from the in-plane W (so where the wall is inclined
-   * against the cross-section the abluminal nodes leave the ring plane,
-   * staying on the outer surface to first order).
+   * surface, as its offset surface: the wall inner node W is the point of
+   * the ray, inward from the outer crossing, whose distance from the outer
+   * triangle surface (closest point, SurfaceRayCaster::closest_point()) is
+   * t (Newton along the ray, safeguarded by bisection). The wall layers lie
+   * along the discrete normal nu of the surface W, W + (t l / 'Wall layers')
+   * nu (offset_wall_layers(), the synthetic AAA's construction: there W is
+   * the analytic luminal surface); the normal of an offset surface is that
+   * of the outer surface at the foot point, so the abluminal nodes lie on
+   * the outer surface up to the discretisation. (The foot points themselves
+   * are not used: where the outer surface is concave as seen from W they
+   * jump between facets under round-off.) Both models are measured the same
+   * way (mesh_statistics: the distance of each abluminal node from the
+   * wall's luminal faces).
    *
    * ILT: a ring has ILT where the lumen crossing L lies inside W (both on
    * the ray) by more
