@@ -1,5 +1,7 @@
 // evar: staged quasi-static finite-strain solve driven by a parameter file.
 //   evar case.prm                 run the case
+//   evar case.prm --restart DIR   continue the run from the checkpoint DIR
+//                                 (or the newest checkpoint in DIR)
 //   evar --parse-only case.prm    read and check the parameters, then stop
 //   evar --check case.prm [...]   also build the mesh, bodies, dofs and
 //                                 observers, then stop without solving
@@ -27,6 +29,9 @@ namespace
   {
     std::cout << "Usage: evar [--parse-only | --check | --print-parameters] [case.prm]\n"
                  "  case.prm              run the case (MPI: mpirun -np N evar case.prm)\n"
+                 "  case.prm --restart DIR\n"
+                 "                        continue from the checkpoint DIR (or the newest checkpoint_<N>\n"
+                 "                        in DIR, e.g. the 'Checkpoint/Directory'), on any number of ranks\n"
                  "  --parse-only case.prm check the parameter file and stop\n"
                  "  --check case.prm [more.prm ...]\n"
                  "                        check the parameters and the input files, build the\n"
@@ -35,7 +40,8 @@ namespace
                  "                        ('ok' or the error), exit 1 if any is bad (one rank)\n"
                  "  --print-parameters [case.prm]\n"
                  "                        print all parameters, defaults and documentation\n"
-                 "Output goes to the case's 'Output directory' (solution.pvd, history.csv).\n";
+                 "Output goes to the case's 'Output directory' (solution.pvd, history.csv).\n"
+                 "Exit codes: 0 done, 1 error, 3 stopped by SIGTERM/SIGINT after writing a checkpoint.\n";
   }
 
   /**
@@ -141,9 +147,27 @@ main(int argc, char **argv)
                       ExcMessage("--check with several parameter files runs on one MPI rank."));
           return check_each(std::vector<std::string>(args.begin() + 1, args.end()));
         }
+      // evar case.prm [--restart DIR]
+      std::string restart;
+      for (auto it = args.begin(); it != args.end();)
+        if (*it == "--restart")
+          {
+            AssertThrow(it + 1 != args.end(), ExcMessage("--restart needs a checkpoint directory."));
+            restart = *(it + 1);
+            it      = args.erase(it, it + 2);
+          }
+        else
+          ++it;
       AssertThrow(args.size() == 1, ExcMessage("Give exactly one parameter file (see --help)."));
       sim = std::make_unique<evar::Simulation>(MPI_COMM_WORLD, args[0]);
+      if (!restart.empty())
+        sim->restart_from(restart);
       sim->run();
+    }
+  catch (const evar::StopRequested &)
+    {
+      // Every rank together, after the checkpoint (Simulation::run()); the message is printed.
+      return evar::stop_exit_code;
     }
   catch (const ExceptionBase &e)
     {

@@ -4,6 +4,7 @@
 #include <Sacado.hpp>
 #include <contact/mortar_coupling.h>
 #include <contact/mortar_segment.h>
+#include <modules/core/checkpoint.h>
 #include <modules/core/geometry_ids.h>
 #include <modules/core/parameter_tools.h>
 
@@ -400,7 +401,7 @@ namespace evar
     bool
     MortarCoupling::prepare(const SolidSystem<3> &system, const AffineConstraints<double> &constraints)
     {
-      if (!initialized)
+      if (!initialized && !keep_committed_offset)
         {
           TrilinosWrappers::MPI::Vector offset(system.locally_owned_dofs, system.mpi_communicator);
           offset = system.reference_shift;
@@ -441,13 +442,15 @@ namespace evar
         {
           if (!initialized)
             setup_tying();
-          initialized = true;
+          initialized           = true;
+          keep_committed_offset = false;
           // Pairs are fixed; they change only if a master face is missing.
           const bool changed = pairs != previous_pairs;
           previous_pairs     = pairs;
           return changed;
         }
-      initialized = true;
+      initialized           = true;
+      keep_committed_offset = false;
 
       // R-tree of the master faces' search boxes, queried by each slave face.
       std::vector<std::pair<BoundingBox<3>, unsigned int>> leaves;
@@ -898,6 +901,43 @@ namespace evar
       h.compress(VectorOperation::insert);
       history.reinit(system.locally_owned_dofs, system.locally_relevant_dofs, comm);
       history = h;
+    }
+
+    void
+    MortarCoupling::save_checkpoint(CheckpointOut &out) const
+    {
+      out.write(initialized);
+      for (const auto *v : {&committed_offset, &history})
+        {
+          const bool present = v->size() > 0;
+          out.write(present);
+          if (present)
+            out.write_vector(*v);
+        }
+    }
+
+    void
+    MortarCoupling::load_checkpoint(CheckpointIn &in)
+    {
+      // Set up in the checkpoint's run: if not yet here (a contact switched
+      // on inside a stage, which a restart does not replay), the next
+      // prepare() collects the slave faces but keeps the committed offset.
+      // A tying's pairs are set up from the state of its first prepare(), a
+      // stage start, which the restart replays.
+      const bool was_initialized = in.read<bool>();
+      AssertThrow(!was_initialized || initialized || type == Type::contact,
+                  ExcMessage("Coupling '" + name + "': a mortar tying first switched on inside a stage cannot be "
+                             "restarted (its pairs depend on the state at that moment)."));
+      for (auto *v : {&committed_offset, &history})
+        {
+          const bool present = in.read<bool>();
+          v->clear();
+          if (present)
+            in.read_vector(*v); // ghosted: owned and locally relevant dofs
+        }
+      if (!was_initialized)
+        initialized = false;
+      keep_committed_offset = was_initialized && !initialized;
     }
 
     void

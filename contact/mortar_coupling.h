@@ -146,6 +146,11 @@ namespace evar
                TrilinosWrappers::MPI::Vector &  residual) override;
       void
       commit_step(const SolidSystem<3> &system) override;
+      /** The history: whether set up, the committed offset X_mesh -> x and the friction traction t_old. */
+      void
+      save_checkpoint(CheckpointOut &out) const override;
+      void
+      load_checkpoint(CheckpointIn &in) override;
       std::string
       report(const SolidSystem<3> &system) const override;
       /** contact: '<name>_traction' (vector) and '<name>_gap', '_pressure', '_slip'. */
@@ -226,6 +231,8 @@ namespace evar
       setup_tying();
 
       bool                                              initialized = false;
+      /** Restored from a checkpoint before this process set the coupling up (load_checkpoint()). */
+      bool                                              keep_committed_offset = false;
       std::vector<std::pair<typename DoFHandler<3>::active_cell_iterator, unsigned int>> slave_cells;
       std::vector<SurfaceFace>                          slave_faces;
       std::vector<SurfaceFace>                          master_faces; // near this rank's slave faces

@@ -4,6 +4,7 @@
 evar_add_library(modules
   core/atomic_file.cc
   core/boundary_load.cc
+  core/checkpoint.cc
   core/cell_kernel.cc
   core/dirichlet_conditions.cc
   core/fatal_error.cc
@@ -44,6 +45,7 @@ evar_add_library(modules
   solver/prestress_stage.cc
   solver/results_observer.cc
   solver/simulation.cc
+  solver/simulation_checkpoint.cc
   solver/solution_observer.cc
   solver/stent_graft_rings_observer.cc
   solver/vessel_slices_observer.cc

@@ -1,5 +1,6 @@
 #include <deal.II/base/mpi.h>
 
+#include <modules/core/checkpoint.h>
 #include <modules/core/geometry_ids.h>
 #include <modules/core/parameter_tools.h>
 #include <morphing/placement_stage.h>
@@ -144,6 +145,20 @@ namespace evar
       const auto &s = std::any_cast<const std::pair<Morpher::State, Morpher::State> &>(state);
       stent_morphing->morpher().restore(s.first);
       graft_morphing->morpher().restore(s.second);
+    }
+
+    void
+    save_checkpoint(CheckpointOut &out) const override
+    {
+      write_morpher_state(out, stent_morphing->morpher().state());
+      write_morpher_state(out, graft_morphing->morpher().state());
+    }
+
+    void
+    load_checkpoint(CheckpointIn &in) override
+    {
+      stent_morphing->morpher().restore(read_morpher_state(in));
+      graft_morphing->morpher().restore(read_morpher_state(in));
     }
 
     void

@@ -1,5 +1,6 @@
 #include <deal.II/base/mpi.h>
 
+#include <modules/core/checkpoint.h>
 #include <modules/core/parameter_tools.h>
 #include <morphing/curve_frames.h>
 #include <morphing/placement_stage.h>
@@ -124,6 +125,20 @@ namespace evar
     {
       std::tie(xi_done, reactions) =
         std::any_cast<std::pair<double, std::map<types::global_dof_index, double>>>(state);
+    }
+
+    void
+    save_checkpoint(CheckpointOut &out) const override
+    {
+      out.write(xi_done);
+      out.write_dof_map(reactions);
+    }
+
+    void
+    load_checkpoint(CheckpointIn &in) override
+    {
+      in.read(xi_done);
+      in.read_dof_map(reactions);
     }
 
     std::vector<types::global_dof_index>

@@ -2,6 +2,7 @@
 #include <deal.II/base/patterns.h>
 #include <deal.II/base/utilities.h>
 
+#include <modules/core/checkpoint.h>
 #include <morphing/morpher.h>
 
 #include <algorithm>
@@ -387,5 +388,25 @@ namespace evar
       if (!released_[coordinates_[i].curve_point])
         result.emplace_back(ids_[i], target_position(ids_[i]));
     return result;
+  }
+
+  void
+  write_morpher_state(CheckpointOut &out, const Morpher::State &state)
+  {
+    out.write(state.xi);
+    out.write(state.first_frame.tangent);
+    out.write(state.first_frame.normal);
+    out.write(state.first_frame.binormal);
+  }
+
+  Morpher::State
+  read_morpher_state(CheckpointIn &in)
+  {
+    Morpher::State s;
+    in.read(s.xi);
+    in.read(s.first_frame.tangent);
+    in.read(s.first_frame.normal);
+    in.read(s.first_frame.binormal);
+    return s;
   }
 } // namespace evar

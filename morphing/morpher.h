@@ -301,4 +301,14 @@ namespace evar
     SelfIntersectionGuardResult guard_result_;
     SelfIntersectionGuardResult target_guard_result_;
   };
+
+  class CheckpointOut;
+  class CheckpointIn;
+
+  /** A Morpher::State into a checkpoint (xi and the first frame). */
+  void
+  write_morpher_state(CheckpointOut &out, const Morpher::State &state);
+
+  Morpher::State
+  read_morpher_state(CheckpointIn &in);
 } // namespace evar

@@ -1,5 +1,6 @@
 #include <deal.II/base/mpi.h>
 
+#include <modules/core/checkpoint.h>
 #include <modules/core/geometry_ids.h>
 #include <modules/core/parameter_tools.h>
 #include <morphing/curve_frames.h>
@@ -244,6 +245,25 @@ namespace evar
       for (const auto &c : contact_names)
         set_coupling_active(c, false);
     contact_on = s.contact_on;
+  }
+
+  void
+  PlacementStage::save_checkpoint(CheckpointOut &out) const
+  {
+    write_morpher_state(out, morphing->morpher().state());
+    for (const auto &bf : bend_free)
+      write_morpher_state(out, bf.second.morphing->morpher().state());
+    out.write(contact_on);
+  }
+
+  void
+  PlacementStage::load_checkpoint(CheckpointIn &in)
+  {
+    // The couplings' active flags are the system's (restored with it).
+    morphing->morpher().restore(read_morpher_state(in));
+    for (auto &bf : bend_free)
+      bf.second.morphing->morpher().restore(read_morpher_state(in));
+    in.read(contact_on);
   }
 
   void

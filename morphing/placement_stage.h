@@ -74,6 +74,12 @@ namespace evar
     restore_state(const std::any &state) override;
 
     void
+    save_checkpoint(CheckpointOut &out) const override;
+
+    void
+    load_checkpoint(CheckpointIn &in) override;
+
+    void
     before_step(const double xi) override;
 
     void

@@ -1,5 +1,6 @@
 #include <deal.II/base/utilities.h>
 
+#include <modules/core/checkpoint.h>
 #include <modules/core/parameter_tools.h>
 #include <morphing/predeformation_stage.h>
 #include <morphing/curve_frames.h>
@@ -114,6 +115,20 @@ namespace evar
     const auto &saved = std::any_cast<const std::pair<Morpher::State, double> &>(state);
     morphing->morpher().restore(saved.first);
     xi_done = saved.second;
+  }
+
+  void
+  PredeformationStage::save_checkpoint(CheckpointOut &out) const
+  {
+    write_morpher_state(out, morphing->morpher().state());
+    out.write(xi_done);
+  }
+
+  void
+  PredeformationStage::load_checkpoint(CheckpointIn &in)
+  {
+    morphing->morpher().restore(read_morpher_state(in));
+    in.read(xi_done);
   }
 
   void

@@ -39,6 +39,12 @@ namespace evar
     restore_state(const std::any &state) override;
 
     void
+    save_checkpoint(CheckpointOut &out) const override;
+
+    void
+    load_checkpoint(CheckpointIn &in) override;
+
+    void
     before_step(const double xi) override;
 
     /** D (mm) and D_Pre (mm) of the stage (after start()). */

@@ -19,6 +19,8 @@
 
 namespace evar
 {
+  class CheckpointOut;
+  class CheckpointIn;
   using namespace dealii;
 
   template <int dim>
@@ -126,6 +128,25 @@ namespace evar
     restore_state(const std::any &state)
     {
       (void)state;
+    }
+
+    /**
+     * The same state on disk, for a checkpoint (doc/architecture.md,
+     * "Checkpoint and restart"): write it with @p out (values every rank
+     * holds alike with write(), per-cell values with write_cell_map(),
+     * values at owned dofs with write_dof_map()/write_vector()) and read it
+     * back in the same order in load_checkpoint(). Default: nothing.
+     */
+    virtual void
+    save_checkpoint(CheckpointOut &out) const
+    {
+      (void)out;
+    }
+
+    virtual void
+    load_checkpoint(CheckpointIn &in)
+    {
+      (void)in;
     }
 
     /** One line for the screen after a converged step (may be empty). Collective. */

@@ -71,7 +71,7 @@ namespace evar
     const std::string directory;
     const std::string base_name;
 
-  private:
+    /** The steps written so far (a checkpoint keeps them so that the .pvd files continue). */
     std::vector<std::pair<double, std::string>>                        records;
     std::map<std::string, std::vector<std::pair<double, std::string>>> series_records;
   };

@@ -5,6 +5,7 @@
 #include <deal.II/fe/mapping_q1.h>
 #include <deal.II/lac/sparsity_tools.h>
 
+#include <modules/core/checkpoint.h>
 #include <modules/core/solid_system.h>
 
 #include <algorithm>
@@ -207,6 +208,77 @@ namespace evar
       b.second.kernel->restore_state(s.kernel_states.at(b.first));
     for (unsigned int i = 0; i < couplings.size(); ++i)
       couplings[i]->restore_state(s.coupling_states.at(i));
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::save_checkpoint(CheckpointOut &out) const
+  {
+    out.write_vector(solution);
+    out.write_vector(reference_shift);
+    out.write_vector(prestress_displacement);
+    std::map<CellId, std::vector<Tensor<2, dim>>> F_p;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          auto &f = F_p[cell->id()];
+          for (const auto &state : quadrature_point_states.get_data(cell))
+            f.push_back(state->prestress_deformation_gradient);
+        }
+    out.write_cell_map(F_p);
+    out.write(static_cast<unsigned int>(bodies.size()));
+    for (const auto &b : bodies)
+      {
+        out.write(static_cast<unsigned int>(b.first));
+        b.second.kernel->save_checkpoint(out);
+      }
+    out.write(static_cast<unsigned int>(couplings.size()));
+    for (const auto &c : couplings)
+      {
+        out.write(c->name);
+        out.write(c->active);
+        c->save_checkpoint(out);
+      }
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::load_checkpoint(CheckpointIn &in)
+  {
+    in.read_vector(solution);
+    in.read_vector(reference_shift);
+    in.read_vector(prestress_displacement);
+    std::map<CellId, std::vector<Tensor<2, dim>>> F_p;
+    in.read_cell_map(F_p);
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const auto it = F_p.find(cell->id());
+          AssertThrow(it != F_p.end(), ExcMessage("The checkpoint has no quadrature-point state of cell " +
+                                                  cell->id().to_string() + "."));
+          const auto states = quadrature_point_states.get_data(cell);
+          AssertThrow(it->second.size() == states.size(),
+                      ExcMessage("The checkpoint has another quadrature rule."));
+          for (unsigned int q = 0; q < states.size(); ++q)
+            states[q]->prestress_deformation_gradient = it->second[q];
+        }
+    AssertThrow(in.read<unsigned int>() == bodies.size(), ExcMessage("The checkpoint has other bodies."));
+    for (auto &b : bodies)
+      {
+        AssertThrow(in.read<unsigned int>() == b.first, ExcMessage("The checkpoint has other bodies."));
+        b.second.kernel->load_checkpoint(in);
+      }
+    AssertThrow(in.read<unsigned int>() == couplings.size(), ExcMessage("The checkpoint has other couplings."));
+    for (auto &c : couplings)
+      {
+        AssertThrow(in.read<std::string>() == c->name, ExcMessage("The checkpoint has other couplings."));
+        in.read(c->active);
+        c->load_checkpoint(in);
+      }
+    for (const auto &c : couplings)
+      if (c->active)
+        c->prepare(*this, AffineConstraints<double>());
+    rebuild_pattern();
   }
 
   template <int dim>

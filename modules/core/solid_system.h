@@ -182,6 +182,20 @@ namespace evar
     void
     restore(const Snapshot &snapshot);
 
+    /**
+     * The state a Snapshot holds, to a checkpoint file (per rank, keyed
+     * partition-independently, modules/core/checkpoint.h), and each
+     * coupling's active flag. The mesh, dofs, material fields and boundary
+     * ids are not written: a restart builds them from the parameter file
+     * and replays the stage starts that change them (doc/architecture.md).
+     */
+    void
+    save_checkpoint(CheckpointOut &out) const;
+
+    /** Read what save_checkpoint() wrote (collective); active couplings are prepared again. */
+    void
+    load_checkpoint(CheckpointIn &in);
+
     /** Set u from an owned (non-ghosted) vector and update ghosts. */
     void
     set_solution(const TrilinosWrappers::MPI::Vector &owned_u);

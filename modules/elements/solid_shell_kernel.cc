@@ -6,6 +6,7 @@
 #include <deal.II/grid/cell_id.h>
 #include <deal.II/lac/lapack_full_matrix.h>
 
+#include <modules/core/checkpoint.h>
 #include <modules/core/cell_kernel.h>
 #include <modules/elements/static_condensation.h>
 #include <modules/elements/solid_shell_kernel.h>
@@ -223,6 +224,18 @@ namespace evar
     restore_state(const std::any &state) override
     {
       alphas = std::any_cast<const decltype(alphas) &>(state);
+    }
+
+    void
+    save_checkpoint(CheckpointOut &out) const override
+    {
+      out.write_cell_map(alphas);
+    }
+
+    void
+    load_checkpoint(CheckpointIn &in) override
+    {
+      in.read_cell_map(alphas);
     }
 
     void

@@ -10,6 +10,7 @@
 #include <modules/solver/simulation.h>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -324,6 +325,7 @@ namespace evar
     parse_text_or_file(prm, source, is_text, false);
 
     output.parse_parameters(prm);
+    checkpoint_parameters.parse_parameters(prm, output.directory);
     mesh.parse_parameters(prm);
     dirichlet.parse_parameters(prm);
     linear_solver.parse_parameters(prm);
@@ -422,6 +424,7 @@ namespace evar
   {
     ParameterLists::declare_parameters(prm);
     OutputParameters::declare_parameters(prm);
+    CheckpointParameters::declare_parameters(prm);
     prm.declare_entry("Finite element degree", "1", Patterns::Integer(1, 3),
                       "Polynomial degree of the FE_Q displacement. Range: 1..3.");
     MeshGenerator::declare_parameters(prm);
@@ -741,7 +744,7 @@ namespace evar
   void
   Simulation::converged_step(Stage &stage, StepRecord &r, const double xi)
   {
-    r.wall_time        = wall_timer.wall_time();
+    r.wall_time        = wall_time_offset + wall_timer.wall_time();
     r.max_displacement = solid->max_displacement();
     records.push_back(r);
     solid->commit_couplings();
@@ -766,9 +769,20 @@ namespace evar
     AssertThrow(index == next_stage,
                 ExcMessage("Stages run in order, each once: stage " + std::to_string(index) +
                            " was asked for, stage " + std::to_string(next_stage) + " is next."));
-    ++next_stage;
-    current_stage             = index;
     FatalError::injected_failure(mpi_communicator, "the start of stage '" + stage_list[index]->settings().name + "'");
+    save_stage_start(index);
+    ++next_stage;
+    current_stage = index;
+    begin_stage(index);
+    for (const auto &o : observers)
+      o->stage_start(*stage_list[index]);
+    run_steps(index);
+    finish_stage(index);
+  }
+
+  void
+  Simulation::begin_stage(const unsigned int index)
+  {
     Stage &              stage = *stage_list[index];
     const StageSettings &set   = stage.settings();
     SolidSystem<3> &     s     = *solid;
@@ -798,54 +812,71 @@ namespace evar
     scales                         = ConvergenceScales();
     scales.previous_increment      = carried_increment;
 
-    const double t_begin    = current_time;
-    const double dt_nominal = (set.end_time - t_begin) / set.n_steps;
-    double       dt         = dt_nominal;
-    unsigned int step       = 0;
-    const auto   xi_of      = [&](const double t) { return std::min(1., (t - t_begin) / (set.end_time - t_begin)); };
-
-    pcout << "Stage '" << set.name << "' (" << set.type << "): t = " << t_begin << " -> " << set.end_time << " in "
-          << set.n_steps << " steps" << std::endl;
+    progress          = StageProgress();
+    progress.t_begin  = current_time;
+    progress.dt       = (set.end_time - progress.t_begin) / set.n_steps;
+    pcout << "Stage '" << set.name << "' (" << set.type << "): t = " << progress.t_begin << " -> " << set.end_time
+          << " in " << set.n_steps << " steps" << std::endl;
     stage.start();
-    for (const auto &o : observers)
-      o->stage_start(stage);
-    const double eps      = 1e-12 * std::max(1., std::abs(set.end_time));
-    unsigned int cutbacks = 0;
+  }
+
+  void
+  Simulation::run_steps(const unsigned int index)
+  {
+    Stage &              stage      = *stage_list[index];
+    const StageSettings &set        = stage.settings();
+    SolidSystem<3> &     s          = *solid;
+    const double         t_begin    = progress.t_begin;
+    const double         dt_nominal = (set.end_time - t_begin) / set.n_steps;
+    const auto xi_of = [&](const double t) { return std::min(1., (t - t_begin) / (set.end_time - t_begin)); };
+    const double eps = 1e-12 * std::max(1., std::abs(set.end_time));
     while (current_time < set.end_time - eps)
       {
-        const double t_new   = std::min(current_time + dt, set.end_time);
-        const double xi_new  = (t_new >= set.end_time - eps) ? 1. : xi_of(t_new);
-        const auto   saved   = s.snapshot();
-        const auto   mine    = stage.save_state();
-        pcout << "  step " << step + 1 << "  t = " << t_new << std::endl;
+        const double t_new  = std::min(current_time + progress.dt, set.end_time);
+        const double xi_new = (t_new >= set.end_time - eps) ? 1. : xi_of(t_new);
+        const auto   saved  = s.snapshot();
+        const auto   mine   = stage.save_state();
+        pcout << "  step " << progress.step + 1 << "  t = " << t_new << std::endl;
         try
           {
             stage.before_step(xi_new);
             StepRecord r = solve(stage, t_new, xi_new, xi_new - xi_of(current_time));
             r.stage      = set.name;
-            r.step       = ++step;
-            r.cutbacks   = cutbacks;
+            r.step       = ++progress.step;
+            r.cutbacks   = progress.cutbacks;
             current_time = t_new;
             converged_step(stage, r, xi_new);
-            cutbacks = 0;
-            dt       = std::min(dt_nominal, 2. * dt);
+            progress.cutbacks = 0;
+            progress.dt       = std::min(dt_nominal, 2. * progress.dt);
           }
         catch (const NewtonFailure &failure)
           {
             s.restore(saved);
             stage.restore_state(mine);
-            ++cutbacks;
-            AssertThrow(cutbacks <= newton_parameters.max_cutbacks,
+            ++progress.cutbacks;
+            AssertThrow(progress.cutbacks <= newton_parameters.max_cutbacks,
                         ExcMessage("Stage '" + set.name + "': the step to t = " + std::to_string(t_new) +
                                    " failed: " + failure.what() + ", after " +
                                    std::to_string(newton_parameters.max_cutbacks) + " cutbacks (step " +
-                                   std::to_string(dt) + "). The last converged state (t = " +
+                                   std::to_string(progress.dt) + "). The last converged state (t = " +
                                    std::to_string(current_time) + ") is in '" + output.directory +
                                    "'. Try more steps, a smaller load, or check the boundary conditions."));
-            dt *= 0.5;
-            pcout << "  cutback " << cutbacks << ": " << failure.what() << "; step halved to " << dt << std::endl;
+            progress.dt *= 0.5;
+            pcout << "  cutback " << progress.cutbacks << ": " << failure.what() << "; step halved to "
+                  << progress.dt << std::endl;
+            continue;
           }
+        after_loop_step();
       }
+  }
+
+  void
+  Simulation::finish_stage(const unsigned int index)
+  {
+    Stage &              stage      = *stage_list[index];
+    const StageSettings &set        = stage.settings();
+    SolidSystem<3> &     s          = *solid;
+    const double         dt_nominal = (set.end_time - progress.t_begin) / set.n_steps;
     // A stabilised stage ends with one step without the stabilisation, at the
     // same loads and constraints: the equilibrium the stage ends in (the
     // stabilised steps carry f_s). If it fails, the stage ends in its last
@@ -860,7 +891,7 @@ namespace evar
         for (const auto &r : records)
           if (r.stage == set.name)
             largest = std::max(largest, r.stabilisation_force);
-        const double dxi_nominal = dt_nominal / (set.end_time - t_begin);
+        const double dxi_nominal = dt_nominal / (set.end_time - progress.t_begin);
         for (unsigned int h = 0; h < set.stabilisation_relaxation_steps; ++h)
           {
             if (records.empty() ||
@@ -905,12 +936,56 @@ namespace evar
     for (const auto &o : observers)
       o->stage_end(stage);
     held_targets.clear();
+    bool written = false;
+    if (checkpoint_parameters.at_stage_ends)
+      {
+        write_checkpoint(false);
+        written = true;
+      }
+    stop_if_signalled(written, false);
+  }
+
+  void
+  Simulation::after_loop_step()
+  {
+    ++steps_since_checkpoint;
+    bool written = false;
+    if (checkpoint_parameters.every_steps > 0 && steps_since_checkpoint >= checkpoint_parameters.every_steps)
+      {
+        write_checkpoint(true);
+        written = true;
+      }
+    stop_if_signalled(written, true);
+  }
+
+  void
+  Simulation::stop_if_signalled(const bool written, const bool in_stage)
+  {
+    // Every rank takes part: a signal on any rank stops all of them here.
+    const int signal = Utilities::MPI::max(stop_signal_received(), mpi_communicator);
+    if (signal == 0)
+      return;
+    const std::string dir = written ? last_checkpoint : write_checkpoint(in_stage);
+    const std::string name = signal == SIGTERM ? "SIGTERM" : signal == SIGINT ? "SIGINT" : std::to_string(signal);
+    std::ostringstream where;
+    where << "stage '" << stage_list[current_stage]->settings().name << "', t = " << current_time;
+    pcout << "evar: " << name << " received: stopped after the converged step at " << where.str()
+          << "; continue with: evar <case.prm> --restart " << dir << " (exit code " << stop_exit_code << ")"
+          << std::endl;
+    throw StopRequested("stopped by " + name + "; checkpoint " + dir);
   }
 
   void
   Simulation::run()
   {
     setup();
+    install_stop_signal_handlers();
+    if (resume_in_stage)
+      {
+        resume_in_stage = false;
+        run_steps(current_stage);
+        finish_stage(current_stage);
+      }
     while (next_stage < stage_list.size())
       run_stage(next_stage);
     for (const auto &o : observers)

@@ -13,6 +13,7 @@
 #include <modules/solver/stage.h>
 #include <modules/solver/step_observer.h>
 #include <modules/solver/step_record.h>
+#include <modules/core/checkpoint.h>
 
 #include <functional>
 #include <map>
@@ -61,6 +62,24 @@ namespace evar
   };
 
   /**
+   * Subsection "Checkpoint" (doc/architecture.md, "Checkpoint and restart";
+   * README "Checkpoints and restart").
+   */
+  struct CheckpointParameters
+  {
+    /** Where checkpoint_<NNNNNN>/ go; empty: <Output directory>/checkpoints. */
+    std::string  directory;
+    bool         at_stage_ends = true;
+    unsigned int every_steps   = 0;
+    unsigned int keep          = 2;
+
+    static void
+    declare_parameters(ParameterHandler &prm);
+    void
+    parse_parameters(ParameterHandler &prm, const std::string &output_directory);
+  };
+
+  /**
    * The staged quasi-static finite-strain run: builds mesh, bodies,
    * couplings, stages and step observers from a parameter file and drives
    * the stages (each a Stage plugin) with the NewtonSolver and step cutback.
@@ -90,9 +109,37 @@ namespace evar
     void
     setup();
 
-    /** Run every stage; throws std::runtime_error when a step fails after the last cutback. */
+    /**
+     * Run every stage (after restart_from(): the rest of the run); throws
+     * std::runtime_error when a step fails after the last cutback, and
+     * StopRequested (modules/core/checkpoint.h) on every rank after a
+     * SIGTERM/SIGINT on any rank, once the checkpoint after the current
+     * step is written.
+     */
     void
     run();
+
+    /**
+     * Set up, then go to the state of the checkpoint @p directory (a
+     * checkpoint_<NNNNNN> directory, or a directory of them: the newest);
+     * run() then continues from there. Throws, saying what differs, if the
+     * checkpoint was written for another case (mesh, bodies, stages, dofs).
+     * Collective.
+     */
+    void
+    restart_from(const std::string &directory);
+
+    /**
+     * Write a checkpoint of the current state now (collective): @p in_stage
+     * after a converged step of the current stage's step loop, else after
+     * the end of the current stage. Returns its directory.
+     */
+    std::string
+    write_checkpoint(const bool in_stage);
+
+    /** What a checkpoint must match: (what, value) pairs; collective. */
+    std::vector<std::pair<std::string, std::string>>
+    fingerprint() const;
 
     /** Run stage @p index (set-up first); stages run in order, each once. */
     void
@@ -187,6 +234,47 @@ namespace evar
     /** Book-keeping of a converged step: record, couplings, stage, observers. */
     void
     converged_step(Stage &stage, StepRecord &r, const double xi);
+
+    /** run_stage() in parts: the stage's set-up and start(), its steps, its end. */
+    void
+    begin_stage(const unsigned int index);
+    void
+    run_steps(const unsigned int index);
+    void
+    finish_stage(const unsigned int index);
+
+    /** After a converged step of a stage's step loop: checkpoint every N steps, stop on a signal. */
+    void
+    after_loop_step();
+    /** Stop on a signal received on any rank: checkpoint (unless @p written), message, StopRequested. */
+    void
+    stop_if_signalled(const bool written, const bool in_stage);
+
+    /** The state of the Simulation and the system (vectors, quadrature points, kernels, couplings). */
+    void
+    save_simulation_state(CheckpointOut &out) const;
+    void
+    load_simulation_state(CheckpointIn &in);
+    /** The state at the start of stage @p index, before anything of it ran (a restart replays start() there). */
+    void
+    save_stage_start(const unsigned int index);
+
+    CheckpointParameters checkpoint_parameters;
+    /** The loop position of the current stage (run_steps()). */
+    struct StageProgress
+    {
+      double       t_begin = 0., dt = 0.;
+      unsigned int step = 0, cutbacks = 0;
+    } progress;
+    /** Per started stage: the directory of its start state (save_stage_start()). */
+    std::map<unsigned int, std::string> stage_start_dirs;
+    unsigned int                         checkpoint_counter     = 0;
+    unsigned int                         steps_since_checkpoint = 0;
+    /** restart_from() stopped inside a stage: run() continues its steps first. */
+    bool                                 resume_in_stage = false;
+    double                               wall_time_offset = 0.;
+    /** The directory of the last checkpoint written or restarted from. */
+    std::string                          last_checkpoint;
 
     ParameterHandler                           prm;
     ParameterLists                             lists;

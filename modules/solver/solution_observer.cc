@@ -1,4 +1,5 @@
 // Step observer "solution": the fields (.pvd, .pvtu, .vtu).
+#include <modules/core/checkpoint.h>
 #include <modules/core/output_writer.h>
 #include <modules/solver/stage.h>
 #include <modules/solver/step_observer.h>
@@ -45,6 +46,24 @@ namespace evar
     {
       if (!written_last)
         write();
+    }
+
+    void
+    save_checkpoint(CheckpointOut &out) const override
+    {
+      out.write(written_last);
+      out.write(series);
+      out.write(writer->records);
+      out.write(writer->series_records);
+    }
+
+    void
+    load_checkpoint(CheckpointIn &in) override
+    {
+      in.read(written_last);
+      in.read(series);
+      in.read(writer->records);
+      in.read(writer->series_records);
     }
 
   private:

@@ -16,6 +16,8 @@
 
 namespace evar
 {
+  class CheckpointOut;
+  class CheckpointIn;
   using namespace dealii;
 
   /**
@@ -123,6 +125,27 @@ namespace evar
     restore_state(const std::any &state)
     {
       (void)state;
+    }
+
+    /**
+     * The stage's state on disk, for a checkpoint (doc/architecture.md,
+     * "Checkpoint and restart"). A restart replays start() of this stage
+     * at the state it started from, so only what changes after start()
+     * needs saving: what save_state() holds, as it is after the last
+     * converged step. Write values every rank holds alike with
+     * out.write(), values at owned dofs with out.write_dof_map(); read
+     * them back in the same order. Default: nothing (a stateless stage).
+     */
+    virtual void
+    save_checkpoint(CheckpointOut &out) const
+    {
+      (void)out;
+    }
+
+    virtual void
+    load_checkpoint(CheckpointIn &in)
+    {
+      (void)in;
     }
 
     virtual void

@@ -2,6 +2,7 @@
 // measure of every graft ring and stent limb along the deployed SG centreline.
 #include <deal.II/base/mpi.h>
 
+#include <modules/core/checkpoint.h>
 #include <modules/core/atomic_file.h>
 #include <modules/core/geometry_ids.h>
 #include <modules/core/ring_fit.h>
@@ -294,6 +295,24 @@ namespace evar
         row("stent", l, stent_rings[l].z, stent_s[l], stent[l]);
       AtomicFile(get_output_directory() + "/" + prefix + ".csv", AtomicFile::append)
         << index << ',' << stage << ',' << step << ',' << std::setprecision(12) << get_time() << ',' << file << '\n';
+    }
+
+    void
+    save_checkpoint(CheckpointOut &out) const override
+    {
+      out.write(n_written);
+      out.write(written_last);
+      out.write(last_stage);
+      out.write(last_step);
+    }
+
+    void
+    load_checkpoint(CheckpointIn &in) override
+    {
+      in.read(n_written);
+      in.read(written_last);
+      in.read(last_stage);
+      in.read(last_step);
     }
 
     std::string                  graft_name, stent_name, prefix;

@@ -10,6 +10,8 @@
 
 namespace evar
 {
+  class CheckpointOut;
+  class CheckpointIn;
   using namespace dealii;
 
   class Stage;
@@ -72,6 +74,24 @@ namespace evar
     virtual void
     finish()
     {}
+
+    /**
+     * An observer's in-memory state for a checkpoint (e.g. the list of the
+     * .pvd series written so far). Files in the output directory need
+     * nothing: the checkpoint keeps every .csv and .pvd file of the output
+     * directory and a restart puts them back. Default: nothing.
+     */
+    virtual void
+    save_checkpoint(CheckpointOut &out) const
+    {
+      (void)out;
+    }
+
+    virtual void
+    load_checkpoint(CheckpointIn &in)
+    {
+      (void)in;
+    }
   };
 
   /** The registry of step observers (modules/core/plugins.h). */

@@ -3,6 +3,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/fe/fe_values.h>
 
+#include <modules/core/checkpoint.h>
 #include <modules/core/atomic_file.h>
 #include <modules/core/geometry_ids.h>
 #include <modules/core/output_writer.h>
@@ -502,6 +503,24 @@ namespace evar
         << index << ',' << stage << ',' << step << ',' << std::setprecision(12) << get_time() << ',' << sl.name
         << ',' << sl.s << ',' << sl.origin[0] << ',' << sl.origin[1] << ',' << sl.origin[2] << ','
         << sl.normal[0] << ',' << sl.normal[1] << ',' << sl.normal[2] << ',' << base << ".csv\n";
+    }
+
+    void
+    save_checkpoint(CheckpointOut &out) const override
+    {
+      out.write(n_written);
+      out.write(written_last);
+      out.write(last_stage);
+      out.write(last_step);
+    }
+
+    void
+    load_checkpoint(CheckpointIn &in) override
+    {
+      in.read(n_written);
+      in.read(written_last);
+      in.read(last_stage);
+      in.read(last_step);
     }
 
     std::vector<std::string> body_names;
