@@ -168,6 +168,38 @@ evar_add_pipeline_test(bend_free BendFreeStentGraftInTheNeckBend 2)
 evar_add_pipeline_test(cutback_after CutbackAfterASolve 1 FIXTURES_SETUP evar_pipeline_cutback)
 evar_add_pipeline_test(cutback_before CutbackBeforeAnyChange 1 FIXTURES_REQUIRED evar_pipeline_cutback)
 
+# Checkpoint and restart (tests/restart/restart_test.py): the six-stage
+# SG-in-tube run uninterrupted on 2 ranks with a checkpoint after every step
+# (a fixture); then, in every stage type, a restart from its checkpoint after
+# the stage's first step, stopped by SIGTERM to one rank in the next step
+# (exit code 3) and compared with the uninterrupted run; in deployment killed
+# with SIGKILL and continued from its newest checkpoint to the end (results.csv,
+# history.csv and the final fields). On 2 ranks to 1e-10; restarted on 1 rank
+# (written on 2) to 1e-8, the partition tolerance of the pipeline test, and
+# the killed 1-rank run against the same restart uninterrupted to 1e-10.
+# evar with the test observer "test nodal dump" (tests/plugins/nodal_dump_observer.cc).
+add_executable(evar_test_plugins ${CMAKE_SOURCE_DIR}/apps/evar.cc ${CMAKE_CURRENT_SOURCE_DIR}/plugins/nodal_dump_observer.cc)
+deal_ii_setup_target(evar_test_plugins)
+target_link_libraries(evar_test_plugins evar_all)
+set_target_properties(evar_test_plugins PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME restart_reference.mpirun=2
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/restart/restart_test.py reference
+          $<TARGET_FILE:evar_test_plugins> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/restart 2)
+set_tests_properties(restart_reference.mpirun=2 PROPERTIES LABELS "restart" ENVIRONMENT "${EVAR_MPI_ENV}"
+  PROCESSORS 2 TIMEOUT 900 FIXTURES_SETUP restart_reference)
+foreach(_np 2 1)
+  if(_np EQUAL 2)
+    set(_tol 1e-10)
+  else()
+    set(_tol 1e-8)
+  endif()
+  add_test(NAME restart_spots.mpirun=${_np}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/restart/restart_test.py spots
+            $<TARGET_FILE:evar_test_plugins> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/restart ${_np} 2 ${_tol})
+  set_tests_properties(restart_spots.mpirun=${_np} PROPERTIES LABELS "restart" ENVIRONMENT "${EVAR_MPI_ENV}"
+    PROCESSORS ${_np} TIMEOUT 900 FIXTURES_REQUIRED restart_reference)
+endforeach()
+
 # The study report (scripts/study.sh, scripts/report.py, doc/report.md):
 # reduced studies of the SG-in-tube case, the report, then checks of its
 # figures (curves against the CSV data, renders not blank) and of the report
