@@ -174,9 +174,9 @@ evar_add_pipeline_test(cutback_before CutbackBeforeAnyChange 1 FIXTURES_REQUIRED
 # the stage's first step, stopped by SIGTERM to one rank in the next step
 # (exit code 3) and compared with the uninterrupted run; in deployment killed
 # with SIGKILL and continued from its newest checkpoint to the end (results.csv,
-# history.csv and the final fields). On 2 ranks to 1e-10; restarted on 1 rank
-# (written on 2) to 1e-8, the partition tolerance of the pipeline test, and
-# the killed 1-rank run against the same restart uninterrupted to 1e-10.
+# history.csv and the final fields), to 1e-10: on 2 ranks, and restarted on 1
+# rank from the 2-rank checkpoints (and the killed 1-rank run against the same
+# restart uninterrupted, both on 1 rank). A checkpoint of another mesh is refused.
 # evar with the test observer "test nodal dump" (tests/plugins/nodal_dump_observer.cc).
 add_executable(evar_test_plugins ${CMAKE_SOURCE_DIR}/apps/evar.cc ${CMAKE_CURRENT_SOURCE_DIR}/plugins/nodal_dump_observer.cc)
 deal_ii_setup_target(evar_test_plugins)
@@ -188,11 +188,7 @@ add_test(NAME restart_reference.mpirun=2
 set_tests_properties(restart_reference.mpirun=2 PROPERTIES LABELS "restart" ENVIRONMENT "${EVAR_MPI_ENV}"
   PROCESSORS 2 TIMEOUT 900 FIXTURES_SETUP restart_reference)
 foreach(_np 2 1)
-  if(_np EQUAL 2)
-    set(_tol 1e-10)
-  else()
-    set(_tol 1e-8)
-  endif()
+  set(_tol 1e-10)
   add_test(NAME restart_spots.mpirun=${_np}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/restart/restart_test.py spots
             $<TARGET_FILE:evar_test_plugins> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/restart ${_np} 2 ${_tol})

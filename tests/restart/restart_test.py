@@ -222,6 +222,18 @@ def main():
 
     t = time.time()
     with open(os.path.join(work, label + ".log"), "w") as log:
+        # Another mesh: refused, naming what differs.
+        other = case(src, out + "_other").replace("set Circumferential elements = 16", "set Circumferential elements = 20")
+        open(out + "_other.prm", "w").write(other)
+        r = subprocess.run(command(evar, np, out + "_other.prm", where["stage 'prestress' after step 1"]),
+                           capture_output=True, text=True, timeout=TIMEOUT)
+        text = r.stdout + r.stderr
+        refused = r.returncode == 1 and "was written for another case; what differs" in text and \
+            "cells: checkpoint '400', this case '456'" in text
+        print("  %s another mesh refused (exit %d)" % ("ok  " if refused else "FAIL", r.returncode))
+        if not refused:
+            print(text[-2000:])
+            failures.append("a checkpoint of another mesh was not refused with the differences")
         for stage in STAGES:
             key = "stage '%s' after step 1" % stage
             if key not in where:
