@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -514,8 +513,6 @@ namespace evar
         next_stage    = j + 1;
         begin_stage(j);
         stage_list[j]->load_checkpoint(in);
-        if (std::getenv("EVAR_DEBUG_RESTART"))
-          std::cout << "debug: replayed stage " << j << " max |u| = " << solid->max_displacement() << std::endl;
       }
     if (!in_stage)
       held_targets.clear();
@@ -567,10 +564,6 @@ namespace evar
     where << "stage '" << stage_list[current_stage]->settings().name << "' "
           << (in_stage ? "after step " + std::to_string(progress.step) : std::string("at its end"))
           << ", t = " << current_time;
-    if (std::getenv("EVAR_DEBUG_RECHECKPOINT"))
-      write_checkpoint(in_stage);
-    if (std::getenv("EVAR_DEBUG_RESTART"))
-      pcout << "debug: after restart max |u| = " << solid->max_displacement() << ", t = " << current_time << std::endl;
     pcout << "evar: restart from " << ck.string() << " (" << where.str() << ", written on " << meta["ranks"]
           << " ranks, read from " << in.n_files() << " file" << (in.n_files() > 1 ? "s" : "") << " on rank 0)"
           << std::endl;
