@@ -937,7 +937,7 @@ namespace evar
       o->stage_end(stage);
     held_targets.clear();
     bool written = false;
-    if (checkpoint_parameters.at_stage_ends)
+    if (checkpoint_parameters.at_stage_ends && !checkpoint_parameters.directory.empty())
       {
         write_checkpoint(false);
         written = true;
@@ -950,7 +950,8 @@ namespace evar
   {
     ++steps_since_checkpoint;
     bool written = false;
-    if (checkpoint_parameters.every_steps > 0 && steps_since_checkpoint >= checkpoint_parameters.every_steps)
+    if (checkpoint_parameters.every_steps > 0 && steps_since_checkpoint >= checkpoint_parameters.every_steps &&
+        !checkpoint_parameters.directory.empty())
       {
         write_checkpoint(true);
         written = true;
@@ -965,10 +966,17 @@ namespace evar
     const int signal = Utilities::MPI::max(stop_signal_received(), mpi_communicator);
     if (signal == 0)
       return;
-    const std::string dir = written ? last_checkpoint : write_checkpoint(in_stage);
     const std::string name = signal == SIGTERM ? "SIGTERM" : signal == SIGINT ? "SIGINT" : std::to_string(signal);
     std::ostringstream where;
     where << "stage '" << stage_list[current_stage]->settings().name << "', t = " << current_time;
+    if (checkpoint_parameters.directory.empty())
+      {
+        pcout << "evar: " << name << " received: stopped after the converged step at " << where.str()
+              << " without a checkpoint ('Checkpoint/Directory' is not set) (exit code " << stop_exit_code << ")"
+              << std::endl;
+        throw StopRequested("stopped by " + name + "; no checkpoint");
+      }
+    const std::string dir = written ? last_checkpoint : write_checkpoint(in_stage);
     pcout << "evar: " << name << " received: stopped after the converged step at " << where.str()
           << "; continue with: evar <case.prm> --restart " << dir << " (exit code " << stop_exit_code << ")"
           << std::endl;

@@ -67,7 +67,7 @@ namespace evar
    */
   struct CheckpointParameters
   {
-    /** Where checkpoint_<NNNNNN>/ go; empty: <Output directory>/checkpoints. */
+    /** Where checkpoint_<NNNNNN>/ and stage_starts/ go; empty: no checkpoints. */
     std::string  directory;
     bool         at_stage_ends = true;
     unsigned int every_steps   = 0;

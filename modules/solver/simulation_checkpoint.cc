@@ -167,7 +167,8 @@ namespace evar
     prm.declare_entry("Directory", "", Patterns::Anything(),
                       "Where checkpoints go: checkpoint_<NNNNNN>/ (each complete or absent) and stage_starts/ "
                       "(the state at each stage start, which a restart needs; checkpoints hold hard links to "
-                      "it). Empty: <Output directory>/checkpoints. Continue a run with "
+                      "it). Empty (the default): no checkpoints; a SIGTERM/SIGINT then stops the run after the "
+                      "current step without one. Continue a run with "
                       "'evar case.prm --restart <Directory>' (the newest) or '--restart <Directory>/checkpoint_<N>'.");
     prm.declare_entry("At stage ends", "true", Patterns::Bool(),
                       "Write a checkpoint at the end of every stage.");
@@ -190,8 +191,7 @@ namespace evar
     every_steps   = prm.get_integer("Every steps");
     keep          = prm.get_integer("Keep");
     prm.leave_subsection();
-    if (directory.empty())
-      directory = output_directory + "/checkpoints";
+    (void)output_directory;
   }
 
   std::vector<std::pair<std::string, std::string>>
@@ -310,6 +310,8 @@ namespace evar
   void
   Simulation::save_stage_start(const unsigned int index)
   {
+    if (checkpoint_parameters.directory.empty())
+      return;
     const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator);
     const fs::path     root = fs::path(checkpoint_parameters.directory) / "stage_starts";
     const fs::path     dir  = root / numbered("stage_", index, 2);
@@ -446,6 +448,7 @@ namespace evar
     const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator);
     // The checkpoint itself, or the newest in a directory of them.
     fs::path ck = directory;
+    const bool given_directory = !checkpoint_parameters.directory.empty();
     if (!fs::exists(ck / "meta.txt"))
       {
         AssertThrow(fs::is_directory(ck), ExcMessage("--restart " + directory + ": no such directory."));
@@ -528,7 +531,9 @@ namespace evar
     pcout.set_condition(quiet);
 
     // The output files as they were, and the stage starts where this run's
-    // checkpoints find them.
+    // checkpoints find them: 'Checkpoint/Directory', or where the checkpoint is.
+    if (!given_directory)
+      checkpoint_parameters.directory = ck.parent_path().string();
     const fs::path root = fs::path(checkpoint_parameters.directory) / "stage_starts";
     on_every_rank(mpi_communicator, [&]() {
       if (rank != 0)

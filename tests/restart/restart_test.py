@@ -35,7 +35,8 @@ def case(evar_src, out, keep=2):
     text = re.sub(r"(?m)^set Output directory.*$", "set Output directory = " + out, text)
     text = re.sub(r"(?m)^set Step observers.*$", "set Step observers = history, results, solution, test nodal dump",
                   text)
-    text += "\nsubsection Checkpoint\n  set Every steps = 1\n  set Keep = %d\nend\n" % keep
+    text += "\nsubsection Checkpoint\n  set Directory = %s/checkpoints\n  set Every steps = 1\n  set Keep = %d\nend\n" % (
+        out, keep)
     return text
 
 
