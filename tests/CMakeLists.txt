@@ -187,6 +187,20 @@ add_test(NAME restart_reference.mpirun=2
           $<TARGET_FILE:evar_test_plugins> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/restart 2)
 set_tests_properties(restart_reference.mpirun=2 PROPERTIES LABELS "restart" ENVIRONMENT "${EVAR_MPI_ENV}"
   PROCESSORS 2 TIMEOUT 900 FIXTURES_SETUP restart_reference)
+# Written on 1 rank, continued on 2 (each rank reads the writer's file and
+# keeps what it owns): from the checkpoint after the first placement step, so
+# the restart carries F_p (prestress), the reference shift and enhanced
+# parameters (predeformation) and the morphing state, to the end.
+add_test(NAME restart_reference.mpirun=1
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/restart/restart_test.py reference
+          $<TARGET_FILE:evar_test_plugins> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/restart 1)
+set_tests_properties(restart_reference.mpirun=1 PROPERTIES LABELS "restart" ENVIRONMENT "${EVAR_MPI_ENV}"
+  PROCESSORS 1 TIMEOUT 900 FIXTURES_SETUP restart_reference_1)
+add_test(NAME restart_grow.mpirun=2
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/restart/restart_test.py grow
+          $<TARGET_FILE:evar_test_plugins> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests/restart 2 1 1e-10 placement)
+set_tests_properties(restart_grow.mpirun=2 PROPERTIES LABELS "restart" ENVIRONMENT "${EVAR_MPI_ENV}"
+  PROCESSORS 2 TIMEOUT 900 FIXTURES_REQUIRED restart_reference_1)
 foreach(_np 2 1)
   set(_tol 1e-10)
   add_test(NAME restart_spots.mpirun=${_np}

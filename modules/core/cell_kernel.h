@@ -9,6 +9,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <modules/core/material_law.h>
+#include <modules/core/plugin_state.h>
 #include <modules/core/plugins.h>
 #include <modules/core/quadrature_point_state.h>
 
@@ -21,8 +22,6 @@
 
 namespace evar
 {
-  class CheckpointOut;
-  class CheckpointIn;
   using namespace dealii;
 
   /**
@@ -57,10 +56,12 @@ namespace evar
    * \f$ R_i = \int_{\Omega_X} \tau : \nabla^s_x N_i \, J_p^{-1} dV_X \f$,
    * with the Kirchhoff stress tau of the total deformation gradient
    * F = (I + Grad u) F_p. Each body selects one kernel by name in the
-   * parameter file; kernels register in CellKernelFactory.
+   * parameter file; kernels register in CellKernelFactory. A kernel's
+   * parameters live in a subsection named after the kernel inside the
+   * body's subsection.
    */
   template <int dim>
-  class CellKernel
+  class CellKernel : public plugins::InterfaceBase, public RestorableState
   {
   public:
     virtual ~CellKernel() = default;
@@ -70,60 +71,6 @@ namespace evar
     plugin_kind()
     {
       return "element technology";
-    }
-
-    /**
-     * Declare the kernel's parameters; they live in a subsection named after
-     * the kernel inside the body's subsection. Kernels with parameters hide
-     * this with their own.
-     */
-    static void
-    declare_parameters(ParameterHandler &prm)
-    {
-      (void)prm;
-    }
-
-    /** Read the parameters declared by declare_parameters() (subsection entered). */
-    virtual void
-    parse_parameters(ParameterHandler &prm)
-    {
-      (void)prm;
-    }
-
-    /**
-     * Per-cell state that a failed Newton step must not leave behind (the
-     * enhanced parameters of EAS and solid-shell), for a cutback: a copy
-     * that restore_state() takes back. Empty for kernels without state.
-     */
-    virtual std::any
-    save_state() const
-    {
-      return {};
-    }
-
-    virtual void
-    restore_state(const std::any &state)
-    {
-      (void)state;
-    }
-
-    /**
-     * The same state on disk, for a checkpoint (doc/architecture.md,
-     * "Checkpoint and restart"): write it with @p out (values every rank
-     * holds alike with write(), per-cell values with write_cell_map(),
-     * values at owned dofs with write_dof_map()/write_vector()) and read it
-     * back in the same order in load_checkpoint(). Default: nothing.
-     */
-    virtual void
-    save_checkpoint(CheckpointOut &out) const
-    {
-      (void)out;
-    }
-
-    virtual void
-    load_checkpoint(CheckpointIn &in)
-    {
-      (void)in;
     }
 
     /** Set up with the reference-configuration mapping, element and quadrature. */

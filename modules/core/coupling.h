@@ -8,6 +8,7 @@
 #include <deal.II/lac/trilinos_sparsity_pattern.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <modules/core/plugin_state.h>
 #include <modules/core/plugins.h>
 
 #include <any>
@@ -19,8 +20,6 @@
 
 namespace evar
 {
-  class CheckpointOut;
-  class CheckpointIn;
   using namespace dealii;
 
   template <int dim>
@@ -51,7 +50,7 @@ namespace evar
    * runs when it is switched on, with the state of that moment.
    */
   template <int dim>
-  class Coupling
+  class Coupling : public plugins::InterfaceBase, public RestorableState
   {
   public:
     virtual ~Coupling() = default;
@@ -61,20 +60,6 @@ namespace evar
     plugin_kind()
     {
       return "coupling";
-    }
-
-    /** Declare the parameters of the coupling (plugins hide this with their own). */
-    static void
-    declare_parameters(ParameterHandler &prm)
-    {
-      (void)prm;
-    }
-
-    /** Read them from the coupling's subsection (entered). */
-    virtual void
-    parse_parameters(ParameterHandler &prm)
-    {
-      (void)prm;
     }
 
     /** Called when a stage switches the coupling on (collective). */
@@ -112,41 +97,6 @@ namespace evar
     commit_step(const SolidSystem<dim> &system)
     {
       (void)system;
-    }
-
-    /**
-     * The coupling's history (what commit_step() changes) as a copy, taken
-     * before a step; restore_state() takes it back after a failed step.
-     */
-    virtual std::any
-    save_state() const
-    {
-      return {};
-    }
-
-    virtual void
-    restore_state(const std::any &state)
-    {
-      (void)state;
-    }
-
-    /**
-     * The same state on disk, for a checkpoint (doc/architecture.md,
-     * "Checkpoint and restart"): write it with @p out (values every rank
-     * holds alike with write(), per-cell values with write_cell_map(),
-     * values at owned dofs with write_dof_map()/write_vector()) and read it
-     * back in the same order in load_checkpoint(). Default: nothing.
-     */
-    virtual void
-    save_checkpoint(CheckpointOut &out) const
-    {
-      (void)out;
-    }
-
-    virtual void
-    load_checkpoint(CheckpointIn &in)
-    {
-      (void)in;
     }
 
     /** One line for the screen after a converged step (may be empty). Collective. */

@@ -22,9 +22,10 @@ namespace evar
    * sets the members it is responsible for and leaves the others, so
    * providers can be chained (CompositeFieldProvider). Implementations live
    * in materials/material_field_providers.h.
+   * Its parameters are in subsection 'Field provider <name>'.
    */
   template <int dim>
-  class MaterialFieldProvider
+  class MaterialFieldProvider : public plugins::InterfaceBase
   {
   public:
     virtual ~MaterialFieldProvider() = default;
@@ -34,19 +35,6 @@ namespace evar
     plugin_kind()
     {
       return "material field provider";
-    }
-
-    /** Parameters of a registered provider, in subsection 'Field provider <name>'. */
-    static void
-    declare_parameters(ParameterHandler &prm)
-    {
-      (void)prm;
-    }
-
-    virtual void
-    parse_parameters(ParameterHandler &prm)
-    {
-      (void)prm;
     }
 
     virtual void

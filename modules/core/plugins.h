@@ -36,6 +36,31 @@ namespace evar
     using namespace dealii;
 
     /**
+     * The base of every plugin interface (ASPECT's Plugins::InterfaceBase):
+     * a plugin's parameters, in its own subsection (entered by the caller).
+     * A plugin with parameters hides declare_parameters() with its own
+     * static function (the registry takes the plugin class's) and overrides
+     * parse_parameters().
+     */
+    class InterfaceBase
+    {
+    public:
+      virtual ~InterfaceBase() = default;
+
+      static void
+      declare_parameters(ParameterHandler &prm)
+      {
+        (void)prm;
+      }
+
+      virtual void
+      parse_parameters(ParameterHandler &prm)
+      {
+        (void)prm;
+      }
+    };
+
+    /**
      * Registry of one kind of plugin. @p Interface names the kind through a
      * static member function `static std::string plugin_kind()` (e.g.
      * "stage"). @p Factory is what creates an instance; the default is a

@@ -7,6 +7,7 @@
 
 #include <modules/core/checkpoint.h>
 #include <modules/core/cell_kernel.h>
+#include <modules/elements/enhanced_parameters.h>
 #include <modules/elements/static_condensation.h>
 #include <modules/core/tensor_utilities.h>
 
@@ -44,11 +45,10 @@ namespace evar
    * R = R_u(u, alpha(u)) and K = K_uu - K_ua K_aa^{-1} K_au, the exact
    * tangent of the condensed residual (implicit function theorem).
    * alpha is kept per cell (by CellId) across Newton iterations and load
-   * steps only as the starting value of the local iteration: a cutback
-   * restores u but not alpha, which is harmless because alpha is
-   * re-converged to R_alpha = 0 at every assemble from whatever start
-   * (after a failed local iteration the stored alpha is reset to zero).
-   * If the local iteration fails (no convergence in 25 steps, or det F_e
+   * steps as the starting value of the local iteration, restored with the
+   * state of a cutback and carried by checkpoints (EnhancedParameterKernel,
+   * enhanced_parameters.h, shared with the solid-shell kernel; after a
+   * failed local iteration it is retried from zero). If the local iteration fails (no convergence in 25 steps, or det F_e
    * <= 0 at a point) assemble() returns false and the solver cuts the step
    * back as for an inverted element.
    *
@@ -66,35 +66,12 @@ namespace evar
    * difference, but MULF is meant for the vessel (F-bar), not EAS bodies.
    */
   template <int dim>
-  class EASKernel : public CellKernel<dim>
+  class EASKernel : public EnhancedParameterKernel<dim, dim * dim>
   {
+    using Base                            = EnhancedParameterKernel<dim, dim * dim>;
     static constexpr unsigned int n_modes = dim * dim;
 
   public:
-    std::any
-    save_state() const override
-    {
-      return alphas;
-    }
-
-    void
-    restore_state(const std::any &state) override
-    {
-      alphas = std::any_cast<const decltype(alphas) &>(state);
-    }
-
-    void
-    save_checkpoint(CheckpointOut &out) const override
-    {
-      out.write_cell_map(alphas);
-    }
-
-    void
-    load_checkpoint(CheckpointIn &in) override
-    {
-      in.read_cell_map(alphas);
-    }
-
     void
     initialize(const Mapping<dim> &      mapping,
                const FiniteElement<dim> &fe,
@@ -127,23 +104,9 @@ namespace evar
       std::vector<double> u(n);
       for (unsigned int i = 0; i < n; ++i)
         u[i] = (*ctx.local_displacement)[i];
-      std::array<double, n_modes> &stored = stored_alpha(ctx);
-      std::array<double, n_modes>  alpha  = stored;
-      // The local Newton starts from the stored alpha; if that fails (e.g.
-      // after a change of the reference configuration, which leaves alpha
-      // of the old one behind, or a restored state) it starts again from 0
-      // before the cell counts as inverted: a cutback restores the stored
-      // alpha, so a retry from it alone would fail the same way again.
-      if (!solve_local(ctx, u, alpha))
-        {
-          alpha.fill(0.);
-          if (!solve_local(ctx, u, alpha))
-            {
-              stored.fill(0.);
-              return false;
-            }
-        }
-      stored = alpha;
+      std::array<double, n_modes> alpha;
+      if (!Base::condense(ctx.cell->id(), local_residual(ctx, u), 1e-10 * ctx.cell->diameter(), alpha))
+        return false;
 
       if (K == nullptr)
         {
@@ -181,9 +144,8 @@ namespace evar
       std::vector<double> u(n);
       for (unsigned int i = 0; i < n; ++i)
         u[i] = (*ctx.local_displacement)[i];
-      std::array<double, n_modes> alpha = stored_alpha(ctx);
-      const bool                  ok    = solve_local(ctx, u, alpha);
-      if (!ok)
+      std::array<double, n_modes> alpha = Base::stored_parameters(ctx.cell->id());
+      if (!Base::solve_local(local_residual(ctx, u), 1e-10 * ctx.cell->diameter(), alpha))
         alpha.fill(0.);
       fe_values->reinit(ctx.cell);
       fe_center->reinit(ctx.cell);
@@ -199,87 +161,21 @@ namespace evar
     }
 
   private:
-    std::array<double, n_modes> &
-    stored_alpha(const CellContext<dim> &ctx)
-    {
-      const auto it = alphas.find(ctx.cell->id());
-      if (it != alphas.end())
-        return it->second;
-      std::array<double, n_modes> zero;
-      zero.fill(0.);
-      return alphas.emplace(ctx.cell->id(), zero).first->second;
-    }
 
     /**
-     * Local Newton on R_alpha(u, alpha) = 0 at fixed u; alpha in/out. The
-     * increment is measured against the cell size (alpha / h ~ enhanced
-     * strain): below 1e-10 one more step is taken (quadratic convergence
-     * takes it to round-off) so the condensed residual is a function of u
-     * to round-off, which the finite-difference test of the tangent needs.
-     * A step that inverts a point is halved back (up to
-     * max_local_backtracks times). Returns false on a point inverted at the
-     * start or no convergence in 25 steps.
+     * R_alpha of the cell at fixed u as a function of alpha (with the
+     * derivatives by alpha), for EnhancedParameterKernel::solve_local; the
+     * increment tolerance there is 1e-10 h (alpha in mm: alpha / h is the
+     * enhanced strain).
      */
-    bool
-    solve_local(const CellContext<dim> &ctx, const std::vector<double> &u, std::array<double, n_modes> &alpha)
+    auto
+    local_residual(const CellContext<dim> &ctx, const std::vector<double> &u)
     {
-      const unsigned int    n = u.size();
-      std::vector<ADNumber> u_ad(n), r(n, ADNumber(0.));
-      for (unsigned int i = 0; i < n; ++i)
-        u_ad[i] = u[i];
-      const double                h         = ctx.cell->diameter();
-      bool                        converged = false;
-      std::array<double, n_modes> step{};
-      unsigned int                backtracks = 0;
-      for (unsigned int it = 0; it < 25 + max_local_backtracks; ++it)
-        {
-          std::array<ADNumber, n_modes> a_ad, r_a;
-          for (unsigned int k = 0; k < n_modes; ++k)
-            a_ad[k] = ADNumber(n_modes, k, alpha[k]);
-          for (auto &x : r)
-            x = 0.;
-          if (!residual<ADNumber>(ctx, *ctx.law_ad, u_ad, a_ad, r, r_a))
-            {
-              // The last local step inverted a point: go back half of it.
-              if (it == 0 || backtracks == max_local_backtracks)
-                return false;
-              ++backtracks;
-              converged = false;
-              for (unsigned int k = 0; k < n_modes; ++k)
-                {
-                  step[k] *= 0.5;
-                  alpha[k] -= step[k];
-                }
-              continue;
-            }
-          LAPACKFullMatrix<double> K_aa(n_modes, n_modes);
-          Vector<double>           rhs(n_modes);
-          double                   r_norm = 0.;
-          for (unsigned int k = 0; k < n_modes; ++k)
-            {
-              rhs[k] = -r_a[k].val();
-              r_norm = std::max(r_norm, std::abs(rhs[k]));
-              for (unsigned int l = 0; l < n_modes; ++l)
-                K_aa(k, l) = r_a[k].fastAccessDx(l);
-            }
-          if (r_norm == 0.)
-            return true; // e.g. homogeneous deformation at alpha = 0
-          K_aa.compute_lu_factorization();
-          K_aa.solve(rhs);
-          double da = 0.;
-          for (unsigned int k = 0; k < n_modes; ++k)
-            {
-              AssertThrow(std::isfinite(rhs[k]), ExcMessage("EAS: local solve for alpha produced NaN."));
-              alpha[k] += rhs[k];
-              step[k] = rhs[k];
-              da      = std::max(da, std::abs(rhs[k]));
-            }
-          if (converged)
-            return true;
-          if (da <= 1e-10 * h)
-            converged = true;
-        }
-      return converged;
+      std::vector<ADNumber> u_ad(u.begin(), u.end());
+      return [this, &ctx, u_ad](const std::array<ADNumber, n_modes> &a, std::array<ADNumber, n_modes> &r_a) {
+        std::vector<ADNumber> r(u_ad.size(), ADNumber(0.));
+        return residual<ADNumber>(ctx, *ctx.law_ad, u_ad, a, r, r_a);
+      };
     }
 
     /** F_e = I + Grad u + H~(alpha) at quadrature point q (fe_values, fe_center reinit'ed). */
@@ -375,10 +271,6 @@ namespace evar
     std::unique_ptr<FEValues<dim>>                  fe_values, fe_center;
     std::vector<unsigned int>                       component;
     std::vector<Point<dim>>                         xi;
-    /** Halvings of one local Newton step that inverted a point. */
-    static constexpr unsigned int max_local_backtracks = 10;
-
-    std::map<CellId, std::array<double, n_modes>>   alphas;
   };
 
   EVAR_REGISTER_CELL_KERNEL(EASKernel,

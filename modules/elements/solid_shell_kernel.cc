@@ -8,6 +8,7 @@
 
 #include <modules/core/checkpoint.h>
 #include <modules/core/cell_kernel.h>
+#include <modules/elements/enhanced_parameters.h>
 #include <modules/elements/static_condensation.h>
 #include <modules/elements/solid_shell_kernel.h>
 #include <modules/core/tensor_utilities.h>
@@ -132,9 +133,10 @@ namespace evar
    * I + Grad u, not the assumed strain, into F_p; the prestress hold
    * iterations absorb the difference (as for EAS).
    *
-   * Condensation, storage of alpha per CellId, local Newton and the exact
-   * condensed tangent by Sacado forward AD over the 24 dofs and the 5
-   * alphas are those of the EAS kernel (eas_kernel.cc).
+   * Storage of alpha per CellId and the local Newton are those of
+   * EnhancedParameterKernel (enhanced_parameters.h, shared with the EAS
+   * kernel); the exact condensed tangent by Sacado forward AD over the 24
+   * dofs and the 5 alphas is add_condensed (static_condensation.h).
    *
    * Output (point_results): the assumed C has no deformation gradient;
    * the kernel reports F* = R U*, R the rotation of the compatible
@@ -150,9 +152,10 @@ namespace evar
    * approximately (tests/unit/solid_shell_patch_test.cc measures both).
    */
   template <int dim>
-  class SolidShellKernel : public CellKernel<dim>
+  class SolidShellKernel : public EnhancedParameterKernel<dim, 5>
   {
     static_assert(dim == 3, "The solid-shell kernel is three-dimensional.");
+    using Base                               = EnhancedParameterKernel<dim, 5>;
     static constexpr unsigned int n_modes    = 5;
     static constexpr unsigned int n_vertices = 8;
     static constexpr unsigned int n_dofs     = 24;
@@ -214,30 +217,6 @@ namespace evar
       n_active_modes       = prm.get_bool("Membrane enhanced modes") ? n_modes : 1;
     }
 
-    std::any
-    save_state() const override
-    {
-      return alphas;
-    }
-
-    void
-    restore_state(const std::any &state) override
-    {
-      alphas = std::any_cast<const decltype(alphas) &>(state);
-    }
-
-    void
-    save_checkpoint(CheckpointOut &out) const override
-    {
-      out.write_cell_map(alphas);
-    }
-
-    void
-    load_checkpoint(CheckpointIn &in) override
-    {
-      in.read_cell_map(alphas);
-    }
-
     void
     initialize(const Mapping<dim> &      mapping,
                const FiniteElement<dim> &fe,
@@ -275,23 +254,9 @@ namespace evar
       std::array<double, n_dofs> u;
       for (unsigned int i = 0; i < n_dofs; ++i)
         u[i] = (*ctx.local_displacement)[i];
-      std::array<double, n_modes> &stored = stored_alpha(ctx);
-      std::array<double, n_modes>  alpha  = stored;
-      // The local Newton starts from the stored alpha; if that fails (e.g.
-      // after a change of the reference configuration, which leaves alpha
-      // of the old one behind, or a restored state) it starts again from 0
-      // before the cell counts as inverted: a cutback restores the stored
-      // alpha, so a retry from it alone would fail the same way again.
-      if (!solve_local(ctx, geo, u, alpha))
-        {
-          alpha.fill(0.);
-          if (!solve_local(ctx, geo, u, alpha))
-            {
-              stored.fill(0.);
-              return false;
-            }
-        }
-      stored = alpha;
+      std::array<double, n_modes> alpha;
+      if (!Base::condense(ctx.cell->id(), local_residual(ctx, geo, u), 1e-12, alpha))
+        return false;
 
       if (K == nullptr)
         {
@@ -328,8 +293,8 @@ namespace evar
       std::array<double, n_dofs> u;
       for (unsigned int i = 0; i < n_dofs; ++i)
         u[i] = (*ctx.local_displacement)[i];
-      std::array<double, n_modes> alpha = stored_alpha(ctx);
-      if (!solve_local(ctx, geo, u, alpha))
+      std::array<double, n_modes> alpha = Base::stored_parameters(ctx.cell->id());
+      if (!Base::solve_local(local_residual(ctx, geo, u), 1e-12, alpha))
         alpha.fill(0.);
       std::array<double, n_dofs>   r;
       std::array<double, n_modes>  r_a;
@@ -369,16 +334,6 @@ namespace evar
       return F * Tensor<2, 3>(invert(U));
     }
 
-    std::array<double, n_modes> &
-    stored_alpha(const CellContext<dim> &ctx)
-    {
-      const auto it = alphas.find(ctx.cell->id());
-      if (it != alphas.end())
-        return it->second;
-      std::array<double, n_modes> zero;
-      zero.fill(0.);
-      return alphas.emplace(ctx.cell->id(), zero).first->second;
-    }
 
     Point<3>
     unit_point(const Geometry &geo, const Point<3> &r) const
@@ -621,83 +576,25 @@ namespace evar
     }
 
     /**
-     * Local Newton on R_alpha(u, alpha) = 0 at fixed u (alpha in/out, a
-     * dimensionless strain): converged when the increment is below 1e-12,
-     * then one more step (to round-off). A step that takes a point to
-     * det C <= 0 is halved back (up to max_local_backtracks times). False on
-     * a point inverted at the start or no convergence in 25 steps.
+     * R_alpha of the cell at fixed u as a function of alpha (with the
+     * derivatives by alpha), for EnhancedParameterKernel::solve_local.
      */
-    bool
-    solve_local(const CellContext<dim> &            ctx,
-                const Geometry &                    geo,
-                const std::array<double, n_dofs> &  u,
-                std::array<double, n_modes> &       alpha) const
+    auto
+    local_residual(const CellContext<dim> &ctx, const Geometry &geo, const std::array<double, n_dofs> &u) const
     {
-      std::array<ADNumber, n_dofs> u_ad, r;
+      std::array<ADNumber, n_dofs> u_ad;
       for (unsigned int i = 0; i < n_dofs; ++i)
         u_ad[i] = u[i];
-      bool                        converged = false;
-      std::array<double, n_modes> step{};
-      unsigned int                backtracks = 0;
-      for (unsigned int it = 0; it < 25 + max_local_backtracks; ++it)
-        {
-          std::array<ADNumber, n_modes> a_ad, r_a;
-          for (unsigned int k = 0; k < n_modes; ++k)
-            a_ad[k] = ADNumber(n_modes, k, alpha[k]);
-          if (!residual<ADNumber>(ctx, *ctx.law_ad, geo, u_ad, a_ad, r, r_a, nullptr, false))
-            {
-              // The last local step took a point to det C <= 0 (the enhanced
-              // strain is additive): go back half of it.
-              if (it == 0 || backtracks == max_local_backtracks)
-                return false;
-              ++backtracks;
-              converged = false;
-              for (unsigned int k = 0; k < n_modes; ++k)
-                {
-                  step[k] *= 0.5;
-                  alpha[k] -= step[k];
-                }
-              continue;
-            }
-          LAPACKFullMatrix<double> K_aa(n_modes, n_modes);
-          Vector<double>           rhs(n_modes);
-          double                   r_norm = 0.;
-          for (unsigned int k = 0; k < n_modes; ++k)
-            {
-              rhs[k] = -r_a[k].val();
-              r_norm = std::max(r_norm, std::abs(rhs[k]));
-              for (unsigned int l = 0; l < n_modes; ++l)
-                K_aa(k, l) = r_a[k].fastAccessDx(l);
-            }
-          if (r_norm == 0.)
-            return true;
-          K_aa.compute_lu_factorization();
-          K_aa.solve(rhs);
-          double da = 0.;
-          for (unsigned int k = 0; k < n_modes; ++k)
-            {
-              AssertThrow(std::isfinite(rhs[k]),
-                          ExcMessage("solid-shell: local solve for the EAS parameters produced NaN."));
-              alpha[k] += rhs[k];
-              step[k] = rhs[k];
-              da      = std::max(da, std::abs(rhs[k]));
-            }
-          if (converged)
-            return true;
-          if (da <= 1e-12)
-            converged = true;
-        }
-      return converged;
+      return [this, &ctx, &geo, u_ad](const std::array<ADNumber, n_modes> &a, std::array<ADNumber, n_modes> &r_a) {
+        std::array<ADNumber, n_dofs> r;
+        return residual<ADNumber>(ctx, *ctx.law_ad, geo, u_ad, a, r, r_a, nullptr, false);
+      };
     }
-
-    /** Halvings of one local Newton step that inverted a point. */
-    static constexpr unsigned int max_local_backtracks = 10;
 
     const Mapping<dim> *                          reference_mapping = nullptr;
     std::array<unsigned int, n_dofs>              component, vertex;
     std::array<Point<3>, 8>                       xi_q;
     std::array<double, 8>                         weight_q;
-    std::map<CellId, std::array<double, n_modes>> alphas;
     double                                        thickness_axis_ratio = 0.7;
     /** The modes used: the first n_active_modes of 'modes' (the thickness mode first); the others stay 0. */
     unsigned int                                  n_active_modes = n_modes;

@@ -55,6 +55,31 @@ namespace evar
       return s.str();
     }
 
+    /**
+     * A fresh directory @p tmp (rank 0 makes it), then this rank's file
+     * state_<rank>.bin in it, written by @p write. Collective.
+     */
+    void
+    write_rank_files(const MPI_Comm                             comm,
+                     const fs::path &                           tmp,
+                     const DoFHandler<3> &                      dof_handler,
+                     const std::function<void(CheckpointOut &)> &write)
+    {
+      const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
+      on_every_rank(comm, [&]() {
+        if (rank == 0)
+          {
+            fs::remove_all(tmp);
+            fs::create_directories(tmp);
+          }
+      });
+      on_every_rank(comm, [&]() {
+        CheckpointOut out((tmp / numbered("state_", rank, 4)).string() + ".bin", dof_handler);
+        write(out);
+        out.close();
+      });
+    }
+
     /** The rank files state_<r>.bin of a checkpoint (sub)directory, in rank order. */
     std::vector<std::string>
     state_files(const std::string &dir)
@@ -316,18 +341,7 @@ namespace evar
     const fs::path     root = fs::path(checkpoint_parameters.directory) / "stage_starts";
     const fs::path     dir  = root / numbered("stage_", index, 2);
     const fs::path     tmp  = root / numbered(".partial_stage_", index, 2);
-    on_every_rank(mpi_communicator, [&]() {
-      if (rank == 0)
-        {
-          fs::remove_all(tmp);
-          fs::create_directories(tmp);
-        }
-    });
-    on_every_rank(mpi_communicator, [&]() {
-      CheckpointOut out((tmp / numbered("state_", rank, 4)).string() + ".bin", solid->dof_handler);
-      save_simulation_state(out);
-      out.close();
-    });
+    write_rank_files(mpi_communicator, tmp, solid->dof_handler, [&](CheckpointOut &out) { save_simulation_state(out); });
     on_every_rank(mpi_communicator, [&]() {
       if (rank == 0)
         {
@@ -349,15 +363,7 @@ namespace evar
     const fs::path tmp   = root / (".partial_" + name.string());
     const fs::path final = root / name;
     const auto     print = fingerprint(); // collective
-    on_every_rank(mpi_communicator, [&]() {
-      if (rank == 0)
-        {
-          fs::remove_all(tmp);
-          fs::create_directories(tmp);
-        }
-    });
-    on_every_rank(mpi_communicator, [&]() {
-      CheckpointOut out((tmp / numbered("state_", rank, 4)).string() + ".bin", solid->dof_handler);
+    write_rank_files(mpi_communicator, tmp, solid->dof_handler, [&](CheckpointOut &out) {
       out.write(in_stage);
       out.write(current_stage);
       out.write(next_stage);
@@ -371,7 +377,6 @@ namespace evar
       save_simulation_state(out);
       for (const auto &o : observers)
         o->save_checkpoint(out);
-      out.close();
     });
     std::uintmax_t own_bytes = 0, start_bytes = 0;
     on_every_rank(mpi_communicator, [&]() {

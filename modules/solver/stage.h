@@ -3,6 +3,7 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <modules/core/plugin_state.h>
 #include <modules/core/plugins.h>
 #include <modules/solver/simulator_access.h>
 
@@ -16,8 +17,6 @@
 
 namespace evar
 {
-  class CheckpointOut;
-  class CheckpointIn;
   using namespace dealii;
 
   /**
@@ -79,7 +78,7 @@ namespace evar
    *
    * Each stage has its own convergence reference scales.
    */
-  class Stage : public SimulatorAccess
+  class Stage : public SimulatorAccess, public plugins::InterfaceBase, public RestorableState
   {
   public:
     virtual ~Stage() = default;
@@ -89,19 +88,6 @@ namespace evar
     plugin_kind()
     {
       return "stage";
-    }
-
-    /** The stage type's own parameters, in the stage's subsection (plugins hide this). */
-    static void
-    declare_parameters(ParameterHandler &prm)
-    {
-      (void)prm;
-    }
-
-    virtual void
-    parse_parameters(ParameterHandler &prm)
-    {
-      (void)prm;
     }
 
     /** Throws (naming the parameter or the missing stage) if the run order cannot work. */
@@ -114,39 +100,6 @@ namespace evar
     virtual void
     start()
     {}
-
-    virtual std::any
-    save_state() const
-    {
-      return {};
-    }
-
-    virtual void
-    restore_state(const std::any &state)
-    {
-      (void)state;
-    }
-
-    /**
-     * The stage's state on disk, for a checkpoint (doc/architecture.md,
-     * "Checkpoint and restart"). A restart replays start() of this stage
-     * at the state it started from, so only what changes after start()
-     * needs saving: what save_state() holds, as it is after the last
-     * converged step. Write values every rank holds alike with
-     * out.write(), values at owned dofs with out.write_dof_map(); read
-     * them back in the same order. Default: nothing (a stateless stage).
-     */
-    virtual void
-    save_checkpoint(CheckpointOut &out) const
-    {
-      (void)out;
-    }
-
-    virtual void
-    load_checkpoint(CheckpointIn &in)
-    {
-      (void)in;
-    }
 
     virtual void
     before_step(const double xi)

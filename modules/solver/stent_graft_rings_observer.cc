@@ -8,7 +8,7 @@
 #include <modules/core/ring_fit.h>
 #include <modules/geometry/model_geometry.h>
 #include <modules/solver/stage.h>
-#include <modules/solver/step_observer.h>
+#include <modules/solver/snapshot_observer.h>
 
 #include <algorithm>
 #include <cmath>
@@ -59,7 +59,7 @@ namespace evar
    * In parallel each rank contributes its locally owned nodes; only sums,
    * minima and maxima per ring are reduced (no nodes are gathered).
    */
-  class StentGraftRingsObserver : public StepObserver
+  class StentGraftRingsObserver : public SnapshotObserver
   {
   public:
     static void
@@ -75,9 +75,7 @@ namespace evar
                         "diameter the stent sits on, 'graft outer' the outer one.");
       prm.declare_entry("Stent surface", "stent exterior", Patterns::Anything(),
                         "Surface (names or ids) whose nodes form the stent rings.");
-      prm.declare_entry("Every steps", "0", Patterns::Integer(0),
-                        "Also write every this many converged steps of a stage (0: only the initial state and "
-                        "the end of every stage). MULF hold steps are never written.");
+      declare_every_steps(prm);
       prm.declare_entry("File prefix", "sg_rings", Patterns::Anything(),
                         "Files <prefix>_<NNNN>.csv (one per output; columns body, ring, z_mesh (mm), s (mm), "
                         "mean_diameter, min_diameter, max_diameter (mm), ovality (1), fit_diameter (mm), "
@@ -92,7 +90,7 @@ namespace evar
       stent_name   = Utilities::trim(prm.get("Stent body"));
       graft_ids    = parse_surfaces(prm.get("Graft surface"), "Step observer stent-graft rings/Graft surface");
       stent_ids    = parse_surfaces(prm.get("Stent surface"), "Step observer stent-graft rings/Stent surface");
-      every        = prm.get_integer("Every steps");
+      parse_every_steps(prm);
       prefix       = Utilities::trim(prm.get("File prefix"));
     }
 
@@ -148,31 +146,7 @@ namespace evar
         }
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) == 0)
         AtomicFile(get_output_directory() + "/" + prefix + ".csv") << "index,stage,step,t,file\n";
-      n_written = 0;
-      write("initial", 0);
-    }
-
-    void
-    after_step(const StepRecord &r) override
-    {
-      written_last = false;
-      if (!r.hold && every > 0 && r.step % every == 0)
-        write(r.stage, r.step);
-      last_stage = r.stage;
-      last_step  = r.step;
-    }
-
-    void
-    stage_start(const Stage &) override
-    {
-      written_last = true; // nothing new until a step converges
-    }
-
-    void
-    stage_end(const Stage &) override
-    {
-      if (!written_last)
-        write(last_stage, last_step);
+      start_snapshots();
     }
 
   private:
@@ -224,9 +198,8 @@ namespace evar
     }
 
     void
-    write(const std::string &stage, const unsigned int step)
+    write_snapshot(const unsigned int index, const std::string &stage, const unsigned int step) override
     {
-      written_last = true;
       const MPI_Comm comm  = get_mpi_communicator();
       auto           graft = fit_rings(positions(graft_rings), {}, comm);
       // Orient the graft normals distally, then s along the ring centres.
@@ -268,7 +241,6 @@ namespace evar
               }
         }
       const auto stent = fit_rings(positions(stent_rings), stent_normals, comm);
-      const unsigned int index = n_written++;
       if (Utilities::MPI::this_mpi_process(comm) != 0)
         return;
       char number[16];
@@ -297,32 +269,9 @@ namespace evar
         << index << ',' << stage << ',' << step << ',' << std::setprecision(12) << get_time() << ',' << file << '\n';
     }
 
-    void
-    save_checkpoint(CheckpointOut &out) const override
-    {
-      out.write(n_written);
-      out.write(written_last);
-      out.write(last_stage);
-      out.write(last_step);
-    }
-
-    void
-    load_checkpoint(CheckpointIn &in) override
-    {
-      in.read(n_written);
-      in.read(written_last);
-      in.read(last_stage);
-      in.read(last_step);
-    }
-
     std::string                  graft_name, stent_name, prefix;
     std::set<types::boundary_id> graft_ids, stent_ids;
-    unsigned int                 every = 0;
     std::vector<Ring>            graft_rings, stent_rings;
-    unsigned int                 n_written    = 0;
-    bool                         written_last = true;
-    std::string                  last_stage;
-    unsigned int                 last_step = 0;
   };
 
   EVAR_REGISTER_STEP_OBSERVER(StentGraftRingsObserver,

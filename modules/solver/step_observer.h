@@ -2,6 +2,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <modules/core/plugin_state.h>
 #include <modules/core/plugins.h>
 #include <modules/solver/simulator_access.h>
 #include <modules/solver/step_record.h>
@@ -10,8 +11,6 @@
 
 namespace evar
 {
-  class CheckpointOut;
-  class CheckpointIn;
   using namespace dealii;
 
   class Stage;
@@ -23,9 +22,13 @@ namespace evar
    * a new observer, without touching the core. Hooks, all collective:
    * initialize() after set-up (headers, the initial state), stage_start(),
    * after_step() after every converged step (after the stage's
-   * after_step(), e.g. the MULF fold), stage_end(), finish().
+   * after_step(), e.g. the MULF fold), stage_end(), finish(). Its in-memory
+   * state (e.g. the list of the .pvd series written so far) goes into
+   * checkpoints (Checkpointable); files in the output directory need
+   * nothing: a checkpoint keeps every .csv and .pvd file of the output
+   * directory and a restart puts them back.
    */
-  class StepObserver : public SimulatorAccess
+  class StepObserver : public SimulatorAccess, public plugins::InterfaceBase, public Checkpointable
   {
   public:
     virtual ~StepObserver() = default;
@@ -35,18 +38,6 @@ namespace evar
     plugin_kind()
     {
       return "step observer";
-    }
-
-    static void
-    declare_parameters(ParameterHandler &prm)
-    {
-      (void)prm;
-    }
-
-    virtual void
-    parse_parameters(ParameterHandler &prm)
-    {
-      (void)prm;
     }
 
     virtual void
@@ -75,23 +66,6 @@ namespace evar
     finish()
     {}
 
-    /**
-     * An observer's in-memory state for a checkpoint (e.g. the list of the
-     * .pvd series written so far). Files in the output directory need
-     * nothing: the checkpoint keeps every .csv and .pvd file of the output
-     * directory and a restart puts them back. Default: nothing.
-     */
-    virtual void
-    save_checkpoint(CheckpointOut &out) const
-    {
-      (void)out;
-    }
-
-    virtual void
-    load_checkpoint(CheckpointIn &in)
-    {
-      (void)in;
-    }
   };
 
   /** The registry of step observers (modules/core/plugins.h). */

@@ -13,7 +13,7 @@
 #include <modules/core/tensor_utilities.h>
 #include <modules/geometry/model_geometry.h>
 #include <modules/solver/stage.h>
-#include <modules/solver/step_observer.h>
+#include <modules/solver/snapshot_observer.h>
 
 #include <algorithm>
 #include <cmath>
@@ -69,7 +69,7 @@ namespace evar
    * segments (a few hundred per slice) are gathered to rank 0, which chains
    * and writes them. The mesh is never gathered.
    */
-  class VesselSlicesObserver : public StepObserver
+  class VesselSlicesObserver : public SnapshotObserver
   {
   public:
     static void
@@ -81,9 +81,7 @@ namespace evar
                         "Slices as 'name: s; ...' (s: arc length on the vessel centreline, mm; the nearest "
                         "centreline point is used); empty: proximal_landing, neck (most curved), sac (widest), "
                         "distal_landing from the model geometry.");
-      prm.declare_entry("Every steps", "0", Patterns::Integer(0),
-                        "Also write every this many converged steps of a stage (0: only the initial state and the "
-                        "end of every stage). MULF hold steps are never written.");
+      declare_every_steps(prm);
       prm.declare_entry("File prefix", "slice", Patterns::Anything(),
                         "Files <prefix>_<slice>_<NNNN>.vtu and .csv (columns surface, loop, point, x, y, z, X, Y, "
                         "Z, angle, radius, von_mises, max_principal_green_lagrange) and the index <prefix>.csv "
@@ -95,7 +93,7 @@ namespace evar
     {
       body_names  = get_names(prm, "Vessel bodies");
       slices_text = Utilities::trim(prm.get("Slices"));
-      every       = prm.get_integer("Every steps");
+      parse_every_steps(prm);
       prefix      = Utilities::trim(prm.get("File prefix"));
     }
 
@@ -238,31 +236,7 @@ namespace evar
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) == 0)
         AtomicFile(get_output_directory() + "/" + prefix + ".csv")
           << "index,stage,step,t,slice,s,x_C,y_C,z_C,t_x,t_y,t_z,file\n";
-      n_written = 0;
-      write("initial", 0);
-    }
-
-    void
-    after_step(const StepRecord &r) override
-    {
-      written_last = false;
-      if (!r.hold && every > 0 && r.step % every == 0)
-        write(r.stage, r.step);
-      last_stage = r.stage;
-      last_step  = r.step;
-    }
-
-    void
-    stage_start(const Stage &) override
-    {
-      written_last = true;
-    }
-
-    void
-    stage_end(const Stage &) override
-    {
-      if (!written_last)
-        write(last_stage, last_step);
+      start_snapshots();
     }
 
   private:
@@ -292,11 +266,9 @@ namespace evar
     static constexpr unsigned int n_pack = 2 * 8 + 3;
 
     void
-    write(const std::string &stage, const unsigned int step)
+    write_snapshot(const unsigned int index, const std::string &stage, const unsigned int step) override
     {
-      written_last = true;
       const MPI_Comm     comm  = get_mpi_communicator();
-      const unsigned int index = n_written++;
       const auto &       system = get_system();
       CellResults        cell_results(system);
       for (const auto &sl : slices)
@@ -505,32 +477,9 @@ namespace evar
         << sl.normal[0] << ',' << sl.normal[1] << ',' << sl.normal[2] << ',' << base << ".csv\n";
     }
 
-    void
-    save_checkpoint(CheckpointOut &out) const override
-    {
-      out.write(n_written);
-      out.write(written_last);
-      out.write(last_stage);
-      out.write(last_step);
-    }
-
-    void
-    load_checkpoint(CheckpointIn &in) override
-    {
-      in.read(n_written);
-      in.read(written_last);
-      in.read(last_stage);
-      in.read(last_step);
-    }
-
     std::vector<std::string> body_names;
     std::string              slices_text, prefix;
-    unsigned int             every = 0;
     std::vector<Slice>       slices;
-    unsigned int             n_written    = 0;
-    bool                     written_last = true;
-    std::string              last_stage;
-    unsigned int             last_step = 0;
   };
 
   EVAR_REGISTER_STEP_OBSERVER(VesselSlicesObserver,

@@ -16,6 +16,11 @@
       mean F_p per cell) against the reference to TOL. NP != REF: the same
       also from a restart on NP ranks that runs uninterrupted to the end,
       which the killed one must match to 1e-10 (same ranks).
+  restart_test.py grow EVAR SRC WORK NP REF TOL STAGE
+      on NP ranks (more than REF), continue from the checkpoint of
+      WORK/ref_REF after the first step of STAGE uninterrupted to the end:
+      results.csv, history.csv and the final fields against the reference
+      to TOL (each rank reads every writer's file and keeps what it owns).
 """
 import csv
 import glob
@@ -192,7 +197,7 @@ def main():
     np = int(sys.argv[5])
     ref = os.path.join(work, "ref_" + sys.argv[6])
     tol = float(sys.argv[7])
-    label = "spots_%d_from_%s" % (np, sys.argv[6])
+    label = "%s_%d_from_%s" % (mode, np, sys.argv[6])
     out = os.path.join(work, label)
     subprocess.run(["rm", "-rf", out])
     prm = os.path.join(work, label + ".prm")
@@ -222,6 +227,23 @@ def main():
                 failures.append(what + ": fields: " + err)
 
     t = time.time()
+    if mode == "grow":
+        key = "stage '%s' after step 1" % sys.argv[8]
+        if key not in where:
+            raise SystemExit("FAIL: the reference has no checkpoint '%s'" % key)
+        print("on %d rank(s): restart %s (written on %s), uninterrupted to the end" % (np, where[key], sys.argv[6]),
+              flush=True)
+        with open(os.path.join(work, label + ".log"), "w") as log:
+            rc = subprocess.run(command(evar, np, prm, where[key]), stdout=log, stderr=subprocess.STDOUT,
+                                timeout=TIMEOUT).returncode
+        if rc != 0:
+            print(open(os.path.join(work, label + ".log")).read()[-3000:])
+            raise SystemExit("FAIL: the restart on %d ranks failed (exit %d)" % (np, rc))
+        check("written on %s rank(s), restarted on %d" % (sys.argv[6], np), out, ref, tol, fields=True)
+        print("%.0f s" % (time.time() - t))
+        if failures:
+            print("FAIL:\n  " + "\n  ".join(failures))
+        sys.exit(1 if failures else 0)
     with open(os.path.join(work, label + ".log"), "w") as log:
         # Another mesh: refused, naming what differs.
         other = case(src, out + "_other").replace("set Circumferential elements = 16", "set Circumferential elements = 20")
