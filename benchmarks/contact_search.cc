@@ -1,7 +1,7 @@
 // Benchmark (not a test): cost per Newton iteration of the mortar contact's
-// search + exchange (MortarCoupling::prepare: slave faces, bounding boxes,
+// search + exchange (MortarInterface::prepare: slave faces, bounding boxes,
 // master faces to the ranks that need them, R-tree pairs) and of its
-// evaluation (MortarCoupling::assemble: segments, AD residual and tangent,
+// evaluation (MortarContact::assemble: segments, AD residual and tangent,
 // writing rows) against the number of slave faces: an upper block of n x n
 // slave faces pressed (u_z = -1e-4 mm, all faces active) on a lower block of
 // (3n/4) x (3n/4) master faces, n = 16, 32, 64; and for comparison the whole
@@ -10,15 +10,14 @@
 //   build/benchmarks/contact_search            (or mpirun -np 2 ...)
 #include <deal.II/base/mpi.h>
 
-#include <contact/mortar_coupling.h>
-#include <modules/solver/simulation.h>
-
-#include "../tests/contact_test_tools.h"
-
 #include <benchmark/benchmark.h>
+#include <contact/mortar_contact.h>
+#include <modules/solver/simulation.h>
 
 #include <map>
 #include <memory>
+
+#include "../tests/contact_test_tools.h"
 
 using namespace dealii;
 using namespace evar;
@@ -53,17 +52,20 @@ namespace
     c.sim   = std::make_unique<Simulation>(MPI_COMM_WORLD, text, true);
     const unsigned int m = 3 * n / 4;
     c.sim->mesh_builder  = [n, m](Triangulation<3> &tria) {
-      test_tools::make_blocks(tria,
-                              {{Point<3>(0, 0, 0), Point<3>(1, 1, 0.25), {m, m, 1}, 1},
-                               {Point<3>(0, 0, 0.25), Point<3>(1, 1, 0.5), {n, n, 1}, 2}});
-      test_tools::set_boundary_ids(tria, [](const Point<3> &x, types::material_id mat) -> types::boundary_id {
-        if (std::abs(x[2] - 0.25) < 1e-12)
-          return mat == 1 ? 1 : 2;
-        return 0;
-      });
+      test_tools::make_blocks(
+        tria,
+        {{Point<3>(0, 0, 0), Point<3>(1, 1, 0.25), {m, m, 1}, 1},
+         {Point<3>(0, 0, 0.25), Point<3>(1, 1, 0.5), {n, n, 1}, 2}});
+      test_tools::set_boundary_ids(
+        tria,
+        [](const Point<3> &x, types::material_id mat) -> types::boundary_id {
+          if (std::abs(x[2] - 0.25) < 1e-12)
+            return mat == 1 ? 1 : 2;
+          return 0;
+        });
     };
     c.sim->setup();
-    SolidSystem<3> &              s = c.sim->system();
+    SolidSystem<3>               &s = c.sim->system();
     TrilinosWrappers::MPI::Vector u(s.locally_owned_dofs, s.mpi_communicator);
     for (const auto &node : s.nodes)
       if (node.owned && node.body == 2)
@@ -77,10 +79,11 @@ namespace
     return c;
   }
 
-  contact::MortarCoupling &
+  contact::MortarContact &
   coupling(Case &c)
   {
-    return dynamic_cast<contact::MortarCoupling &>(*c.sim->system().couplings[0]);
+    return dynamic_cast<contact::MortarContact &>(
+      *c.sim->system().couplings[0]);
   }
 
   void
@@ -88,15 +91,16 @@ namespace
   {
     state.counters["slave_faces"] = n * n;
     state.counters["slave_faces/s"] =
-      benchmark::Counter(double(n * n) * state.iterations(), benchmark::Counter::kIsRate);
+      benchmark::Counter(double(n * n) * state.iterations(),
+                         benchmark::Counter::kIsRate);
   }
 
   void
   prepare(benchmark::State &state)
   {
     const unsigned int n = state.range(0);
-    Case &             c = get_case(n);
-    SolidSystem<3> &   s = c.sim->system();
+    Case              &c = get_case(n);
+    SolidSystem<3>    &s = c.sim->system();
     for (auto _ : state)
       benchmark::DoNotOptimize(coupling(c).prepare(s, c.none));
     slave_faces_counter(state, n);
@@ -106,12 +110,12 @@ namespace
   evaluate(benchmark::State &state)
   {
     const unsigned int n = state.range(0);
-    Case &             c = get_case(n);
-    SolidSystem<3> &   s = c.sim->system();
+    Case              &c = get_case(n);
+    SolidSystem<3>    &s = c.sim->system();
     coupling(c).prepare(s, c.none);
     for (auto _ : state)
-      benchmark::DoNotOptimize(
-        coupling(c).assemble(s, c.none, c.none, &s.system_matrix, s.system_rhs, s.residual));
+      benchmark::DoNotOptimize(coupling(c).assemble(
+        s, c.none, c.none, &s.system_matrix, s.system_rhs, s.residual));
     slave_faces_counter(state, n);
     state.counters["active_points"] = coupling(c).points().size();
   }
@@ -120,8 +124,8 @@ namespace
   system_assembly(benchmark::State &state)
   {
     const unsigned int n = state.range(0);
-    Case &             c = get_case(n);
-    SolidSystem<3> &   s = c.sim->system();
+    Case              &c = get_case(n);
+    SolidSystem<3>    &s = c.sim->system();
     for (auto _ : state)
       benchmark::DoNotOptimize(s.assemble({}, {}, c.none, c.none, true));
     slave_faces_counter(state, n);
@@ -130,7 +134,11 @@ namespace
 
 BENCHMARK(prepare)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
 BENCHMARK(evaluate)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
-BENCHMARK(system_assembly)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(system_assembly)
+  ->Arg(16)
+  ->Arg(32)
+  ->Arg(64)
+  ->Unit(benchmark::kMillisecond);
 
 int
 main(int argc, char **argv)

@@ -1,4 +1,8 @@
-# The contact library: every source listed (no globbing).
+# The contact library: every source listed (no globbing). The mortar
+# interface (surfaces, search, master exchange, penalty scaling) and its two
+# couplings, mortar tying and mortar contact.
 evar_add_library(contact
-  mortar_coupling.cc
+  mortar_interface.cc
+  mortar_tying.cc
+  mortar_contact.cc
 )

@@ -8,6 +8,7 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/types.h>
+
 #include <deal.II/lac/full_matrix.h>
 
 #include <Sacado.hpp>
@@ -31,16 +32,18 @@ namespace evar
      * in modules/core/ad_number.h).
      */
     using PairAD = Sacado::Fad::SLFad<double, 24>;
-    /** Number type of the nodal law: derivatives by the coordinates of all pairs around a node. */
+    /** Number type of the nodal law: derivatives by the coordinates of all
+     * pairs around a node. */
     using NodeAD = Sacado::Fad::DFad<double>;
 
     /** State of one slave node in contact (owned by this rank). */
     struct ContactPoint
     {
       std::array<types::global_dof_index, 3> dofs{};
-      Point<3>     x;               // current position of the node
-      double       weight = 0.;     // nodal mortar area A_j = int N_j dA (mm^2)
-      double       gap    = 0.;     // weighted gap g_j = int N_j g dA / A_j (mm), < 0: penetration
+      Point<3>                               x; // current position of the node
+      double weight = 0.; // nodal mortar area A_j = int N_j dA (mm^2)
+      double gap =
+        0.; // weighted gap g_j = int N_j g dA / A_j (mm), < 0: penetration
       double       pressure = 0.;   // p_j >= 0 (MPa)
       Tensor<1, 3> normal;          // unit nodal normal (slave outward)
       Tensor<1, 3> weighted_normal; // int N_j n dA (mm^2)
@@ -48,16 +51,17 @@ namespace evar
       bool         slip = false;
       /** A_j split by the boundary id of the slave faces around the node. */
       std::vector<std::pair<types::boundary_id, double>> areas;
-      types::boundary_id boundary = 0; // of the first slave face around the node
+      types::boundary_id                                 boundary =
+        0; // of the first slave face around the node
     };
 
     /** Penalty law of a contact node. */
     struct PairLaw
     {
-      double       eps_n = 0.;  // normal penalty (MPa/mm)
-      double       eps_t = 0.;  // tangential penalty (MPa/mm)
-      double       mu    = 0.;  // Coulomb coefficient
-      double       active_tolerance = 0.; // a node is active if g_j <= this (mm)
+      double eps_n                = 0.; // normal penalty (MPa/mm)
+      double eps_t                = 0.; // tangential penalty (MPa/mm)
+      double mu                   = 0.; // Coulomb coefficient
+      double active_tolerance     = 0.; // a node is active if g_j <= this (mm)
       unsigned int segment_degree = 4;
     };
 
@@ -85,10 +89,14 @@ namespace evar
 
     namespace internal
     {
-      /** out += sign a b; the PairAD version below is the hot loop of the contact assembly. */
+      /** out += sign a b; the PairAD version below is the hot loop of the
+       * contact assembly. */
       template <typename Number>
       inline void
-      add_product(Number &out, const Number &a, const Number &b, const double sign)
+      add_product(Number       &out,
+                  const Number &a,
+                  const Number &b,
+                  const double  sign)
       {
         out += sign * (a * b);
       }
@@ -101,10 +109,13 @@ namespace evar
        * constant) contributes its value only.
        */
       inline void
-      add_product(PairAD &out, const PairAD &a, const PairAD &b, const double sign)
+      add_product(PairAD       &out,
+                  const PairAD &a,
+                  const PairAD &b,
+                  const double  sign)
       {
         const double av = sign * a.val(), bv = sign * b.val();
-        double *     o  = &out.fastAccessDx(0);
+        double      *o = &out.fastAccessDx(0);
         if (a.size() > 0 && b.size() > 0)
           {
             const double *ad = &a.fastAccessDx(0), *bd = &b.fastAccessDx(0);
@@ -144,12 +155,12 @@ namespace evar
 
     template <typename Number>
     void
-    pair_integrals(const BilinearFace<Number> &   s,
-                   const BilinearFace<Number> &   m,
+    pair_integrals(const BilinearFace<Number>    &s,
+                   const BilinearFace<Number>    &m,
                    const std::array<Point<3>, 4> &s_old,
                    const std::array<Point<3>, 4> &m_old,
                    const unsigned int             degree,
-                   PairIntegrals<Number> &        out)
+                   PairIntegrals<Number>         &out)
     {
       using internal::add_product;
       const Number zero = internal::zero_like<Number>();
@@ -174,15 +185,17 @@ namespace evar
       std::array<Number, 4> wN;
       for (const auto &q : pts)
         {
-          const Tensor<1, 3, Number> xs = s.point(q.slave_xi), xm = m.point(q.master_xi);
+          const Tensor<1, 3, Number> xs = s.point(q.slave_xi),
+                                     xm = m.point(q.master_xi);
           const Tensor<1, 3, Number> n  = s.unit_normal(q.slave_xi);
           const Number               g  = (xm - xs) * n;
-          const auto                 Ns = BilinearFace<Number>::shape_values(q.slave_xi);
-          const auto                 Nm = BilinearFace<Number>::shape_values(q.master_xi);
-          Tensor<1, 3, Number>       du;
+          const auto Ns = BilinearFace<Number>::shape_values(q.slave_xi);
+          const auto Nm = BilinearFace<Number>::shape_values(q.master_xi);
+          Tensor<1, 3, Number> du;
           for (unsigned int b = 0; b < 4; ++b)
             for (unsigned int d = 0; d < 3; ++d)
-              du[d] += Ns[b] * (s.x[b][d] - s_old[b][d]) - Nm[b] * (m.x[b][d] - m_old[b][d]);
+              du[d] += Ns[b] * (s.x[b][d] - s_old[b][d]) -
+                       Nm[b] * (m.x[b][d] - m_old[b][d]);
           for (unsigned int a = 0; a < 4; ++a)
             wN[a] = q.weight * Ns[a];
           for (unsigned int a = 0; a < 4; ++a)
@@ -220,8 +233,9 @@ namespace evar
           }
     }
 
-    /** One pair around a slave node: its integrals, the node's vertex a in the slave face, and
-        the positions of the pair's 24 coordinates among the node's variables. */
+    /** One pair around a slave node: its integrals, the node's vertex a in the
+       slave face, and the positions of the pair's 24 coordinates among the
+       node's variables. */
     struct NodePair
     {
       const PairIntegrals<PairAD> *integrals = nullptr;
@@ -244,13 +258,14 @@ namespace evar
     inline bool
     node_contact(const std::vector<NodePair> &pairs,
                  const unsigned int           n_vars,
-                 const Tensor<1, 3> &         history,
-                 const PairLaw &              law,
-                 std::vector<double> &        R,
-                 FullMatrix<double> *         K,
-                 ContactPoint &               state)
+                 const Tensor<1, 3>          &history,
+                 const PairLaw               &law,
+                 std::vector<double>         &R,
+                 FullMatrix<double>          *K,
+                 ContactPoint                &state)
     {
-      const auto lift = [n_vars](const PairAD &v, const std::array<unsigned int, 24> &var) {
+      const auto lift = [n_vars](const PairAD                       &v,
+                                 const std::array<unsigned int, 24> &var) {
         NodeAD r(n_vars, v.val());
         for (unsigned int k = 0; k < 24; ++k)
           r.fastAccessDx(var[k]) += v.dx(k);
@@ -300,7 +315,8 @@ namespace evar
             hn += history[d] * n[d];
           Tensor<1, 3, NodeAD> t_trial;
           for (unsigned int d = 0; d < 3; ++d)
-            t_trial[d] = (history[d] - hn * n[d]) - law.eps_t * (u[d] - un * n[d]);
+            t_trial[d] =
+              (history[d] - hn * n[d]) - law.eps_t * (u[d] - un * n[d]);
           const NodeAD norm2 = t_trial * t_trial;
           const double limit = law.mu * pn.val();
           if (norm2.val() <= limit * limit)
@@ -322,7 +338,8 @@ namespace evar
               const NodeAD psi = lift(I.psi[p.a][b], p.var);
               for (unsigned int d = 0; d < 3; ++d)
                 {
-                  const NodeAD       r   = pn * lift(I.phi[p.a][b][d], p.var) - t[d] * psi;
+                  const NodeAD r =
+                    pn * lift(I.phi[p.a][b][d], p.var) - t[d] * psi;
                   const unsigned int row = p.var[3 * b + d];
                   R[row] += r.val();
                   if (K)

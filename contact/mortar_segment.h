@@ -3,50 +3,58 @@
  * Segment-based mortar integration of one slave / master face pair in 3D.
  *
  * References
- *  - M.A. Puso, T.A. Laursen, "A mortar segment-to-segment contact method for large
- *    deformation solid mechanics", CMAME 193 (2004) 601-629.
- *  - A. Popp, M.W. Gee, W.A. Wall, "A finite deformation mortar contact formulation using a
- *    primal-dual active set strategy", IJNME 79 (2009) 1354-1391, and
- *    A. Popp, M. Gitterle, M.W. Gee, W.A. Wall, "A dual mortar approach for 3D finite
- *    deformation contact with consistent linearization", IJNME 83 (2010) 1428-1465
- *    (auxiliary plane, clipping, triangulation of the clip polygon).
- *  - D.A. Dunavant, "High degree efficient symmetrical Gaussian quadrature rules for the
- *    triangle", IJNME 21 (1985) 1129-1148 (rules of degree 2, 4, 6 with 3, 6, 12 points).
+ *  - M.A. Puso, T.A. Laursen, "A mortar segment-to-segment contact method for
+ * large deformation solid mechanics", CMAME 193 (2004) 601-629.
+ *  - A. Popp, M.W. Gee, W.A. Wall, "A finite deformation mortar contact
+ * formulation using a primal-dual active set strategy", IJNME 79 (2009)
+ * 1354-1391, and A. Popp, M. Gitterle, M.W. Gee, W.A. Wall, "A dual mortar
+ * approach for 3D finite deformation contact with consistent linearization",
+ * IJNME 83 (2010) 1428-1465 (auxiliary plane, clipping, triangulation of the
+ * clip polygon).
+ *  - D.A. Dunavant, "High degree efficient symmetrical Gaussian quadrature
+ * rules for the triangle", IJNME 21 (1985) 1129-1148 (rules of degree 2, 4, 6
+ * with 3, 6, 12 points).
  *
  * Algorithm of segment_integration_points(slave, master, degree)
- *  1. Auxiliary plane: x0 = slave.point((1/2,1/2)), n0 = slave.unit_normal((1/2,1/2)).
- *     In-plane orthonormal basis e1 = t0/|t0| (t0 = slave tangent 0 at the centre, which is
- *     orthogonal to n0), e2 = n0 x e1, so (e1, e2, n0) is right-handed.
- *  2. The 4 slave and the 4 master vertices are projected onto the plane along n0; a vertex x
- *     gets the plane coordinates ((x-x0).e1, (x-x0).e2). A bilinear face has straight edges,
- *     so the projected face is exactly the polygon of the projected vertices in the cyclic
- *     order 0,1,3,2. A polygon with negative signed area (for the master the usual case: its
- *     normal points against n0) is reversed, so both polygons are counter-clockwise.
- *  3. Sutherland-Hodgman: the master polygon (subject, may even be non-convex) is clipped
- *     against the half planes of the edges of the slave polygon (clip polygon, must be convex).
- *     A vertex counts as inside when its signed distance to the edge is >= -tol (tol =
- *     1e-14 x slave diameter); an intersection point is only created between a vertex inside
- *     and one outside, so the divisions never degenerate. Consecutive vertices closer than
- *     1e-13 x diameter are merged.
- *  4. If the clip polygon has fewer than 3 vertices or its area is < 1e-12 x (projected) slave
- *     area, the pair has no overlap: the result is empty.
- *  5. The clip polygon (convex) is triangulated from its vertex centroid c: triangles
- *     (c, v_i, v_{i+1}); on each one the triangle rule of the requested degree is placed
- *     (degree 0/1: centroid; 2: 3 points; 3, 4: 6 points; 5, 6: 12 points (Dunavant);
- *     7..30: collapsed (Duffy) tensor-product Gauss rule, exact for the degree; larger
- *     degrees throw).
- *     weight = rule weight (sum 1) x signed triangle area (positive for the CCW polygon).
- *  6. Every integration point X = x0 + q1 e1 + q2 e2 is projected back along n0 onto the
- *     slave and the master face (BilinearFace::project_along), which gives slave_xi and
- *     master_xi. A failing projection (folded face, direction in the face's plane) throws.
+ *  1. Auxiliary plane: x0 = slave.point((1/2,1/2)), n0 =
+ * slave.unit_normal((1/2,1/2)). In-plane orthonormal basis e1 = t0/|t0| (t0 =
+ * slave tangent 0 at the centre, which is orthogonal to n0), e2 = n0 x e1, so
+ * (e1, e2, n0) is right-handed.
+ *  2. The 4 slave and the 4 master vertices are projected onto the plane along
+ * n0; a vertex x gets the plane coordinates ((x-x0).e1, (x-x0).e2). A bilinear
+ * face has straight edges, so the projected face is exactly the polygon of the
+ * projected vertices in the cyclic order 0,1,3,2. A polygon with negative
+ * signed area (for the master the usual case: its normal points against n0) is
+ * reversed, so both polygons are counter-clockwise.
+ *  3. Sutherland-Hodgman: the master polygon (subject, may even be non-convex)
+ * is clipped against the half planes of the edges of the slave polygon (clip
+ * polygon, must be convex). A vertex counts as inside when its signed distance
+ * to the edge is >= -tol (tol = 1e-14 x slave diameter); an intersection point
+ * is only created between a vertex inside and one outside, so the divisions
+ * never degenerate. Consecutive vertices closer than 1e-13 x diameter are
+ * merged.
+ *  4. If the clip polygon has fewer than 3 vertices or its area is < 1e-12 x
+ * (projected) slave area, the pair has no overlap: the result is empty.
+ *  5. The clip polygon (convex) is triangulated from its vertex centroid c:
+ * triangles (c, v_i, v_{i+1}); on each one the triangle rule of the requested
+ * degree is placed (degree 0/1: centroid; 2: 3 points; 3, 4: 6 points; 5, 6: 12
+ * points (Dunavant); 7..30: collapsed (Duffy) tensor-product Gauss rule, exact
+ * for the degree; larger degrees throw). weight = rule weight (sum 1) x signed
+ * triangle area (positive for the CCW polygon).
+ *  6. Every integration point X = x0 + q1 e1 + q2 e2 is projected back along n0
+ * onto the slave and the master face (BilinearFace::project_along), which gives
+ * slave_xi and master_xi. A failing projection (folded face, direction in the
+ * face's plane) throws.
  *
- * Differentiability: every operation on coordinates is done in Number; the code branches only
- * on values (internal::value()). With Number = Sacado::Fad::DFad<double> seeded on the 24
- * nodal coordinates, the derivatives of xi and weights are exact for fixed clipping
- * combinatorics. project_along iterates in plain numbers (to convergence, plus one extra step)
- * and then takes one Newton step in Number from the converged values: the derivative of that
- * step is -J^{-1} dr/dx, the implicit-function derivative of the solution, which Newton
- * iterations in Number would only converge to (and cost about twice the whole pair integral).
+ * Differentiability: every operation on coordinates is done in Number; the code
+ * branches only on values (internal::value()). With Number =
+ * Sacado::Fad::DFad<double> seeded on the 24 nodal coordinates, the derivatives
+ * of xi and weights are exact for fixed clipping combinatorics. project_along
+ * iterates in plain numbers (to convergence, plus one extra step) and then
+ * takes one Newton step in Number from the converged values: the derivative of
+ * that step is -J^{-1} dr/dx, the implicit-function derivative of the solution,
+ * which Newton iterations in Number would only converge to (and cost about
+ * twice the whole pair integral).
  */
 #pragma once
 
@@ -55,7 +63,8 @@
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/tensor.h>
 
-// ProductType / EnableIfScalar for Sacado numbers in deal.II tensors; includes Sacado.
+// ProductType / EnableIfScalar for Sacado numbers in deal.II tensors; includes
+// Sacado.
 #include <deal.II/differentiation/ad/sacado_product_types.h>
 
 #include <Sacado_Traits.hpp>
@@ -120,8 +129,9 @@ namespace evar
         return 0.5 * a;
       }
 
-      /** Quadrature point on the reference triangle: barycentric coordinates (l0, l1, l2)
-          and weight; the weights sum to 1 (multiply by the triangle area). */
+      /** Quadrature point on the reference triangle: barycentric coordinates
+         (l0, l1, l2) and weight; the weights sum to 1 (multiply by the triangle
+         area). */
       struct TrianglePoint
       {
         double l0, l1, l2, w;
@@ -129,14 +139,18 @@ namespace evar
 
       /** Add the orbit of the barycentric point (a, b, b) (3 points). */
       inline void
-      add_orbit_3(std::vector<TrianglePoint> &r, const double a, const double b, const double w)
+      add_orbit_3(std::vector<TrianglePoint> &r,
+                  const double                a,
+                  const double                b,
+                  const double                w)
       {
         r.push_back({a, b, b, w});
         r.push_back({b, a, b, w});
         r.push_back({b, b, a, w});
       }
 
-      /** Add the orbit of the barycentric point (a, b, c), all different (6 points). */
+      /** Add the orbit of the barycentric point (a, b, c), all different (6
+       * points). */
       inline void
       add_orbit_6(std::vector<TrianglePoint> &r,
                   const double                a,
@@ -156,8 +170,9 @@ namespace evar
       inline std::vector<TrianglePoint>
       collapsed_gauss_rule(const unsigned int degree)
       {
-        // x = u, y = v (1-u): the Jacobian (1-u) raises the degree in u by one, so n Gauss
-        // points (exact for 2n-1) per direction with 2n-1 >= degree+1, n = ceil((degree+2)/2).
+        // x = u, y = v (1-u): the Jacobian (1-u) raises the degree in u by one,
+        // so n Gauss points (exact for 2n-1) per direction with 2n-1 >=
+        // degree+1, n = ceil((degree+2)/2).
         const unsigned int         n = (degree + 3) / 2;
         const QGauss<1>            g(n);
         std::vector<TrianglePoint> r;
@@ -167,7 +182,8 @@ namespace evar
             {
               const double u = g.point(i)[0], v = g.point(j)[0];
               const double x = u, y = v * (1. - u);
-              r.push_back({1. - x - y, x, y, 2. * g.weight(i) * g.weight(j) * (1. - u)});
+              r.push_back(
+                {1. - x - y, x, y, 2. * g.weight(i) * g.weight(j) * (1. - u)});
             }
         return r;
       }
@@ -176,7 +192,8 @@ namespace evar
       inline const std::vector<TrianglePoint> &
       triangle_rule(const unsigned int degree)
       {
-        static const std::vector<TrianglePoint> centroid = {{1. / 3., 1. / 3., 1. / 3., 1.}};
+        static const std::vector<TrianglePoint> centroid = {
+          {1. / 3., 1. / 3., 1. / 3., 1.}};
         // Dunavant (1985), degree 2, 3 points.
         static const std::vector<TrianglePoint> d2 = [] {
           std::vector<TrianglePoint> r;
@@ -186,17 +203,32 @@ namespace evar
         // Dunavant (1985), degree 4, 6 points.
         static const std::vector<TrianglePoint> d4 = [] {
           std::vector<TrianglePoint> r;
-          add_orbit_3(r, 0.108103018168070, 0.445948490915965, 0.223381589678011);
-          add_orbit_3(r, 0.816847572980459, 0.091576213509771, 0.109951743655322);
+          add_orbit_3(r,
+                      0.108103018168070,
+                      0.445948490915965,
+                      0.223381589678011);
+          add_orbit_3(r,
+                      0.816847572980459,
+                      0.091576213509771,
+                      0.109951743655322);
           return r;
         }();
         // Dunavant (1985), degree 6, 12 points.
         static const std::vector<TrianglePoint> d6 = [] {
           std::vector<TrianglePoint> r;
-          add_orbit_3(r, 0.501426509658179, 0.249286745170910, 0.116786275726379);
-          add_orbit_3(r, 0.873821971016996, 0.063089014491502, 0.050844906370207);
-          add_orbit_6(
-            r, 0.053145049844817, 0.310352451033784, 0.636502499121399, 0.082851075618374);
+          add_orbit_3(r,
+                      0.501426509658179,
+                      0.249286745170910,
+                      0.116786275726379);
+          add_orbit_3(r,
+                      0.873821971016996,
+                      0.063089014491502,
+                      0.050844906370207);
+          add_orbit_6(r,
+                      0.053145049844817,
+                      0.310352451033784,
+                      0.636502499121399,
+                      0.082851075618374);
           return r;
         }();
         if (degree <= 1)
@@ -207,8 +239,8 @@ namespace evar
           return d4;
         if (degree <= 6)
           return d6;
-        // Higher degrees: built once per degree (thread-safe static init is per object,
-        // so keep one cache per degree up to a bound).
+        // Higher degrees: built once per degree (thread-safe static init is per
+        // object, so keep one cache per degree up to a bound).
         static const std::vector<std::vector<TrianglePoint>> high = [] {
           std::vector<std::vector<TrianglePoint>> h(31);
           for (unsigned int p = 7; p <= 30; ++p)
@@ -216,7 +248,8 @@ namespace evar
           return h;
         }();
         AssertThrow(degree <= 30,
-                    ExcMessage("segment_integration_points: degree > 30 not supported"));
+                    ExcMessage(
+                      "segment_integration_points: degree > 30 not supported"));
         return high[degree];
       }
     } // namespace internal
@@ -276,17 +309,20 @@ namespace evar
       Tensor<1, 3, Number>
       unit_normal(const Tensor<1, 2, Number> &xi) const
       {
-        const Tensor<1, 3, Number> n    = internal::cross(tangent(xi, 0), tangent(xi, 1));
-        const Number               norm = internal::sqrt_of(Number(n * n));
+        const Tensor<1, 3, Number> n =
+          internal::cross(tangent(xi, 0), tangent(xi, 1));
+        const Number norm = internal::sqrt_of(Number(n * n));
         return n / norm;
       }
 
-      /** Point of the face that projects onto p along direction d (solve point(xi) + s d = p
-          by Newton for (xi, s)); returns false if it did not converge; xi may lie outside
-          [0,1]^2. Starts at xi = (1/2, 1/2), s = 0; converged when |dxi|_inf < 1e-13 and
-          |ds| < 1e-13 (1 + face size / |d|_inf); then one more Newton step is taken. For an
-          AD Number the iterations are done in plain numbers and one step in Number follows
-          from the converged values (its derivatives are those of the solution). */
+      /** Point of the face that projects onto p along direction d (solve
+         point(xi) + s d = p by Newton for (xi, s)); returns false if it did not
+         converge; xi may lie outside [0,1]^2. Starts at xi = (1/2, 1/2), s = 0;
+         converged when |dxi|_inf < 1e-13 and |ds| < 1e-13 (1 + face size /
+         |d|_inf); then one more Newton step is taken. For an AD Number the
+         iterations are done in plain numbers and one step in Number follows
+          from the converged values (its derivatives are those of the solution).
+       */
       bool
       project_along(const Tensor<1, 3, Number> &p,
                     const Tensor<1, 3, Number> &d,
@@ -313,11 +349,11 @@ namespace evar
             double       sv = 0.;
             if (!plain.project_along(pv, dv, xv, sv))
               return false;
-            xi[0] = xv[0];
-            xi[1] = xv[1];
-            s     = sv;
-            const Tensor<1, 3, Number> r   = point(xi) + s * d - p;
-            const Tensor<1, 3, Number> t0  = tangent(xi, 0), t1 = tangent(xi, 1);
+            xi[0]                         = xv[0];
+            xi[1]                         = xv[1];
+            s                             = sv;
+            const Tensor<1, 3, Number> r  = point(xi) + s * d - p;
+            const Tensor<1, 3, Number> t0 = tangent(xi, 0), t1 = tangent(xi, 1);
             const Tensor<1, 3, Number> c12 = internal::cross(t1, d);
             const Number               det = t0 * c12;
             const Tensor<1, 3, Number> c20 = internal::cross(d, t0);
@@ -338,9 +374,9 @@ namespace evar
           return false;
         const double s_scale = size / dnorm;
 
-        xi[0] = 0.5;
-        xi[1] = 0.5;
-        s     = 0.;
+        xi[0]          = 0.5;
+        xi[1]          = 0.5;
+        s              = 0.;
         bool converged = false;
         for (unsigned int it = 0; it < 50; ++it)
           {
@@ -377,14 +413,14 @@ namespace evar
     {
       Tensor<1, 2, Number> slave_xi;  // in [0,1]^2
       Tensor<1, 2, Number> master_xi; // in [0,1]^2 (up to round-off)
-      Number               weight;    // integration weight = rule weight x area element on
-                                      // the auxiliary plane
+      Number weight; // integration weight = rule weight x area element on
+                     // the auxiliary plane
     };
 
-    /** Segment-based mortar integration points of a slave / master face pair; see the
-        description at the top of this file. Returns an empty vector when the projections of
-        the two faces onto the auxiliary plane of the slave do not overlap (overlap area
-        < 1e-12 x slave area). */
+    /** Segment-based mortar integration points of a slave / master face pair;
+       see the description at the top of this file. Returns an empty vector when
+       the projections of the two faces onto the auxiliary plane of the slave do
+       not overlap (overlap area < 1e-12 x slave area). */
     template <typename Number>
     std::vector<MortarPoint<Number>>
     segment_integration_points(const BilinearFace<Number> &slave,
@@ -396,13 +432,13 @@ namespace evar
       using Vec3 = Tensor<1, 3, Number>;
 
       Vec2 centre;
-      centre[0] = 0.5;
-      centre[1] = 0.5;
-      const Vec3   x0   = slave.point(centre);
-      const Vec3   n0   = slave.unit_normal(centre);
-      const Vec3   t0   = slave.tangent(centre, 0);
-      const Vec3   e1   = t0 / internal::sqrt_of(Number(t0 * t0));
-      const Vec3   e2   = internal::cross(n0, e1);
+      centre[0]     = 0.5;
+      centre[1]     = 0.5;
+      const Vec3 x0 = slave.point(centre);
+      const Vec3 n0 = slave.unit_normal(centre);
+      const Vec3 t0 = slave.tangent(centre, 0);
+      const Vec3 e1 = t0 / internal::sqrt_of(Number(t0 * t0));
+      const Vec3 e2 = internal::cross(n0, e1);
 
       const auto to_plane = [&](const Vec3 &y) {
         const Vec3 dy = y - x0;
@@ -414,7 +450,7 @@ namespace evar
 
       // Cyclic vertex order of a deal.II face.
       static constexpr std::array<unsigned int, 4> cyclic = {{0, 1, 3, 2}};
-      std::vector<Vec2>                            slave_poly(4), master_poly(4);
+      std::vector<Vec2> slave_poly(4), master_poly(4);
       for (unsigned int i = 0; i < 4; ++i)
         {
           slave_poly[i]  = to_plane(slave.x[cyclic[i]]);
@@ -438,7 +474,8 @@ namespace evar
       if (!(slave_area > 0.) || !(diameter > 0.))
         return {};
 
-      // Sutherland-Hodgman: clip the master polygon against the edges of the slave polygon.
+      // Sutherland-Hodgman: clip the master polygon against the edges of the
+      // slave polygon.
       std::vector<Vec2> poly = master_poly, input;
       poly.reserve(16);
       input.reserve(16);
@@ -447,22 +484,23 @@ namespace evar
       const double tol_side = 1e-14 * diameter;
       for (unsigned int e = 0; e < slave_poly.size() && poly.size() > 0; ++e)
         {
-          const Vec2  &a    = slave_poly[e];
-          const Vec2  &b    = slave_poly[(e + 1) % slave_poly.size()];
-          const Vec2   ab   = b - a;
-          const Number lab  = internal::sqrt_of(Number(ab * ab));
+          const Vec2  &a   = slave_poly[e];
+          const Vec2  &b   = slave_poly[(e + 1) % slave_poly.size()];
+          const Vec2   ab  = b - a;
+          const Number lab = internal::sqrt_of(Number(ab * ab));
           input.swap(poly);
           poly.clear();
           side.clear();
-          // signed distance of the vertices to the edge line, positive inside (left)
+          // signed distance of the vertices to the edge line, positive inside
+          // (left)
           for (const Vec2 &p : input)
             side.push_back(internal::cross2(ab, Vec2(p - a)) / lab);
           const unsigned int n = input.size();
           for (unsigned int i = 0; i < n; ++i)
             {
-              const unsigned int j     = (i + 1) % n; // edge input[i] -> input[j]
-              const bool         in_i  = value(side[i]) >= -tol_side;
-              const bool         in_j  = value(side[j]) >= -tol_side;
+              const unsigned int j = (i + 1) % n; // edge input[i] -> input[j]
+              const bool         in_i = value(side[i]) >= -tol_side;
+              const bool         in_j = value(side[j]) >= -tol_side;
               if (in_i)
                 poly.push_back(input[i]);
               if (in_i != in_j)
@@ -491,8 +529,10 @@ namespace evar
           }
         while (merged.size() > 1)
           {
-            const double dx = value(merged.front()[0]) - value(merged.back()[0]);
-            const double dy = value(merged.front()[1]) - value(merged.back()[1]);
+            const double dx =
+              value(merged.front()[0]) - value(merged.back()[0]);
+            const double dy =
+              value(merged.front()[1]) - value(merged.back()[1]);
             if (std::sqrt(dx * dx + dy * dy) < tol_merge)
               merged.pop_back();
             else
@@ -511,29 +551,35 @@ namespace evar
         c += p;
       c /= Number(static_cast<double>(poly.size()));
 
-      const std::vector<internal::TrianglePoint> &rule = internal::triangle_rule(degree);
-      std::vector<MortarPoint<Number>>            result;
+      const std::vector<internal::TrianglePoint> &rule =
+        internal::triangle_rule(degree);
+      std::vector<MortarPoint<Number>> result;
       result.reserve(poly.size() * rule.size());
       for (unsigned int i = 0; i < poly.size(); ++i)
         {
-          const Vec2  &v1   = poly[i];
-          const Vec2  &v2   = poly[(i + 1) % poly.size()];
-          const Number area = 0.5 * internal::cross2(Vec2(v1 - c), Vec2(v2 - c));
+          const Vec2  &v1 = poly[i];
+          const Vec2  &v2 = poly[(i + 1) % poly.size()];
+          const Number area =
+            0.5 * internal::cross2(Vec2(v1 - c), Vec2(v2 - c));
           // A sliver from collinear vertices contributes nothing.
           if (!(std::abs(value(area)) > 1e-15 * slave_area))
             continue;
           for (const internal::TrianglePoint &g : rule)
             {
-              const Vec2 q = g.l0 * c + g.l1 * v1 + g.l2 * v2;
-              const Vec3 X = x0 + q[0] * e1 + q[1] * e2;
+              const Vec2          q = g.l0 * c + g.l1 * v1 + g.l2 * v2;
+              const Vec3          X = x0 + q[0] * e1 + q[1] * e2;
               MortarPoint<Number> mp;
               Number              s;
-              AssertThrow(slave.project_along(X, n0, mp.slave_xi, s),
-                          ExcMessage("segment_integration_points: projection onto the slave "
-                                     "face did not converge"));
-              AssertThrow(master.project_along(X, n0, mp.master_xi, s),
-                          ExcMessage("segment_integration_points: projection onto the master "
-                                     "face did not converge"));
+              AssertThrow(
+                slave.project_along(X, n0, mp.slave_xi, s),
+                ExcMessage(
+                  "segment_integration_points: projection onto the slave "
+                  "face did not converge"));
+              AssertThrow(
+                master.project_along(X, n0, mp.master_xi, s),
+                ExcMessage(
+                  "segment_integration_points: projection onto the master "
+                  "face did not converge"));
               mp.weight = g.w * area;
               result.push_back(mp);
             }

@@ -4,7 +4,8 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/tria.h>
 
-#include <contact/mortar_coupling.h>
+#include <contact/mortar_contact.h>
+#include <contact/mortar_tying.h>
 #include <modules/solver/simulation.h>
 
 #include <functional>
@@ -16,9 +17,9 @@ namespace evar::test_tools
 
   struct Block
   {
-    Point<3>                    lo, hi;
-    std::vector<unsigned int>   cells; // per direction
-    types::material_id          material;
+    Point<3>                  lo, hi;
+    std::vector<unsigned int> cells; // per direction
+    types::material_id        material;
   };
 
   /**
@@ -26,15 +27,20 @@ namespace evar::test_tools
    * interface nodes stay separate), vertices moved by @p transform(X, block).
    */
   inline void
-  make_blocks(Triangulation<3> &tria, const std::vector<Block> &blocks,
-              const std::function<Point<3>(const Point<3> &, unsigned int)> &transform = {})
+  make_blocks(Triangulation<3>         &tria,
+              const std::vector<Block> &blocks,
+              const std::function<Point<3>(const Point<3> &, unsigned int)>
+                &transform = {})
   {
     std::vector<Point<3>>    vertices;
     std::vector<CellData<3>> cells;
     for (unsigned int b = 0; b < blocks.size(); ++b)
       {
         Triangulation<3> t;
-        GridGenerator::subdivided_hyper_rectangle(t, blocks[b].cells, blocks[b].lo, blocks[b].hi);
+        GridGenerator::subdivided_hyper_rectangle(t,
+                                                  blocks[b].cells,
+                                                  blocks[b].lo,
+                                                  blocks[b].hi);
         const unsigned int offset = vertices.size();
         for (const auto &v : t.get_vertices())
           vertices.push_back(transform ? transform(v, b) : v);
@@ -50,24 +56,29 @@ namespace evar::test_tools
     tria.create_triangulation(vertices, cells, SubCellData());
   }
 
-  /** Boundary id of every boundary face from its centre and its cell's material. */
+  /** Boundary id of every boundary face from its centre and its cell's
+   * material. */
   inline void
-  set_boundary_ids(Triangulation<3> &tria,
-                   const std::function<types::boundary_id(const Point<3> &, types::material_id)> &id)
+  set_boundary_ids(
+    Triangulation<3>                                            &tria,
+    const std::function<types::boundary_id(const Point<3> &,
+                                           types::material_id)> &id)
   {
     for (const auto &cell : tria.active_cell_iterators())
       for (const auto f : cell->face_indices())
         if (cell->face(f)->at_boundary())
-          cell->face(f)->set_boundary_id(id(cell->face(f)->center(), cell->material_id()));
+          cell->face(f)->set_boundary_id(
+            id(cell->face(f)->center(), cell->material_id()));
   }
 
-  /** The mortar coupling named @p name of a simulation. */
-  inline contact::MortarCoupling &
+  /** The mortar coupling (MortarContact or MortarTying) named @p name of a simulation. */
+  template <typename MortarType = contact::MortarContact>
+  inline MortarType &
   coupling(Simulation &sim, const std::string &name)
   {
     for (auto &c : sim.system().couplings)
       if (c->name == name)
-        return dynamic_cast<contact::MortarCoupling &>(*c);
+        return dynamic_cast<MortarType &>(*c);
     throw std::runtime_error("no coupling " + name);
   }
 } // namespace evar::test_tools

@@ -2,8 +2,11 @@
 
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/tensor.h>
+
 #include <deal.II/dofs/dof_handler.h>
+
 #include <deal.II/grid/cell_id.h>
+
 #include <deal.II/lac/trilinos_vector.h>
 
 #include <boost/archive/binary_iarchive.hpp>
@@ -43,9 +46,12 @@ namespace evar
   using DofKey = std::pair<CellId::binary_type, unsigned int>;
 
   /** The format of the checkpoint files; a restart refuses any other. */
-  constexpr unsigned int checkpoint_format_version = 1;
+  constexpr unsigned int checkpoint_format_version =
+    2; // 2: the mortar couplings split (contact history after the interface
+       // state)
 
-  /** Exit code of a run stopped by SIGTERM/SIGINT after writing a checkpoint. */
+  /** Exit code of a run stopped by SIGTERM/SIGINT after writing a checkpoint.
+   */
   constexpr int stop_exit_code = 3;
 
   /** The DofKey of every locally owned dof, in the order of the IndexSet. */
@@ -61,10 +67,12 @@ namespace evar
   {
   public:
     /** Opens @p file_name and writes the key table of the owned dofs of @p dof_handler. */
-    CheckpointOut(const std::string &file_name, const DoFHandler<3> &dof_handler);
+    CheckpointOut(const std::string   &file_name,
+                  const DoFHandler<3> &dof_handler);
     ~CheckpointOut();
 
-    /** A value every rank holds alike (anything boost::serialization writes). */
+    /** A value every rank holds alike (anything boost::serialization writes).
+     */
     template <typename T>
     void
     write(const T &value)
@@ -85,7 +93,8 @@ namespace evar
       for (const auto &e : values)
         {
           AssertThrow(owned.is_element(e.first),
-                      ExcMessage("CheckpointOut::write_dof_map: dof " + std::to_string(e.first) +
+                      ExcMessage("CheckpointOut::write_dof_map: dof " +
+                                 std::to_string(e.first) +
                                  " is not locally owned."));
           entries.emplace_back(owned.index_within_set(e.first), e.second);
         }
@@ -108,10 +117,10 @@ namespace evar
     close();
 
   private:
-    std::string                                     name;
-    std::ofstream                                   file;
+    std::string                                      name;
+    std::ofstream                                    file;
     std::unique_ptr<boost::archive::binary_oarchive> archive;
-    IndexSet                                        owned;
+    IndexSet                                         owned;
   };
 
   /**
@@ -123,7 +132,8 @@ namespace evar
   class CheckpointIn
   {
   public:
-    CheckpointIn(const std::vector<std::string> &file_names, const DoFHandler<3> &dof_handler);
+    CheckpointIn(const std::vector<std::string> &file_names,
+                 const DoFHandler<3>            &dof_handler);
     ~CheckpointIn();
 
     template <typename T>
@@ -201,7 +211,8 @@ namespace evar
       return owned_cells.count(id) > 0;
     }
 
-    /** The number of files read (1 when the partition is the one that wrote). */
+    /** The number of files read (1 when the partition is the one that wrote).
+     */
     unsigned int
     n_files() const
     {
@@ -210,26 +221,30 @@ namespace evar
 
   private:
     std::vector<CellId::binary_type>
-    open(const std::string &file_name, const std::map<DofKey, types::global_dof_index> &mine);
+    open(const std::string                               &file_name,
+         const std::map<DofKey, types::global_dof_index> &mine);
 
-    std::vector<std::string>                                  names;
-    std::vector<std::unique_ptr<std::ifstream>>               files;
+    std::vector<std::string>                                      names;
+    std::vector<std::unique_ptr<std::ifstream>>                   files;
     std::vector<std::unique_ptr<boost::archive::binary_iarchive>> archives;
-    /** Per file: the writer's owned index -> this rank's owned dof, or invalid. */
-    std::vector<std::vector<types::global_dof_index>>         translation;
-    IndexSet                                                  owned, relevant;
-    MPI_Comm                                                  comm;
-    std::set<CellId>                                          owned_cells;
+    /** Per file: the writer's owned index -> this rank's owned dof, or invalid.
+     */
+    std::vector<std::vector<types::global_dof_index>> translation;
+    IndexSet                                          owned, relevant;
+    MPI_Comm                                          comm;
+    std::set<CellId>                                  owned_cells;
   };
 
-  /** Thrown on every rank (together) after a SIGTERM/SIGINT checkpoint; apps/evar exits with stop_exit_code. */
+  /** Thrown on every rank (together) after a SIGTERM/SIGINT checkpoint;
+   * apps/evar exits with stop_exit_code. */
   class StopRequested : public std::runtime_error
   {
   public:
     using std::runtime_error::runtime_error;
   };
 
-  /** Installs the SIGTERM and SIGINT handlers: they only set a flag (stop_signal_received()). */
+  /** Installs the SIGTERM and SIGINT handlers: they only set a flag
+   * (stop_signal_received()). */
   void
   install_stop_signal_handlers();
 
@@ -237,4 +252,3 @@ namespace evar
   int
   stop_signal_received();
 } // namespace evar
-

@@ -8,11 +8,11 @@
 
 #include <gtest/gtest.h>
 
-#include "../contact_test_tools.h"
-#include "../test_utilities.h"
-
 #include <cmath>
 #include <iostream>
+
+#include "../contact_test_tools.h"
+#include "../test_utilities.h"
 
 using namespace dealii;
 using namespace evar;
@@ -41,20 +41,21 @@ namespace
       [](const Point<3> &p, unsigned int) {
         return Point<3>(p[0] * std::cos(p[1]), p[0] * std::sin(p[1]), p[2]);
       });
-    test_tools::set_boundary_ids(tria, [](const Point<3> &c, types::material_id m) -> types::boundary_id {
-      const double r = std::hypot(c[0], c[1]);
-      if (std::abs(c[1]) < 1e-9)
-        return 1;
-      if (std::abs(c[0]) < 1e-9)
-        return 2;
-      if (std::abs(c[2]) < 1e-9)
-        return 3;
-      if (std::abs(c[2] - 1.) < 1e-9)
-        return 4;
-      if (std::abs(r - 10.) < 0.05)
-        return m == 1 ? 5 : 6;
-      return 0;
-    });
+    test_tools::set_boundary_ids(
+      tria, [](const Point<3> &c, types::material_id m) -> types::boundary_id {
+        const double r = std::hypot(c[0], c[1]);
+        if (std::abs(c[1]) < 1e-9)
+          return 1;
+        if (std::abs(c[0]) < 1e-9)
+          return 2;
+        if (std::abs(c[2]) < 1e-9)
+          return 3;
+        if (std::abs(c[2] - 1.) < 1e-9)
+          return 4;
+        if (std::abs(r - 10.) < 0.05)
+          return m == 1 ? 5 : 6;
+        return 0;
+      });
   }
 
   const std::string case_text =
@@ -83,7 +84,8 @@ namespace
       return Point<3>(1.02 * X[0], 1.02 * X[1], X[2]);
     });
     sim.run_stage(0);
-    return test_tools::coupling(sim, "tie").normal_force({}, sim.system().mpi_communicator);
+    return test_tools::coupling<contact::MortarTying>(sim, "tie")
+      .normal_force({}, sim.system().mpi_communicator);
   }
 } // namespace
 
@@ -93,13 +95,17 @@ TEST(TiedTubeRing, SameRingForceOnOneAndTwoRanks)
   const double f_parallel = run(parallel);
   Simulation   serial(MPI_COMM_SELF, case_text, true);
   const double f_serial = run(serial);
-  const double diff     = test_tools::relative_difference(parallel.system(), serial.system(), MPI_COMM_WORLD);
+  const double diff     = test_tools::relative_difference(parallel.system(),
+                                                      serial.system(),
+                                                      MPI_COMM_WORLD);
   const double u_max    = parallel.system().max_displacement();
   if (root())
-    std::cout << "ranks " << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) << ": ring force "
-              << std::setprecision(12) << f_parallel << " N (1 rank " << f_serial
-              << " N), relative difference " << std::abs(f_parallel - f_serial) / std::abs(f_serial)
-              << ", max |u_N - u_1| / max |u_1| = " << diff << ", max |u| " << u_max << " mm" << '\n';
+    std::cout << "ranks " << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
+              << ": ring force " << std::setprecision(12) << f_parallel
+              << " N (1 rank " << f_serial << " N), relative difference "
+              << std::abs(f_parallel - f_serial) / std::abs(f_serial)
+              << ", max |u_N - u_1| / max |u_1| = " << diff << ", max |u| "
+              << u_max << " mm" << '\n';
   // The ring pushes the tube outwards: the tie force on the tube (slave)
   // points away from the ring.
   EXPECT_GT(f_serial, 0.);
