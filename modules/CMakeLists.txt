@@ -37,6 +37,7 @@ evar_add_library(modules
   geometry/surface_vessel.cc
   geometry/synthetic_aaa.cc
   geometry/triangle_surface.cc
+  geometry/vessel_geometry.cc
   geometry/vessel_surface_export.cc
   solver/equilibrium_stage.cc
   solver/fixation_observer.cc

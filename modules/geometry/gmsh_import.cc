@@ -6,8 +6,8 @@
 #include <modules/core/geometry_ids.h>
 #include <modules/geometry/coarse_mesh.h>
 #include <modules/geometry/gmsh_import.h>
-#include <modules/geometry/input_files.h>
 #include <modules/geometry/hounsfield_field.h>
+#include <modules/geometry/input_files.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -59,7 +59,9 @@ namespace evar
      * if there are none.
      */
     std::string
-    unlabelled_faces(const CoarseMesh &mesh, const std::string &file, const std::string &context)
+    unlabelled_faces(const CoarseMesh  &mesh,
+                     const std::string &file,
+                     const std::string &context)
     {
       unsigned int n_unlabelled = 0;
       Point<3>     first;
@@ -73,12 +75,14 @@ namespace evar
       if (n_unlabelled == 0)
         return "";
       std::ostringstream m;
-      m << context << " '" << file << "': " << n_unlabelled << " of " << mesh.boundary_faces.size()
-        << " boundary faces belong to no physical surface (id 0), the first with its centre at (" << first[0]
-        << ", " << first[1] << ", " << first[2] << ") mm. ";
+      m << context << " '" << file << "': " << n_unlabelled << " of "
+        << mesh.boundary_faces.size()
+        << " boundary faces belong to no physical surface (id 0), the first with its centre at ("
+        << first[0] << ", " << first[1] << ", " << first[2] << ") mm. ";
       const long in_file = nodes_in_msh_file(file);
       if (in_file > static_cast<long>(mesh.vertices.size()))
-        m << in_file - static_cast<long>(mesh.vertices.size()) << " of the file's " << in_file
+        m << in_file - static_cast<long>(mesh.vertices.size())
+          << " of the file's " << in_file
           << " nodes belong to no cell: surface elements on nodes of their own, not on the "
              "hexahedra's faces (mesh the surfaces with the volume, or 'Coherence Mesh;' in Gmsh), so "
              "their physical surfaces label no face. ";
@@ -95,7 +99,7 @@ namespace evar
       std::string        token;
       while (in >> token)
         {
-          char *     end = nullptr;
+          char      *end = nullptr;
           const long v   = std::strtol(token.c_str(), &end, 10);
           if (end != token.c_str() + token.size())
             return false;
@@ -111,15 +115,17 @@ namespace evar
      * other irregularity is left to the reader, which reports it.
      */
     void
-    check_node_references(const std::string &file, const std::string &context, const std::string &parameter)
+    check_node_references(const std::string &file,
+                          const std::string &context,
+                          const std::string &parameter)
     {
-      std::ifstream           in(file);
-      std::string             line;
-      unsigned int            line_no = 0;
-      double                  version = 0.;
+      std::ifstream            in(file);
+      std::string              line;
+      unsigned int             line_no = 0;
+      double                   version = 0.;
       std::unordered_set<long> nodes;
-      std::vector<long>       v;
-      const auto              next = [&]() {
+      std::vector<long>        v;
+      const auto               next = [&]() {
         ++line_no;
         return static_cast<bool>(std::getline(in, line));
       };
@@ -148,12 +154,16 @@ namespace evar
                       return;
                     for (const auto &c : x)
                       {
-                        char *       end = nullptr;
+                        char        *end   = nullptr;
                         const double value = std::strtod(c.c_str(), &end);
-                        AssertThrow(end == c.c_str() + c.size() && std::isfinite(value),
-                                    ExcMessage(context + " '" + file + "' (parameter '" + parameter +
-                                               "'), line " + std::to_string(line_no) + ": node " +
-                                               std::to_string(tag) + " has the coordinate '" + c +
+                        AssertThrow(end == c.c_str() + c.size() &&
+                                      std::isfinite(value),
+                                    ExcMessage(context + " '" + file +
+                                               "' (parameter '" + parameter +
+                                               "'), line " +
+                                               std::to_string(line_no) +
+                                               ": node " + std::to_string(tag) +
+                                               " has the coordinate '" + c +
                                                "', not a finite number."));
                       }
                     nodes.insert(tag);
@@ -182,26 +192,37 @@ namespace evar
               const auto check = [&](const std::size_t first_node) {
                 for (std::size_t j = first_node; j < v.size(); ++j)
                   AssertThrow(nodes.count(v[j]) > 0,
-                              ExcMessage(context + " '" + file + "' (parameter '" + parameter + "'), line " +
-                                         std::to_string(line_no) + ": element " + std::to_string(v[0]) +
-                                         " references node " + std::to_string(v[j]) +
-                                         ", which the $Nodes section does not define."));
+                              ExcMessage(
+                                context + " '" + file + "' (parameter '" +
+                                parameter + "'), line " +
+                                std::to_string(line_no) + ": element " +
+                                std::to_string(v[0]) + " references node " +
+                                std::to_string(v[j]) +
+                                ", which the $Nodes section does not define."));
               };
               if (version < 4.)
                 for (long i = 0, n = v[0]; i < n; ++i)
                   {
                     if (!next() || !integers(line, v))
                       return;
-                    const std::string where = context + " '" + file + "' (parameter '" + parameter +
-                                              "'), line " + std::to_string(line_no);
-                    AssertThrow(v.size() >= 3 && v[2] >= 0 && v.size() >= 3 + static_cast<std::size_t>(v[2]),
-                                ExcMessage(where + ": an element line is 'number type n_tags tags... "
-                                                   "nodes...' with n_tags >= 0 tags present."));
-                    // The physical tag of a hex is its material id (0..254), of a face its boundary id.
-                    AssertThrow(v[2] == 0 || (v[3] >= 0 && (v[1] != 5 || v[3] <= 254)),
-                                ExcMessage(where + ": element " + std::to_string(v[0]) + " has physical tag " +
-                                           std::to_string(v[3]) +
-                                           "; physical tags are >= 0, those of volumes at most 254."));
+                    const std::string where =
+                      context + " '" + file + "' (parameter '" + parameter +
+                      "'), line " + std::to_string(line_no);
+                    AssertThrow(
+                      v.size() >= 3 && v[2] >= 0 &&
+                        v.size() >= 3 + static_cast<std::size_t>(v[2]),
+                      ExcMessage(
+                        where +
+                        ": an element line is 'number type n_tags tags... "
+                        "nodes...' with n_tags >= 0 tags present."));
+                    // The physical tag of a hex is its material id (0..254), of
+                    // a face its boundary id.
+                    AssertThrow(
+                      v[2] == 0 || (v[3] >= 0 && (v[1] != 5 || v[3] <= 254)),
+                      ExcMessage(
+                        where + ": element " + std::to_string(v[0]) +
+                        " has physical tag " + std::to_string(v[3]) +
+                        "; physical tags are >= 0, those of volumes at most 254."));
                     check(3 + v[2]);
                   }
               else
@@ -223,11 +244,11 @@ namespace evar
   } // namespace
 
   CoarseMesh
-  read_gmsh_mesh(const std::string &                               mesh_file,
+  read_gmsh_mesh(const std::string                                &mesh_file,
                  const std::map<unsigned int, types::material_id> *body_map,
                  const std::map<unsigned int, types::boundary_id> *boundary_map,
-                 const std::string &                               context,
-                 const std::string &                               parameter)
+                 const std::string                                &context,
+                 const std::string                                &parameter)
   {
     require_input_file(mesh_file, parameter, context);
     check_node_references(mesh_file, context, parameter);
@@ -247,11 +268,14 @@ namespace evar
         // file.
         std::string reason = Utilities::trim(info.str());
         if (reason.rfind("An input/output error", 0) == 0)
-          reason = "it ends early or a number does not read as one (an input/output error of the reader)";
-        AssertThrow(false,
-                    ExcMessage(context + " '" + mesh_file + "' (parameter '" + parameter +
-                               "') is not a valid Gmsh mesh: " + reason +
-                               " Write it with Gmsh as ASCII format 2.2 or 4.1 (hexahedra)."));
+          reason =
+            "it ends early or a number does not read as one (an input/output error of the reader)";
+        AssertThrow(
+          false,
+          ExcMessage(
+            context + " '" + mesh_file + "' (parameter '" + parameter +
+            "') is not a valid Gmsh mesh: " + reason +
+            " Write it with Gmsh as ASCII format 2.2 or 4.1 (hexahedra)."));
       }
     CoarseMesh mesh;
     try
@@ -262,8 +286,10 @@ namespace evar
       {
         std::ostringstream info;
         e.print_info(info);
-        AssertThrow(false, ExcMessage(context + " '" + mesh_file + "' (parameter '" + parameter +
-                                      "'): " + Utilities::trim(info.str())));
+        AssertThrow(false,
+                    ExcMessage(context + " '" + mesh_file + "' (parameter '" +
+                               parameter +
+                               "'): " + Utilities::trim(info.str())));
       }
     // Cells inverted or flattened beyond what the reader's reordering fixes.
     for (unsigned int c = 0; c < mesh.cells.size(); ++c)
@@ -275,9 +301,12 @@ namespace evar
         if (!(q > 0.))
           {
             std::ostringstream msg;
-            msg << context << " '" << mesh_file << "': cell " << c << " (of " << mesh.cells.size()
-                << ", in the order of the file) is inverted, tangled or of zero volume (scaled Jacobian " << q
-                << " <= 0); its first vertex is at (" << v[0] << ") mm. Fix the mesh in Gmsh.";
+            msg
+              << context << " '" << mesh_file << "': cell " << c << " (of "
+              << mesh.cells.size()
+              << ", in the order of the file) is inverted, tangled or of zero volume (scaled Jacobian "
+              << q << " <= 0); its first vertex is at (" << v[0]
+              << ") mm. Fix the mesh in Gmsh.";
             AssertThrow(false, ExcMessage(msg.str()));
           }
       }
@@ -286,7 +315,8 @@ namespace evar
         {
           const auto it = body_map->find(cell.material_id);
           AssertThrow(it != body_map->end(),
-                      ExcMessage(context + " '" + mesh_file + "': physical volume " +
+                      ExcMessage(context + " '" + mesh_file +
+                                 "': physical volume " +
                                  std::to_string(cell.material_id) +
                                  " is not in the parameter 'Body map'."));
           cell.material_id = it->second;
@@ -300,7 +330,8 @@ namespace evar
         {
           const auto it = boundary_map->find(face.boundary_id);
           AssertThrow(it != boundary_map->end(),
-                      ExcMessage(context + " '" + mesh_file + "': physical surface " +
+                      ExcMessage(context + " '" + mesh_file +
+                                 "': physical surface " +
                                  std::to_string(face.boundary_id) +
                                  " is not in the parameter 'Boundary map'."));
           face.boundary_id = it->second;
@@ -313,29 +344,38 @@ namespace evar
   {
     prm.enter_subsection("Gmsh vessel");
     {
-      prm.declare_entry("Mesh file", "", Patterns::FileName(),
-                        "Gmsh .msh file (format 2 or 4) of the vessel, hexahedral, units mm.");
-      prm.declare_entry("Centreline file", "", Patterns::FileName(),
-                        "Vessel centreline CSV, lines x,y,z (mm), proximal first.");
-      prm.declare_entry("Hounsfield file", "", Patterns::FileName(),
-                        "Hounsfield field CSV, lines x,y,z,hu (mm, HU), nearest-sample "
-                        "interpolation. Empty: constant 'Background Hounsfield value'.");
-      prm.declare_entry("Background Hounsfield value", "40", Patterns::Double(),
-                        "Hounsfield value used when no field file is given. Units: HU.");
-      prm.declare_entry("Proximal landing zone", "",
-                        Patterns::List(Patterns::Double(0.), 0, 2),
-                        "Arc-length range 'begin, end' (mm, along the centreline from its "
-                        "first point) of the proximal landing zone; its begin is the proximal "
-                        "landing position of the SG (start of C_T). Empty: unknown.");
-      prm.declare_entry("Distal landing zone", "", Patterns::List(Patterns::Double(0.), 0, 2),
-                        "Arc-length range 'begin, end' (mm) of the distal landing zone. Empty: "
-                        "unknown.");
-      prm.declare_entry("Body map", "1:wall, 2:ilt",
-                        Patterns::Map(Patterns::Integer(0), Patterns::Selection("wall|ilt")),
-                        "Gmsh physical volume tag : evar body name.");
-      prm.declare_entry("Boundary map", "11:lumen, 12:abluminal, 13:inlet, 14:outlet",
+      prm.declare_entry(
+        "Mesh file",
+        "",
+        Patterns::FileName(),
+        "Gmsh .msh file (format 2 or 4) of the vessel, hexahedral, units mm.");
+      prm.declare_entry(
+        "Centreline file",
+        "",
+        Patterns::FileName(),
+        "Vessel centreline CSV, lines x,y,z (mm), proximal first.");
+      prm.declare_entry(
+        "Hounsfield file",
+        "",
+        Patterns::FileName(),
+        "Hounsfield field CSV, lines x,y,z,hu (mm, HU), nearest-sample "
+        "interpolation. Empty: constant 'Background Hounsfield value'.");
+      prm.declare_entry(
+        "Background Hounsfield value",
+        "40",
+        Patterns::Double(),
+        "Hounsfield value used when no field file is given. Units: HU.");
+      CentrelineRegions::declare_landing_zones(prm);
+      prm.declare_entry("Body map",
+                        "1:wall, 2:ilt",
                         Patterns::Map(Patterns::Integer(0),
-                                      Patterns::Selection("lumen|abluminal|inlet|outlet")),
+                                      Patterns::Selection("wall|ilt")),
+                        "Gmsh physical volume tag : evar body name.");
+      prm.declare_entry("Boundary map",
+                        "11:lumen, 12:abluminal, 13:inlet, 14:outlet",
+                        Patterns::Map(Patterns::Integer(0),
+                                      Patterns::Selection(
+                                        "lumen|abluminal|inlet|outlet")),
                         "Gmsh physical surface tag : evar boundary name.");
     }
     prm.leave_subsection();
@@ -346,28 +386,20 @@ namespace evar
   {
     prm.enter_subsection("Gmsh vessel");
     {
-      mesh_file             = resolve_input_file(prm.get("Mesh file"), base);
-      centreline_file       = resolve_input_file(prm.get("Centreline file"), base);
-      hounsfield_file       = resolve_input_file(prm.get("Hounsfield file"), base);
+      mesh_file       = resolve_input_file(prm.get("Mesh file"), base);
+      centreline_file = resolve_input_file(prm.get("Centreline file"), base);
+      hounsfield_file = resolve_input_file(prm.get("Hounsfield file"), base);
       background_hounsfield = prm.get_double("Background Hounsfield value");
-      for (const auto &[name, range] :
-           {std::make_pair(std::string("Proximal landing zone"), &regions.proximal_landing),
-            std::make_pair(std::string("Distal landing zone"), &regions.distal_landing)})
-        {
-          const auto v = Utilities::string_to_double(Utilities::split_string_list(prm.get(name)));
-          AssertThrow(v.empty() || (v.size() == 2 && v[0] <= v[1]),
-                      ExcMessage("Gmsh vessel: parameter '" + name +
-                                 "' must be empty or 'begin, end' with begin <= end."));
-          if (v.size() == 2)
-            *range = {v[0], v[1]};
-        }
+      regions.parse_landing_zones(prm, "Gmsh vessel");
       body_map.clear();
       boundary_map.clear();
       for (const auto &[tag, name] :
-           Patterns::Tools::Convert<std::map<unsigned int, std::string>>::to_value(prm.get("Body map")))
+           Patterns::Tools::Convert<std::map<unsigned int, std::string>>::
+             to_value(prm.get("Body map")))
         body_map[tag] = body_id_from_name(name);
-      for (const auto &[tag, name] : Patterns::Tools::Convert<std::map<unsigned int, std::string>>::to_value(
-             prm.get("Boundary map")))
+      for (const auto &[tag, name] :
+           Patterns::Tools::Convert<std::map<unsigned int, std::string>>::
+             to_value(prm.get("Boundary map")))
         boundary_map[tag] = boundary_id_from_name(name);
     }
     prm.leave_subsection();
@@ -377,7 +409,8 @@ namespace evar
   GmshImport::build() const
   {
     VesselGeometry geo;
-    geo.mesh = read_gmsh_mesh(mesh_file, &body_map, &boundary_map, "Gmsh vessel", "Mesh file");
+    geo.mesh = read_gmsh_mesh(
+      mesh_file, &body_map, &boundary_map, "Gmsh vessel", "Mesh file");
     require_input_file(centreline_file, "Centreline file", "Gmsh vessel");
     if (!hounsfield_file.empty())
       require_input_file(hounsfield_file, "Hounsfield file", "Gmsh vessel");
@@ -385,12 +418,14 @@ namespace evar
     geo.regions    = regions;
     for (const auto *r : {&regions.proximal_landing, &regions.distal_landing})
       AssertThrow(!r->valid() || r->end <= geo.centreline.length() + 1e-9,
-                  ExcMessage("Gmsh vessel: a landing zone ends at " + std::to_string(r->end) +
+                  ExcMessage("Gmsh vessel: a landing zone ends at " +
+                             std::to_string(r->end) +
                              " mm, beyond the centreline's length of " +
-                             std::to_string(geo.centreline.length()) + " mm ('" +
-                             centreline_file + "')."));
+                             std::to_string(geo.centreline.length()) +
+                             " mm ('" + centreline_file + "')."));
     if (hounsfield_file.empty())
-      geo.hounsfield = std::make_shared<Functions::ConstantFunction<3>>(background_hounsfield);
+      geo.hounsfield =
+        std::make_shared<Functions::ConstantFunction<3>>(background_hounsfield);
     else
       geo.hounsfield = std::make_shared<CsvHounsfieldField>(hounsfield_file);
     return geo;

@@ -11,16 +11,15 @@
 namespace evar
 {
   namespace
-  {
-  } // namespace
+  {} // namespace
 
   void
-  offset_wall_layers(const std::vector<std::vector<Point<3>>>       &w_pos,
-                     const std::vector<std::vector<Tensor<1, 3>>>   &w_dir,
-                     const double                                    thickness,
-                     const unsigned int                              wall_layers,
+  offset_wall_layers(const std::vector<std::vector<Point<3>>>     &w_pos,
+                     const std::vector<std::vector<Tensor<1, 3>>> &w_dir,
+                     const double                                  thickness,
+                     const unsigned int                            wall_layers,
                      const std::function<std::string(unsigned int)> &inclined,
-                     std::vector<VesselRing>                         &rings)
+                     std::vector<VesselRing>                        &rings)
   {
     const unsigned int n_s = w_pos.size() - 1;
     const unsigned int n_t = w_pos[0].size();
@@ -224,9 +223,27 @@ namespace evar
   }
 
   double
-  RingIltDepth::signed_distance(const Point<3> &X, const unsigned int k) const
+  blend_between_ring_planes(
+    const Centreline &centreline,
+    const Point<3>   &X,
+    const std::function<double(const Point<3> &, const unsigned int)>
+      &value_in_ring)
   {
-    return (X - centreline.get_points()[k]) * centreline.tangent(k);
+    const auto signed_distance = [&](const unsigned int k) {
+      return (X - centreline.get_points()[k]) * centreline.tangent(k);
+    };
+    const unsigned int n = centreline.size();
+    unsigned int k = std::min(centreline.polyline().project(X).segment, n - 2);
+    for (unsigned int it = 0; it < n; ++it)
+      if (k > 0 && signed_distance(k) < 0.)
+        --k;
+      else if (k + 2 < n && signed_distance(k + 1) >= 0.)
+        ++k;
+      else
+        break;
+    const double d0 = signed_distance(k), d1 = signed_distance(k + 1);
+    const double f = (d0 - d1) > 0. ? std::clamp(d0 / (d0 - d1), 0., 1.) : 0.;
+    return (1. - f) * value_in_ring(X, k) + f * value_in_ring(X, k + 1);
   }
 
   double
@@ -257,18 +274,13 @@ namespace evar
   double
   RingIltDepth::value(const Point<3> &X, const unsigned int) const
   {
-    const unsigned int n = centreline.size();
-    unsigned int k = std::min(centreline.polyline().project(X).segment, n - 2);
-    for (unsigned int it = 0; it < n; ++it)
-      if (k > 0 && signed_distance(X, k) < 0.)
-        --k;
-      else if (k + 2 < n && signed_distance(X, k + 1) >= 0.)
-        ++k;
-      else
-        break;
-    const double d0 = signed_distance(X, k), d1 = signed_distance(X, k + 1);
-    const double f = (d0 - d1) > 0. ? std::clamp(d0 / (d0 - d1), 0., 1.) : 0.;
-    return std::clamp(
-      (1. - f) * depth_in_ring(X, k) + f * depth_in_ring(X, k + 1), 0., 1.);
+    return std::clamp(blend_between_ring_planes(centreline,
+                                                X,
+                                                [this](const Point<3>    &Y,
+                                                       const unsigned int k) {
+                                                  return depth_in_ring(Y, k);
+                                                }),
+                      0.,
+                      1.);
   }
 } // namespace evar

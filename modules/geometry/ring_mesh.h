@@ -44,7 +44,7 @@ namespace evar
                      const double                                  thickness,
                      const unsigned int                            wall_layers,
                      const std::function<std::string(unsigned int)> &inclined,
-                     std::vector<VesselRing>                       &rings);
+                     std::vector<VesselRing>                        &rings);
 
   /**
    * The all-hex O-grid of a vessel from its rings (shared by SyntheticAAA
@@ -68,6 +68,21 @@ namespace evar
                   const double                   arc_length_offset = 0.);
 
   /**
+   * A field known in the ring planes of a centreline (normal to its tangent
+   * at each point), at a point X between them: the planes k, k+1 that
+   * bracket X (signed distances d_k >= 0 > d_{k+1}, searched from the
+   * nearest segment, since off-axis points in a bend can lie one ring off),
+   * the values in both blended linearly by those distances (as the meshes
+   * are ruled between the rings).
+   */
+  double
+  blend_between_ring_planes(
+    const Centreline &centreline,
+    const Point<3>   &X,
+    const std::function<double(const Point<3> &, const unsigned int)>
+      &value_in_ring);
+
+  /**
    * Relative ILT depth (E20) of a ring mesh whose ILT nodes lie on the
    * segments lumen[j] -> wall[0][j]: at a point X, in the plane of each of
    * the two rings bracketing X, the depth along the segment of the
@@ -86,8 +101,6 @@ namespace evar
     value(const Point<3> &X, const unsigned int component = 0) const override;
 
   private:
-    double
-    signed_distance(const Point<3> &X, const unsigned int k) const;
     double
     depth_in_ring(const Point<3> &X, const unsigned int k) const;
 

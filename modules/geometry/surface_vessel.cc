@@ -2,8 +2,8 @@
 
 #include <modules/core/geometry_ids.h>
 #include <modules/core/ring_fit.h>
-#include <modules/geometry/input_files.h>
 #include <modules/geometry/image_hounsfield_field.h>
+#include <modules/geometry/input_files.h>
 #include <modules/geometry/ring_mesh.h>
 #include <modules/geometry/surface_vessel.h>
 #include <modules/geometry/triangle_surface.h>
@@ -39,7 +39,7 @@ namespace evar
       const double                                           t,
       const std::function<std::string(const std::string &)> &message)
     {
-      const double tol = 1e-9 * (1. + t);
+      const double tol      = 1e-9 * (1. + t);
       const auto   distance = [&](const double r, Tensor<1, 3> &nu) {
         const Point<3>     x  = c + r * e;
         const Tensor<1, 3> to = rays.closest_point(x) - x;
@@ -48,7 +48,7 @@ namespace evar
         return d;
       };
       double       r_out = r_o, r_in = -1.; // r_in < 0: no bracket yet
-      double       r     = std::max(r_o - t, 0.);
+      double       r = std::max(r_o - t, 0.);
       Tensor<1, 3> nu;
       for (unsigned int it = 0; it < 200; ++it)
         {
@@ -108,7 +108,10 @@ namespace evar
      * its geometric middle; "" if none does.
      */
     std::string
-    likely_unit(const double value, const double lo, const double hi, double &factor)
+    likely_unit(const double value,
+                const double lo,
+                const double hi,
+                double      &factor)
     {
       std::string best;
       double      best_off = std::numeric_limits<double>::max();
@@ -152,8 +155,10 @@ namespace evar
         false,
         ExcMessage(
           context + ": mismatched units? The surface '" + file +
-          "' (parameter '" + parameter + "') has a mean diameter (area / (pi "
-          "x length)) of " + fmt(diameter) + " and a length of " + fmt(length) +
+          "' (parameter '" + parameter +
+          "') has a mean diameter (area / (pi "
+          "x length)) of " +
+          fmt(diameter) + " and a length of " + fmt(length) +
           " file units, far outside the 2..100 mm of an aorta or artery; "
           "lengths must be in mm. " +
           (unit.empty() ?
@@ -175,15 +180,15 @@ namespace evar
      * centreline of similar extent outside the box is in another frame.
      */
     void
-    check_centreline_units(const Centreline     &centreline,
+    check_centreline_units(const Centreline      &centreline,
                            const std::string     &file,
                            const TriangleSurface &outer,
                            const std::string     &outer_file,
                            const double           lumen_diameter)
     {
       const std::vector<Point<3>> &points = centreline.get_points();
-      const auto   box   = bounding_box(outer.vertices);
-      const double e_s   = extent(outer.vertices), e_c = extent(points);
+      const auto                   box    = bounding_box(outer.vertices);
+      const double e_s = extent(outer.vertices), e_c = extent(points);
       const double pad   = 0.1 * e_s;
       unsigned int n_out = 0;
       for (const Point<3> &p : points)
@@ -193,19 +198,20 @@ namespace evar
               ++n_out;
               break;
             }
-      const bool   outside = 2 * n_out > points.size();
-      const double ratio   = e_c / e_s;
-      const bool   mismatch =
-        centreline.length() < lumen_diameter || ratio > 2. || (ratio < 1. / 3. && outside);
+      const bool   outside  = 2 * n_out > points.size();
+      const double ratio    = e_c / e_s;
+      const bool   mismatch = centreline.length() < lumen_diameter ||
+                            ratio > 2. || (ratio < 1. / 3. && outside);
       const std::string where = context + ": the centreline '" + file +
                                 "' (parameter 'Centreline file') ";
       AssertThrow(mismatch || !outside,
-                  ExcMessage(where + "lies outside the bounding box of the "
-                             "outer-wall surface '" + outer_file + "' (" +
-                             std::to_string(n_out) + " of " +
-                             std::to_string(points.size()) +
-                             " points), with a similar extent (" +
-                             fmt(e_c) + " against " + fmt(e_s) +
+                  ExcMessage(where +
+                             "lies outside the bounding box of the "
+                             "outer-wall surface '" +
+                             outer_file + "' (" + std::to_string(n_out) +
+                             " of " + std::to_string(points.size()) +
+                             " points), with a similar extent (" + fmt(e_c) +
+                             " against " + fmt(e_s) +
                              " mm): it is in another frame than the "
                              "surfaces (e.g. LPS against RAS, or another "
                              "origin). Export both from the same scene."));
@@ -230,11 +236,10 @@ namespace evar
           (unit.empty() ?
              std::string("Check the scales of the centreline and the "
                          "surfaces; all lengths are in mm.") :
-             (centreline_small ?
-                "The centreline looks like it is in " + unit +
-                  " (scale it by " + fmt(f) + " to mm)." :
-                "The surfaces look like they are in " + unit +
-                  " (scale them by " + fmt(f) + " to mm)."))));
+             (centreline_small ? "The centreline looks like it is in " + unit +
+                                   " (scale it by " + fmt(f) + " to mm)." :
+                                 "The surfaces look like they are in " + unit +
+                                   " (scale them by " + fmt(f) + " to mm)."))));
     }
 
     /**
@@ -405,19 +410,7 @@ namespace evar
         "D_Ao, the healthy lumen diameter the oversizing is measured against. "
         "Units: mm. 0: the mean lumen diameter over the proximal landing zone "
         "(unknown without one).");
-      prm.declare_entry(
-        "Proximal landing zone",
-        "",
-        Patterns::List(Patterns::Double(0.), 0, 2),
-        "Arc-length range 'begin, end' (mm, along the centreline from its "
-        "first point) of the proximal landing zone; its begin is the proximal "
-        "landing position of the SG (start of C_T). Empty: unknown.");
-      prm.declare_entry(
-        "Distal landing zone",
-        "",
-        Patterns::List(Patterns::Double(0.), 0, 2),
-        "Arc-length range 'begin, end' (mm) of the distal landing zone. Empty: "
-        "unknown.");
+      CentrelineRegions::declare_landing_zones(prm);
     }
     prm.leave_subsection();
   }
@@ -428,10 +421,10 @@ namespace evar
   {
     prm.enter_subsection("Surface vessel");
     {
-      lumen_file            = resolve_input_file(prm.get("Lumen surface file"), base);
-      outer_file            = resolve_input_file(prm.get("Outer surface file"), base);
-      centreline_file       = resolve_input_file(prm.get("Centreline file"), base);
-      volume_file           = resolve_input_file(prm.get("Hounsfield volume file"), base);
+      lumen_file      = resolve_input_file(prm.get("Lumen surface file"), base);
+      outer_file      = resolve_input_file(prm.get("Outer surface file"), base);
+      centreline_file = resolve_input_file(prm.get("Centreline file"), base);
+      volume_file = resolve_input_file(prm.get("Hounsfield volume file"), base);
       background_hounsfield = prm.get_double("Background Hounsfield value");
       calc_threshold        = prm.get_double("Calcification threshold");
       wall_thickness        = prm.get_double("Wall thickness");
@@ -448,21 +441,7 @@ namespace evar
       const auto hint       = Utilities::string_to_double(
         Utilities::split_string_list(prm.get("First normal hint")));
       first_normal_hint = Tensor<1, 3>({hint[0], hint[1], hint[2]});
-      for (const auto &[name, range] :
-           {std::make_pair(std::string("Proximal landing zone"),
-                           &regions.proximal_landing),
-            std::make_pair(std::string("Distal landing zone"),
-                           &regions.distal_landing)})
-        {
-          const auto v = Utilities::string_to_double(
-            Utilities::split_string_list(prm.get(name)));
-          AssertThrow(v.empty() || (v.size() == 2 && v[0] <= v[1]),
-                      ExcMessage(
-                        context + ": parameter '" + name +
-                        "' must be empty or 'begin, end' with begin <= end."));
-          if (v.size() == 2)
-            *range = {v[0], v[1]};
-        }
+      regions.parse_landing_zones(prm, context);
     }
     prm.leave_subsection();
     const std::string p = context + ": parameter '";
@@ -507,7 +486,8 @@ namespace evar
     const double lumen_diameter =
       check_surface_units(lumen, lumen_file, "Lumen surface file");
     check_surface_units(outer, outer_file, "Outer surface file");
-    check_centreline_units(input, centreline_file, outer, outer_file, lumen_diameter);
+    check_centreline_units(
+      input, centreline_file, outer, outer_file, lumen_diameter);
     AssertThrow(input.length() > 2. * end_inset + axial_size,
                 ExcMessage(context + ": the centreline '" + centreline_file +
                            "' (" + fmt(input.length()) +
@@ -601,24 +581,25 @@ namespace evar
     std::vector<std::vector<Point<3>>> w_pos(n_s + 1,
                                              std::vector<Point<3>>(n_t));
     std::vector<double> sep_max(n_s + 1, -std::numeric_limits<double>::max());
-    const auto at = [&](const unsigned int k, const unsigned int j) {
+    const auto          at = [&](const unsigned int k, const unsigned int j) {
       return " at s = " + fmt(cl.arc_length(k) + end_inset) + " mm, ray at " +
              fmt(360. * j / n_t) + " deg";
     };
     for (unsigned int k = 0; k <= n_s; ++k)
       for (unsigned int j = 0; j < n_t; ++j)
         {
-          const Point<3> &c   = cl.get_points()[k];
-          const double    r_w = wall_offset_on_ray(
-            outer_rays,
-            c,
-            dir[k][j],
-            r_outer[k][j],
-            wall_thickness,
-            [&](const std::string &why) {
-              return context + ": " + why + at(k, j) + " (outer-wall surface '" +
-                     outer_file + "').";
-            });
+          const Point<3> &c = cl.get_points()[k];
+          const double    r_w =
+            wall_offset_on_ray(outer_rays,
+                               c,
+                               dir[k][j],
+                               r_outer[k][j],
+                               wall_thickness,
+                               [&](const std::string &why) {
+                                 return context + ": " + why + at(k, j) +
+                                        " (outer-wall surface '" + outer_file +
+                                        "').";
+                               });
           AssertThrow(r_w > ilt_end_thickness,
                       ExcMessage(context + ": 'Wall thickness' (" +
                                  fmt(wall_thickness) + " mm) leaves no lumen" +
@@ -708,14 +689,16 @@ namespace evar
           std::make_shared<ImageHounsfieldField>(volume_file,
                                                  "Hounsfield volume file");
         const ScalarImage &img      = field->image();
-        const double       e_volume = std::max(
-          {img.upper()[0] - img.origin[0], img.upper()[1] - img.origin[1],
-           img.upper()[2] - img.origin[2]});
-        const double e_vessel = extent(geo.mesh.vertices);
-        double            f    = 1.;
-        const std::string unit = likely_unit(e_volume / e_vessel, 1. / 3., 3., f);
+        const double       e_volume = std::max({img.upper()[0] - img.origin[0],
+                                                img.upper()[1] - img.origin[1],
+                                                img.upper()[2] - img.origin[2]});
+        const double       e_vessel = extent(geo.mesh.vertices);
+        double             f        = 1.;
+        const std::string  unit =
+          likely_unit(e_volume / e_vessel, 1. / 3., 3., f);
         const std::string units_hint =
-          (e_volume < e_vessel / 3. || e_volume > 3. * e_vessel) && !unit.empty() ?
+          (e_volume < e_vessel / 3. || e_volume > 3. * e_vessel) &&
+              !unit.empty() ?
             " Mismatched units? The volume spans " + fmt(e_volume) +
               " file units, the vessel " + fmt(e_vessel) +
               " mm: the volume's origin and spacing look like they are in " +

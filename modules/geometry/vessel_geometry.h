@@ -1,11 +1,13 @@
 #pragma once
 
 #include <deal.II/base/function.h>
+#include <deal.II/base/parameter_handler.h>
 
 #include <modules/geometry/centreline.h>
 #include <modules/geometry/coarse_mesh.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace evar
@@ -40,6 +42,19 @@ namespace evar
     Range iliac_straight;
     /** Proximal and distal landing zones of the SG. */
     Range proximal_landing, distal_landing;
+
+    /**
+     * Declare 'Proximal landing zone' and 'Distal landing zone' (each empty
+     * or 'begin, end' in mm along the centreline) in the current subsection
+     * of an imported vessel (Gmsh vessel, Surface vessel).
+     */
+    static void
+    declare_landing_zones(dealii::ParameterHandler &prm);
+
+    /** Read them; @p context names the subsection in messages. */
+    void
+    parse_landing_zones(const dealii::ParameterHandler &prm,
+                        const std::string              &context);
   };
 
   /**
