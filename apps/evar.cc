@@ -16,9 +16,8 @@
 #include <modules/solver/check_mode.h>
 #include <modules/solver/simulation.h>
 
-#include <sstream>
-
 #include <iostream>
+#include <sstream>
 
 using namespace dealii;
 
@@ -27,21 +26,22 @@ namespace
   void
   print_help()
   {
-    std::cout << "Usage: evar [--parse-only | --check | --print-parameters] [case.prm]\n"
-                 "  case.prm              run the case (MPI: mpirun -np N evar case.prm)\n"
-                 "  case.prm --restart DIR\n"
-                 "                        continue from the checkpoint DIR (or the newest checkpoint_<N>\n"
-                 "                        in DIR, e.g. the 'Checkpoint/Directory'), on any number of ranks\n"
-                 "  --parse-only case.prm check the parameter file and stop\n"
-                 "  --check case.prm [more.prm ...]\n"
-                 "                        check the parameters and the input files, build the\n"
-                 "                        mesh and the system (bodies, dofs, observers), stop\n"
-                 "                        before the first stage; several files: one line each\n"
-                 "                        ('ok' or the error), exit 1 if any is bad (one rank)\n"
-                 "  --print-parameters [case.prm]\n"
-                 "                        print all parameters, defaults and documentation\n"
-                 "Output goes to the case's 'Output directory' (solution.pvd, history.csv).\n"
-                 "Exit codes: 0 done, 1 error, 3 stopped by SIGTERM/SIGINT after writing a checkpoint.\n";
+    std::cout
+      << "Usage: evar [--parse-only | --check | --print-parameters] [case.prm]\n"
+         "  case.prm              run the case (MPI: mpirun -np N evar case.prm)\n"
+         "  case.prm --restart DIR\n"
+         "                        continue from the checkpoint DIR (or the newest checkpoint_<N>\n"
+         "                        in DIR, e.g. the 'Checkpoint/Directory'), on any number of ranks\n"
+         "  --parse-only case.prm check the parameter file and stop\n"
+         "  --check case.prm [more.prm ...]\n"
+         "                        check the parameters and the input files, build the\n"
+         "                        mesh and the system (bodies, dofs, observers), stop\n"
+         "                        before the first stage; several files: one line each\n"
+         "                        ('ok' or the error), exit 1 if any is bad (one rank)\n"
+         "  --print-parameters [case.prm]\n"
+         "                        print all parameters, defaults and documentation\n"
+         "Output goes to the case's 'Output directory' (solution.pvd, history.csv).\n"
+         "Exit codes: 0 done, 1 error, 3 stopped by SIGTERM/SIGINT after writing a checkpoint.\n";
   }
 
   /**
@@ -77,7 +77,8 @@ namespace
           std::cout << "evar --check: " << file << ": ok" << std::endl;
         else
           {
-            std::cout << "evar --check: " << file << ": error: " << error << std::endl;
+            std::cout << "evar --check: " << file << ": error: " << error
+                      << std::endl;
             exit_code = 1;
           }
       }
@@ -111,11 +112,13 @@ main(int argc, char **argv)
             {
               sim = std::make_unique<evar::Simulation>(MPI_COMM_WORLD, args[1]);
               if (root)
-                sim->parameters().print_parameters(std::cout, ParameterHandler::PRM);
+                sim->parameters().print_parameters(std::cout,
+                                                   ParameterHandler::PRM);
             }
           else
             {
-              evar::Simulation::declare_parameters(prm, evar::ParameterLists::examples());
+              evar::Simulation::declare_parameters(
+                prm, evar::ParameterLists::examples());
               if (root)
                 prm.print_parameters(std::cout, ParameterHandler::PRM);
             }
@@ -123,42 +126,53 @@ main(int argc, char **argv)
         }
       if (args[0] == "--parse-only")
         {
-          AssertThrow(args.size() == 2, ExcMessage("--parse-only needs one parameter file."));
+          AssertThrow(args.size() == 2,
+                      ExcMessage("--parse-only needs one parameter file."));
           sim = std::make_unique<evar::Simulation>(MPI_COMM_WORLD, args[1]);
           if (root)
-            std::cout << "evar: " << args[1] << " is a valid parameter file." << std::endl;
+            std::cout << "evar: " << args[1] << " is a valid parameter file."
+                      << std::endl;
           return 0;
         }
       if (args[0] == "--check")
         {
-          AssertThrow(args.size() >= 2, ExcMessage("--check needs at least one parameter file."));
-          // A check leaves the Output directory's files of an earlier run alone.
+          AssertThrow(args.size() >= 2,
+                      ExcMessage("--check needs at least one parameter file."));
+          // A check leaves the Output directory's files of an earlier run
+          // alone.
           evar::set_setup_starts_observers(false);
           if (args.size() == 2)
             {
               sim = std::make_unique<evar::Simulation>(MPI_COMM_WORLD, args[1]);
               sim->setup();
               if (root)
-                std::cout << "evar: " << args[1]
-                          << " is a valid case (mesh and system built, nothing solved)." << std::endl;
+                std::cout
+                  << "evar: " << args[1]
+                  << " is a valid case (mesh and system built, nothing solved)."
+                  << std::endl;
               return 0;
             }
-          AssertThrow(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1,
-                      ExcMessage("--check with several parameter files runs on one MPI rank."));
-          return check_each(std::vector<std::string>(args.begin() + 1, args.end()));
+          AssertThrow(
+            Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1,
+            ExcMessage(
+              "--check with several parameter files runs on one MPI rank."));
+          return check_each(
+            std::vector<std::string>(args.begin() + 1, args.end()));
         }
       // evar case.prm [--restart DIR]
       std::string restart;
       for (auto it = args.begin(); it != args.end();)
         if (*it == "--restart")
           {
-            AssertThrow(it + 1 != args.end(), ExcMessage("--restart needs a checkpoint directory."));
+            AssertThrow(it + 1 != args.end(),
+                        ExcMessage("--restart needs a checkpoint directory."));
             restart = *(it + 1);
             it      = args.erase(it, it + 2);
           }
         else
           ++it;
-      AssertThrow(args.size() == 1, ExcMessage("Give exactly one parameter file (see --help)."));
+      AssertThrow(args.size() == 1,
+                  ExcMessage("Give exactly one parameter file (see --help)."));
       sim = std::make_unique<evar::Simulation>(MPI_COMM_WORLD, args[0]);
       if (!restart.empty())
         sim->restart_from(restart);
@@ -166,7 +180,8 @@ main(int argc, char **argv)
     }
   catch (const evar::StopRequested &)
     {
-      // Every rank together, after the checkpoint (Simulation::run()); the message is printed.
+      // Every rank together, after the checkpoint (Simulation::run()); the
+      // message is printed.
       return evar::stop_exit_code;
     }
   catch (const ExceptionBase &e)

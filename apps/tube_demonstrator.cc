@@ -2,7 +2,8 @@
 // tube morphed along a straight initial curve onto a bent 3D target curve of
 // arcs and straight segments; writes tube.pvd, markers.pvd and torsion.csv.
 // Usage: tube_demonstrator [parameter file]  (default tube_demonstrator.prm)
-//        tube_demonstrator --parse-only file  (check the parameter file and stop)
+//        tube_demonstrator --parse-only file  (check the parameter file and
+//        stop)
 #include <deal.II/base/mpi.h>
 
 #include <morphing/tube_demonstrator.h>
@@ -20,7 +21,8 @@ main(int argc, char **argv)
       if (first == "--parse-only")
         {
           parameters.read(argc > 2 ? argv[2] : "");
-          std::cout << "tube_demonstrator: " << argv[2] << " is a valid parameter file." << std::endl;
+          std::cout << "tube_demonstrator: " << argv[2]
+                    << " is a valid parameter file." << std::endl;
           return 0;
         }
       parameters.read(argc > 1 ? argv[1] : "tube_demonstrator.prm");

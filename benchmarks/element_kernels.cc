@@ -1,14 +1,14 @@
 // Benchmark (not a test): residual + tangent assembly cost per element for
 // each element technology (displacement Q1, F-bar, EAS) on a deformed 8x8x8
 // unit block, neo-Hooke, one core; the solid-shell (which needs thin cells)
-// and, for comparison, Q1 on the same block flattened to 1 x 1 x 0.1. Prints Google Benchmark's table; the counter
-// "elements/s" is the number to compare.
+// and, for comparison, Q1 on the same block flattened to 1 x 1 x 0.1. Prints
+// Google Benchmark's table; the counter "elements/s" is the number to compare.
 #include <deal.II/base/mpi.h>
+
 #include <deal.II/grid/grid_generator.h>
 
-#include <modules/core/solid_system.h>
-
 #include <benchmark/benchmark.h>
+#include <modules/core/solid_system.h>
 
 #include <memory>
 
@@ -21,7 +21,9 @@ namespace
   make_system(const std::string &kernel, const double thickness)
   {
     auto s = std::make_unique<SolidSystem<3>>(MPI_COMM_SELF, 1);
-    GridGenerator::subdivided_hyper_rectangle(s->triangulation, {8, 8, 8}, Point<3>(),
+    GridGenerator::subdivided_hyper_rectangle(s->triangulation,
+                                              {8, 8, 8},
+                                              Point<3>(),
                                               Point<3>(1, 1, thickness));
     ParameterHandler prm;
     MaterialLawFactory<3>::declare_parameters(prm);
@@ -41,21 +43,28 @@ namespace
   }
 
   void
-  assemble(benchmark::State &state, const std::string &kernel, const double thickness = 1.)
+  assemble(benchmark::State  &state,
+           const std::string &kernel,
+           const double       thickness = 1.)
   {
     auto                      s = make_system(kernel, thickness);
     AffineConstraints<double> none(s->locally_relevant_dofs);
     none.close();
     for (auto _ : state)
       benchmark::DoNotOptimize(s->assemble({}, {}, none, none, true));
-    state.counters["elements/s"] = benchmark::Counter(
-      double(s->triangulation.n_active_cells()) * state.iterations(), benchmark::Counter::kIsRate);
+    state.counters["elements/s"] =
+      benchmark::Counter(double(s->triangulation.n_active_cells()) *
+                           state.iterations(),
+                         benchmark::Counter::kIsRate);
   }
 } // namespace
 
-BENCHMARK_CAPTURE(assemble, displacement, std::string("displacement"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(assemble, F_bar, std::string("F-bar"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(assemble, EAS, std::string("EAS"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(assemble, displacement, std::string("displacement"))
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(assemble, F_bar, std::string("F-bar"))
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(assemble, EAS, std::string("EAS"))
+  ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(assemble, displacement_thin, std::string("displacement"), 0.1)
   ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(assemble, solid_shell_thin, std::string("solid-shell"), 0.1)

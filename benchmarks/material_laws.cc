@@ -5,9 +5,8 @@
 // Machine-readable: --benchmark_format=json.
 #include <deal.II/base/parameter_handler.h>
 
-#include <modules/core/material_law.h>
-
 #include <benchmark/benchmark.h>
+#include <modules/core/material_law.h>
 
 #include <random>
 
@@ -46,11 +45,11 @@ namespace
     const auto               law = MaterialLawFactory<dim>::create(name, prm);
     MaterialPointFields<dim> fields;
     const double             g = 49.98 * numbers::PI / 180.;
-    fields.fibre_directions    = {Tensor<1, dim>({std::cos(g), 0., std::sin(g)}),
-                               Tensor<1, dim>({std::cos(g), 0., -std::sin(g)})};
-    fields.blend_weight        = 0.5;
-    fields.ilt_relative_depth  = 0.3;
-    fields.hounsfield          = 300.;
+    fields.fibre_directions   = {Tensor<1, dim>({std::cos(g), 0., std::sin(g)}),
+                                 Tensor<1, dim>({std::cos(g), 0., -std::sin(g)})};
+    fields.blend_weight       = 0.5;
+    fields.ilt_relative_depth = 0.3;
+    fields.hounsfield         = 300.;
     const auto              Cs = random_C(64);
     SymmetricTensor<2, dim> S;
     SymmetricTensor<4, dim> CC;
@@ -69,7 +68,9 @@ int
 main(int argc, char **argv)
 {
   for (const auto &name : MaterialLawFactory<dim>::names())
-    benchmark::RegisterBenchmark(("stress_and_tangent/" + name).c_str(), stress_and_tangent, name);
+    benchmark::RegisterBenchmark(("stress_and_tangent/" + name).c_str(),
+                                 stress_and_tangent,
+                                 name);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -1,8 +1,7 @@
 // Vessel wall blended between healthy and aneurysmatic laws by the local
 // vessel diameter, METHOD (E19).
-#include <modules/core/material_law.h>
-
 #include <materials/composite_law.h>
+#include <modules/core/material_law.h>
 
 namespace evar
 {
@@ -24,26 +23,36 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("Healthy wall law", "GOH healthy wall", Patterns::Anything(),
-                        "Registered material law of the healthy wall (lambda = 0), "
-                        "parameters from its own subsection. Default: the GOH law (E17).");
-      prm.declare_entry("Aneurysmatic wall law", "Raghavan-Vorp AAA wall", Patterns::Anything(),
-                        "Registered material law of the aneurysmatic wall (lambda = 1), "
-                        "parameters from its own subsection. Default: Raghavan-Vorp (E18).");
+      prm.declare_entry(
+        "Healthy wall law",
+        "GOH healthy wall",
+        Patterns::Anything(),
+        "Registered material law of the healthy wall (lambda = 0), "
+        "parameters from its own subsection. Default: the GOH law (E17).");
+      prm.declare_entry(
+        "Aneurysmatic wall law",
+        "Raghavan-Vorp AAA wall",
+        Patterns::Anything(),
+        "Registered material law of the aneurysmatic wall (lambda = 1), "
+        "parameters from its own subsection. Default: Raghavan-Vorp (E18).");
     }
 
     void
     parse_parameters(ParameterHandler &prm) override
     {
-      healthy = create_sibling_law<dim, Number>(name, prm.get("Healthy wall law"), prm);
-      aneurysmatic = create_sibling_law<dim, Number>(name, prm.get("Aneurysmatic wall law"), prm);
+      healthy =
+        create_sibling_law<dim, Number>(name, prm.get("Healthy wall law"), prm);
+      aneurysmatic =
+        create_sibling_law<dim, Number>(name,
+                                        prm.get("Aneurysmatic wall law"),
+                                        prm);
     }
 
     Number
     strain_energy(const SymmetricTensor<2, dim, Number> &C,
-                  const MaterialPointFields<dim> &       fields) const override
+                  const MaterialPointFields<dim>        &fields) const override
     {
-      const double l = weight(fields);
+      const double l   = weight(fields);
       Number       psi = 0.;
       if (l < 1.)
         psi += (1. - l) * healthy->strain_energy(C, fields);
@@ -53,8 +62,9 @@ namespace evar
     }
 
     SymmetricTensor<2, dim, Number>
-    second_piola_kirchhoff(const SymmetricTensor<2, dim, Number> &C,
-                           const MaterialPointFields<dim> &       fields) const override
+    second_piola_kirchhoff(
+      const SymmetricTensor<2, dim, Number> &C,
+      const MaterialPointFields<dim>        &fields) const override
     {
       const double                    l = weight(fields);
       SymmetricTensor<2, dim, Number> S;
@@ -67,7 +77,7 @@ namespace evar
 
     SymmetricTensor<4, dim, Number>
     material_tangent(const SymmetricTensor<2, dim, Number> &C,
-                     const MaterialPointFields<dim> &       fields) const override
+                     const MaterialPointFields<dim> &fields) const override
     {
       const double                    l = weight(fields);
       SymmetricTensor<4, dim, Number> CC;
@@ -80,9 +90,9 @@ namespace evar
 
     void
     stress_and_tangent(const SymmetricTensor<2, dim, Number> &C,
-                       const MaterialPointFields<dim> &       fields,
-                       SymmetricTensor<2, dim, Number> &      S,
-                       SymmetricTensor<4, dim, Number> &      CC) const override
+                       const MaterialPointFields<dim>        &fields,
+                       SymmetricTensor<2, dim, Number>       &S,
+                       SymmetricTensor<4, dim, Number>       &CC) const override
     {
       const double l = weight(fields);
       S              = SymmetricTensor<2, dim, Number>();
@@ -104,7 +114,8 @@ namespace evar
     }
 
     double
-    reference_shear_modulus(const MaterialPointFields<dim> &fields) const override
+    reference_shear_modulus(
+      const MaterialPointFields<dim> &fields) const override
     {
       const double l = weight(fields);
       return (1. - l) * healthy->reference_shear_modulus(fields) +
@@ -112,7 +123,8 @@ namespace evar
     }
 
     double
-    reference_bulk_modulus(const MaterialPointFields<dim> &fields) const override
+    reference_bulk_modulus(
+      const MaterialPointFields<dim> &fields) const override
     {
       const double l = weight(fields);
       return (1. - l) * healthy->reference_bulk_modulus(fields) +
@@ -125,7 +137,8 @@ namespace evar
     {
       const double l = fields.blend_weight;
       AssertThrow(l >= 0. && l <= 1.,
-                  ExcMessage("Blended wall (E19): blend weight " + std::to_string(l) +
+                  ExcMessage("Blended wall (E19): blend weight " +
+                             std::to_string(l) +
                              " outside [0, 1]; check the blend-weight field."));
       return l;
     }
@@ -134,8 +147,9 @@ namespace evar
     std::unique_ptr<MaterialLaw<dim, Number>> aneurysmatic;
   };
 
-  EVAR_REGISTER_MATERIAL_LAW(BlendedWall,
-                             "blended wall",
-                             "Vessel wall, METHOD (E19): (1 - lambda) healthy + lambda "
-                             "aneurysmatic law, lambda = blend weight of the material point.")
+  EVAR_REGISTER_MATERIAL_LAW(
+    BlendedWall,
+    "blended wall",
+    "Vessel wall, METHOD (E19): (1 - lambda) healthy + lambda "
+    "aneurysmatic law, lambda = blend weight of the material point.")
 } // namespace evar

@@ -1,11 +1,10 @@
 // Calcification superposed on a vessel law, METHOD (E21).
-#include <modules/core/material_law.h>
-#include <modules/core/tensor_utilities.h>
-
 #include <materials/composite_law.h>
 #include <materials/cosine_ramp.h>
 #include <materials/isochoric_invariants.h>
 #include <materials/ogden_volumetric.h>
+#include <modules/core/material_law.h>
+#include <modules/core/tensor_utilities.h>
 
 #include <cmath>
 
@@ -39,25 +38,37 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("c hat", "8.929", Patterns::Double(0.),
-                        "Calcification stiffness c_hat of (E21), reached for h >= h1. "
-                        "Units: MPa. Range: > 0. Published: 8929.0 kPa.");
-      prm.declare_entry("h0", "130", Patterns::Double(),
-                        "Hounsfield value h0 below which no calcification is added (E21). "
-                        "Units: HU. Range: < h1. Not published; default 130 HU, the "
-                        "calcium threshold of the Agatston score (Agatston et al., "
-                        "J Am Coll Cardiol 15:827, 1990).");
-      prm.declare_entry("h1", "400", Patterns::Double(),
-                        "Hounsfield value h1 from which the full stiffness c_hat is used "
-                        "(E21). Units: HU. Range: > h0. Not published; default 400 HU, "
-                        "where the Agatston density weight reaches its maximum (factor 4 "
-                        "for >= 400 HU).");
-      prm.declare_entry("Bulk modulus", "886.9", Patterns::Double(0.),
-                        "Bulk modulus K_hat of the superposed volumetric term (E16) at "
-                        "full calcification, scaled by c_calc(h)/c_hat. Units: MPa. "
-                        "Range: > 0. Not published; default from a Poisson ratio of 0.49 "
-                        "against the shear modulus 2 c_hat = 17.858 MPa: "
-                        "K = 2 mu (1 + nu)/(3 (1 - 2 nu)) = 886.9 MPa.");
+      prm.declare_entry(
+        "c hat",
+        "8.929",
+        Patterns::Double(0.),
+        "Calcification stiffness c_hat of (E21), reached for h >= h1. "
+        "Units: MPa. Range: > 0. Published: 8929.0 kPa.");
+      prm.declare_entry(
+        "h0",
+        "130",
+        Patterns::Double(),
+        "Hounsfield value h0 below which no calcification is added (E21). "
+        "Units: HU. Range: < h1. Not published; default 130 HU, the "
+        "calcium threshold of the Agatston score (Agatston et al., "
+        "J Am Coll Cardiol 15:827, 1990).");
+      prm.declare_entry(
+        "h1",
+        "400",
+        Patterns::Double(),
+        "Hounsfield value h1 from which the full stiffness c_hat is used "
+        "(E21). Units: HU. Range: > h0. Not published; default 400 HU, "
+        "where the Agatston density weight reaches its maximum (factor 4 "
+        "for >= 400 HU).");
+      prm.declare_entry(
+        "Bulk modulus",
+        "886.9",
+        Patterns::Double(0.),
+        "Bulk modulus K_hat of the superposed volumetric term (E16) at "
+        "full calcification, scaled by c_calc(h)/c_hat. Units: MPa. "
+        "Range: > 0. Not published; default from a Poisson ratio of 0.49 "
+        "against the shear modulus 2 c_hat = 17.858 MPa: "
+        "K = 2 mu (1 + nu)/(3 (1 - 2 nu)) = 886.9 MPa.");
     }
 
     void
@@ -68,12 +79,15 @@ namespace evar
       h1    = prm.get_double("h1");
       K_hat = prm.get_double("Bulk modulus");
       AssertThrow(c_hat > 0.,
-                  ExcMessage("Calcification (" + own_name + "): 'c hat' must be greater than zero (MPa)."));
-      AssertThrow(h0 < h1,
-                  ExcMessage("Calcification (" + own_name + "): 'h0' must be smaller than 'h1' (HU)."));
-      AssertThrow(K_hat > 0.,
                   ExcMessage("Calcification (" + own_name +
-                             "): 'Bulk modulus' must be greater than zero (MPa)."));
+                             "): 'c hat' must be greater than zero (MPa)."));
+      AssertThrow(h0 < h1,
+                  ExcMessage("Calcification (" + own_name +
+                             "): 'h0' must be smaller than 'h1' (HU)."));
+      AssertThrow(K_hat > 0.,
+                  ExcMessage(
+                    "Calcification (" + own_name +
+                    "): 'Bulk modulus' must be greater than zero (MPa)."));
       base = create_sibling_law<dim, Number>(own_name, base_name, prm);
     }
 
@@ -86,7 +100,7 @@ namespace evar
 
     Number
     strain_energy(const SymmetricTensor<2, dim, Number> &C,
-                  const MaterialPointFields<dim> &       fields) const override
+                  const MaterialPointFields<dim>        &fields) const override
     {
       using std::sqrt;
       Number       psi = base->strain_energy(C, fields);
@@ -94,31 +108,36 @@ namespace evar
       if (cc > 0.)
         {
           const IsochoricKinematics<dim, Number> kin(C);
-          psi += cc * (kin.bar_I1() - 3.) +
-                 OgdenVolumetric::energy(K_hat * cc / c_hat, Number(sqrt(kin.J2)));
+          psi +=
+            cc * (kin.bar_I1() - 3.) +
+            OgdenVolumetric::energy(K_hat * cc / c_hat, Number(sqrt(kin.J2)));
         }
       return psi;
     }
 
     SymmetricTensor<2, dim, Number>
-    second_piola_kirchhoff(const SymmetricTensor<2, dim, Number> &C,
-                           const MaterialPointFields<dim> &       fields) const override
+    second_piola_kirchhoff(
+      const SymmetricTensor<2, dim, Number> &C,
+      const MaterialPointFields<dim>        &fields) const override
     {
-      SymmetricTensor<2, dim, Number> S  = base->second_piola_kirchhoff(C, fields);
-      const double                    cc = c_calc(fields);
+      SymmetricTensor<2, dim, Number> S =
+        base->second_piola_kirchhoff(C, fields);
+      const double cc = c_calc(fields);
       if (cc > 0.)
         {
           const IsochoricKinematics<dim, Number> kin(C);
           const Number                           I1 = kin.bar_I1();
-          S += (2. * cc) * kin.first_derivative(unit_symmetric_tensor<dim, Number>(), I1) +
-               OgdenVolumetric::stress(K_hat * cc / c_hat, kin.J2, kin.Cinv);
+          S +=
+            (2. * cc) *
+              kin.first_derivative(unit_symmetric_tensor<dim, Number>(), I1) +
+            OgdenVolumetric::stress(K_hat * cc / c_hat, kin.J2, kin.Cinv);
         }
       return S;
     }
 
     SymmetricTensor<4, dim, Number>
     material_tangent(const SymmetricTensor<2, dim, Number> &C,
-                     const MaterialPointFields<dim> &       fields) const override
+                     const MaterialPointFields<dim> &fields) const override
     {
       SymmetricTensor<4, dim, Number> CC = base->material_tangent(C, fields);
       add_calcification(C, fields, nullptr, &CC);
@@ -127,32 +146,35 @@ namespace evar
 
     void
     stress_and_tangent(const SymmetricTensor<2, dim, Number> &C,
-                       const MaterialPointFields<dim> &       fields,
-                       SymmetricTensor<2, dim, Number> &      S,
-                       SymmetricTensor<4, dim, Number> &      CC) const override
+                       const MaterialPointFields<dim>        &fields,
+                       SymmetricTensor<2, dim, Number>       &S,
+                       SymmetricTensor<4, dim, Number>       &CC) const override
     {
       base->stress_and_tangent(C, fields, S, CC);
       add_calcification(C, fields, &S, &CC);
     }
 
     double
-    reference_shear_modulus(const MaterialPointFields<dim> &fields) const override
+    reference_shear_modulus(
+      const MaterialPointFields<dim> &fields) const override
     {
       return base->reference_shear_modulus(fields) + 2. * c_calc(fields);
     }
 
     double
-    reference_bulk_modulus(const MaterialPointFields<dim> &fields) const override
+    reference_bulk_modulus(
+      const MaterialPointFields<dim> &fields) const override
     {
-      return base->reference_bulk_modulus(fields) + K_hat * c_calc(fields) / c_hat;
+      return base->reference_bulk_modulus(fields) +
+             K_hat * c_calc(fields) / c_hat;
     }
 
   private:
     void
     add_calcification(const SymmetricTensor<2, dim, Number> &C,
-                      const MaterialPointFields<dim> &       fields,
-                      SymmetricTensor<2, dim, Number> *      S,
-                      SymmetricTensor<4, dim, Number> *      CC) const
+                      const MaterialPointFields<dim>        &fields,
+                      SymmetricTensor<2, dim, Number>       *S,
+                      SymmetricTensor<4, dim, Number>       *CC) const
     {
       const double cc = c_calc(fields);
       if (!(cc > 0.))
@@ -201,12 +223,14 @@ namespace evar
     {}
   };
 
-  EVAR_REGISTER_MATERIAL_LAW(CalcifiedWall,
-                             "calcified blended wall",
-                             "METHOD (E21) on (E19): blended wall plus c_calc(h) (bar-I1 - 3) "
-                             "with the Hounsfield cosine ramp; wall parameters from 'blended wall'.")
-  EVAR_REGISTER_MATERIAL_LAW(CalcifiedILT,
-                             "calcified Gasser ILT",
-                             "METHOD (E21) on (E20): Gasser ILT plus c_calc(h) (bar-I1 - 3) with "
-                             "the Hounsfield cosine ramp; ILT parameters from 'Gasser ILT'.")
+  EVAR_REGISTER_MATERIAL_LAW(
+    CalcifiedWall,
+    "calcified blended wall",
+    "METHOD (E21) on (E19): blended wall plus c_calc(h) (bar-I1 - 3) "
+    "with the Hounsfield cosine ramp; wall parameters from 'blended wall'.")
+  EVAR_REGISTER_MATERIAL_LAW(
+    CalcifiedILT,
+    "calcified Gasser ILT",
+    "METHOD (E21) on (E20): Gasser ILT plus c_calc(h) (bar-I1 - 3) with "
+    "the Hounsfield cosine ramp; ILT parameters from 'Gasser ILT'.")
 } // namespace evar

@@ -20,10 +20,13 @@ namespace evar
    */
   template <int dim, typename Number>
   std::unique_ptr<MaterialLaw<dim, Number>>
-  create_sibling_law(const std::string &own_name, const std::string &base, ParameterHandler &prm)
+  create_sibling_law(const std::string &own_name,
+                     const std::string &base,
+                     ParameterHandler  &prm)
   {
     AssertThrow(base != own_name,
-                ExcMessage("Material law '" + own_name + "' cannot be built on itself."));
+                ExcMessage("Material law '" + own_name +
+                           "' cannot be built on itself."));
     prm.leave_subsection();
     std::unique_ptr<MaterialLaw<dim, Number>> law;
     try

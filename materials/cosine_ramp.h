@@ -32,7 +32,8 @@ namespace evar
   {
     if (x <= x0 || x >= x1)
       return 0.;
-    return 0.5 * numbers::PI / (x1 - x0) * std::sin(numbers::PI * (x - x0) / (x1 - x0));
+    return 0.5 * numbers::PI / (x1 - x0) *
+           std::sin(numbers::PI * (x - x0) / (x1 - x0));
   }
 
   /**
@@ -48,8 +49,10 @@ namespace evar
                         const double d0_factor = 1.2,
                         const double d1_factor = 1.5)
   {
-    AssertThrow(d_AA > 0.,
-                ExcMessage("Blend weight (E19): the healthy diameter d_AA must be > 0 mm."));
+    AssertThrow(
+      d_AA > 0.,
+      ExcMessage(
+        "Blend weight (E19): the healthy diameter d_AA must be > 0 mm."));
     return cosine_ramp(d, d0_factor * d_AA, d1_factor * d_AA);
   }
 } // namespace evar

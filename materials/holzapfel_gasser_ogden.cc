@@ -1,10 +1,9 @@
 // Healthy aortic wall: Gasser-Ogden-Holzapfel law with two dispersed fibre
 // families, METHOD (E17), plus the Ogden volumetric term (E16).
-#include <modules/core/material_law.h>
-#include <modules/core/tensor_utilities.h>
-
 #include <materials/isochoric_invariants.h>
 #include <materials/ogden_volumetric.h>
+#include <modules/core/material_law.h>
+#include <modules/core/tensor_utilities.h>
 
 #include <cmath>
 
@@ -38,63 +37,89 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("c", "0.1009", Patterns::Double(0.),
-                        "Matrix (neo-Hooke) constant c_AA of (E17); small-strain "
-                        "shear modulus of the matrix 2 c. Units: MPa. Range: > 0. "
-                        "Published: 100.9 kPa.");
-      prm.declare_entry("k1", "4.070", Patterns::Double(0.),
+      prm.declare_entry(
+        "c",
+        "0.1009",
+        Patterns::Double(0.),
+        "Matrix (neo-Hooke) constant c_AA of (E17); small-strain "
+        "shear modulus of the matrix 2 c. Units: MPa. Range: > 0. "
+        "Published: 100.9 kPa.");
+      prm.declare_entry("k1",
+                        "4.070",
+                        Patterns::Double(0.),
                         "Fibre stiffness k1 of (E17). Units: MPa. Range: >= 0 "
                         "(0 = no fibres). Published: 4070.0 kPa.");
-      prm.declare_entry("k2", "166.5", Patterns::Double(0.),
-                        "Fibre exponential constant k2 of (E17). Dimensionless. "
-                        "Range: > 0. Published: 166.5.");
-      prm.declare_entry("kappa", "0.16", Patterns::Double(0., 1. / 3.),
-                        "Fibre dispersion kappa of (E17): 0 aligned fibres, 1/3 "
-                        "isotropic distribution. Dimensionless. Range: [0, 1/3]. "
-                        "Published: 0.16.");
-      prm.declare_entry("Fibre tension criterion", "isochoric fibre stretch",
-                        Patterns::Selection("isochoric fibre stretch|fibre strain"),
-                        "Where a fibre family carries load (E17): 'isochoric fibre "
-                        "stretch' = only where bar-I_i > 1 (METHOD; stress jumps at "
-                        "the switch when kappa > 0), 'fibre strain' = only where "
-                        "E_i = kappa bar-I1 + (1 - 3 kappa) bar-I_i - 1 > 0 (continuous "
-                        "stress).");
-      prm.declare_entry("Bulk modulus", "10.02", Patterns::Double(0.),
-                        "Bulk modulus K of the volumetric term (E16). Units: MPa. "
-                        "Range: > 0. Not published; default from a Poisson ratio "
-                        "of 0.49 against the matrix shear modulus 2 c = 0.2018 MPa (the "
-                        "fibres are switched off at C = I, so this is the small-strain "
-                        "shear modulus): K = 2 mu (1 + nu)/(3 (1 - 2 nu)) = 10.02 MPa.");
+      prm.declare_entry(
+        "k2",
+        "166.5",
+        Patterns::Double(0.),
+        "Fibre exponential constant k2 of (E17). Dimensionless. "
+        "Range: > 0. Published: 166.5.");
+      prm.declare_entry(
+        "kappa",
+        "0.16",
+        Patterns::Double(0., 1. / 3.),
+        "Fibre dispersion kappa of (E17): 0 aligned fibres, 1/3 "
+        "isotropic distribution. Dimensionless. Range: [0, 1/3]. "
+        "Published: 0.16.");
+      prm.declare_entry(
+        "Fibre tension criterion",
+        "isochoric fibre stretch",
+        Patterns::Selection("isochoric fibre stretch|fibre strain"),
+        "Where a fibre family carries load (E17): 'isochoric fibre "
+        "stretch' = only where bar-I_i > 1 (METHOD; stress jumps at "
+        "the switch when kappa > 0), 'fibre strain' = only where "
+        "E_i = kappa bar-I1 + (1 - 3 kappa) bar-I_i - 1 > 0 (continuous "
+        "stress).");
+      prm.declare_entry(
+        "Bulk modulus",
+        "10.02",
+        Patterns::Double(0.),
+        "Bulk modulus K of the volumetric term (E16). Units: MPa. "
+        "Range: > 0. Not published; default from a Poisson ratio "
+        "of 0.49 against the matrix shear modulus 2 c = 0.2018 MPa (the "
+        "fibres are switched off at C = I, so this is the small-strain "
+        "shear modulus): K = 2 mu (1 + nu)/(3 (1 - 2 nu)) = 10.02 MPa.");
     }
 
     void
     parse_parameters(ParameterHandler &prm) override
     {
-      c     = prm.get_double("c");
-      k1    = prm.get_double("k1");
-      k2    = prm.get_double("k2");
-      kappa = prm.get_double("kappa");
-      K     = prm.get_double("Bulk modulus");
+      c                = prm.get_double("c");
+      k1               = prm.get_double("k1");
+      k2               = prm.get_double("k2");
+      kappa            = prm.get_double("kappa");
+      K                = prm.get_double("Bulk modulus");
       switch_on_strain = prm.get("Fibre tension criterion") == "fibre strain";
-      AssertThrow(c > 0., ExcMessage("GOH healthy wall: 'c' must be greater than zero (MPa)."));
-      AssertThrow(k1 >= 0., ExcMessage("GOH healthy wall: 'k1' must not be negative (MPa)."));
-      AssertThrow(k2 > 0., ExcMessage("GOH healthy wall: 'k2' must be greater than zero."));
+      AssertThrow(c > 0.,
+                  ExcMessage(
+                    "GOH healthy wall: 'c' must be greater than zero (MPa)."));
+      AssertThrow(k1 >= 0.,
+                  ExcMessage(
+                    "GOH healthy wall: 'k1' must not be negative (MPa)."));
+      AssertThrow(k2 > 0.,
+                  ExcMessage(
+                    "GOH healthy wall: 'k2' must be greater than zero."));
       AssertThrow(kappa >= 0. && kappa <= 1. / 3.,
-                  ExcMessage("GOH healthy wall: 'kappa' must lie in [0, 1/3]."));
-      AssertThrow(K > 0.,
-                  ExcMessage("GOH healthy wall: 'Bulk modulus' must be greater than zero (MPa)."));
+                  ExcMessage(
+                    "GOH healthy wall: 'kappa' must lie in [0, 1/3]."));
+      AssertThrow(
+        K > 0.,
+        ExcMessage(
+          "GOH healthy wall: 'Bulk modulus' must be greater than zero (MPa)."));
     }
 
     Number
     strain_energy(const SymmetricTensor<2, dim, Number> &C,
-                  const MaterialPointFields<dim> &       fields) const override
+                  const MaterialPointFields<dim>        &fields) const override
     {
       using std::exp;
       using std::sqrt;
       check_fields(fields);
       const IsochoricKinematics<dim, Number> kin(C);
       const Number                           I1 = kin.bar_I1();
-      Number psi = c * (I1 - 3.) + OgdenVolumetric::energy(K, Number(sqrt(kin.J2)));
+      Number                                 psi =
+        c * (I1 - 3.) + OgdenVolumetric::energy(K, Number(sqrt(kin.J2)));
       for (const auto &a : fields.fibre_directions)
         {
           const Number I4 = kin.bar_I4(a);
@@ -106,8 +131,9 @@ namespace evar
     }
 
     SymmetricTensor<2, dim, Number>
-    second_piola_kirchhoff(const SymmetricTensor<2, dim, Number> &C,
-                           const MaterialPointFields<dim> &       fields) const override
+    second_piola_kirchhoff(
+      const SymmetricTensor<2, dim, Number> &C,
+      const MaterialPointFields<dim>        &fields) const override
     {
       SymmetricTensor<2, dim, Number> S;
       SymmetricTensor<4, dim, Number> CC;
@@ -117,7 +143,7 @@ namespace evar
 
     SymmetricTensor<4, dim, Number>
     material_tangent(const SymmetricTensor<2, dim, Number> &C,
-                     const MaterialPointFields<dim> &       fields) const override
+                     const MaterialPointFields<dim> &fields) const override
     {
       SymmetricTensor<2, dim, Number> S;
       SymmetricTensor<4, dim, Number> CC;
@@ -127,9 +153,9 @@ namespace evar
 
     void
     stress_and_tangent(const SymmetricTensor<2, dim, Number> &C,
-                       const MaterialPointFields<dim> &       fields,
-                       SymmetricTensor<2, dim, Number> &      S,
-                       SymmetricTensor<4, dim, Number> &      CC) const override
+                       const MaterialPointFields<dim>        &fields,
+                       SymmetricTensor<2, dim, Number>       &S,
+                       SymmetricTensor<4, dim, Number>       &CC) const override
     {
       evaluate(C, fields, S, CC, true);
     }
@@ -157,18 +183,20 @@ namespace evar
     void
     check_fields(const MaterialPointFields<dim> &fields) const
     {
-      AssertThrow(fields.fibre_directions.size() == 2,
-                  ExcMessage("GOH healthy wall (E17) needs two fibre directions at every "
-                             "quadrature point (MaterialPointFields::fibre_directions), got " +
-                             std::to_string(fields.fibre_directions.size()) +
-                             ". Set up the fields with a fibre field provider."));
+      AssertThrow(
+        fields.fibre_directions.size() == 2,
+        ExcMessage(
+          "GOH healthy wall (E17) needs two fibre directions at every "
+          "quadrature point (MaterialPointFields::fibre_directions), got " +
+          std::to_string(fields.fibre_directions.size()) +
+          ". Set up the fields with a fibre field provider."));
     }
 
     void
     evaluate(const SymmetricTensor<2, dim, Number> &C,
-             const MaterialPointFields<dim> &       fields,
-             SymmetricTensor<2, dim, Number> &      S,
-             SymmetricTensor<4, dim, Number> &      CC,
+             const MaterialPointFields<dim>        &fields,
+             SymmetricTensor<2, dim, Number>       &S,
+             SymmetricTensor<4, dim, Number>       &CC,
              const bool                             with_tangent) const
     {
       using std::exp;
@@ -193,12 +221,14 @@ namespace evar
           const Number E  = kappa * I1 + b * I4 - 1.;
           if (!fibre_active(I4, E))
             continue;
-          AssertThrow(k2 * E * E < 700.,
-                      ExcMessage("GOH healthy wall: fibre strain so large that exp(k2 E^2) "
-                                 "overflows (fibre stretch far beyond physiological, e.g. a "
-                                 "diverging Newton iteration or a distorted element)."));
+          AssertThrow(
+            k2 * E * E < 700.,
+            ExcMessage(
+              "GOH healthy wall: fibre strain so large that exp(k2 E^2) "
+              "overflows (fibre stretch far beyond physiological, e.g. a "
+              "diverging Newton iteration or a distorted element)."));
           const Number ex    = exp(k2 * E * E);
-          const Number dpsi  = k1 * E * ex;                      // d/dE of the fibre energy
+          const Number dpsi  = k1 * E * ex; // d/dE of the fibre energy
           const Number d2psi = k1 * ex * (1. + 2. * k2 * E * E); // d^2/dE^2
           const SymmetricTensor<2, dim, Number> G4 =
             kin.first_derivative(structure_tensor<dim, Number>(a), I4);
@@ -225,17 +255,18 @@ namespace evar
         }
     }
 
-    double c     = 0.1009;
-    double k1    = 4.070;
-    double k2    = 166.5;
-    double kappa = 0.16;
-    double K     = 10.02;
+    double c                = 0.1009;
+    double k1               = 4.070;
+    double k2               = 166.5;
+    double kappa            = 0.16;
+    double K                = 10.02;
     bool   switch_on_strain = false;
   };
 
-  EVAR_REGISTER_MATERIAL_LAW(HolzapfelGasserOgden,
-                             "GOH healthy wall",
-                             "Healthy aortic wall, METHOD (E17)+(E16): Gasser-Ogden-Holzapfel "
-                             "with two dispersed fibre families (fibre directions from the "
-                             "material point fields), tension-only fibres.")
+  EVAR_REGISTER_MATERIAL_LAW(
+    HolzapfelGasserOgden,
+    "GOH healthy wall",
+    "Healthy aortic wall, METHOD (E17)+(E16): Gasser-Ogden-Holzapfel "
+    "with two dispersed fibre families (fibre directions from the "
+    "material point fields), tension-only fibres.")
 } // namespace evar

@@ -17,12 +17,17 @@ namespace evar
    * computation) are an input error.
    */
   inline double
-  ilt_stiffness(const double depth, const double c_lum, const double c_med, const double c_abl)
+  ilt_stiffness(const double depth,
+                const double c_lum,
+                const double c_med,
+                const double c_abl)
   {
-    AssertThrow(depth >= -1e-6 && depth <= 1. + 1e-6,
-                ExcMessage("ILT relative depth " + std::to_string(depth) +
-                           " outside [0, 1] (0 luminal, 1 abluminal ILT surface): check the "
-                           "ILT depth field."));
+    AssertThrow(
+      depth >= -1e-6 && depth <= 1. + 1e-6,
+      ExcMessage(
+        "ILT relative depth " + std::to_string(depth) +
+        " outside [0, 1] (0 luminal, 1 abluminal ILT surface): check the "
+        "ILT depth field."));
     if (depth <= 0.5)
       return c_lum + (c_med - c_lum) * (depth < 0. ? 0. : depth) / 0.5;
     return c_med + (c_abl - c_med) * ((depth > 1. ? 1. : depth) - 0.5) / 0.5;

@@ -19,12 +19,15 @@ namespace evar
    * for \f$\bar I = J^{-2/3} X(C)\f$ with X linear in C and dX/dC = A
    * (A = I for bar-I1, A = a (x) a for bar-I4):
    * \f$\partial\bar I/\partial C = J^{-2/3}(A - \tfrac{X}{3}C^{-1})\f$ and
-   * \f$\partial^2\bar I/\partial C^2 = -\tfrac13(G\otimes C^{-1} + C^{-1}\otimes G)
-   *   - \tfrac19\bar I\,C^{-1}\otimes C^{-1} + \tfrac13\bar I\,C^{-1}\odot C^{-1}\f$.
+   * \f$\partial^2\bar I/\partial C^2 = -\tfrac13(G\otimes C^{-1} +
+   * C^{-1}\otimes G)
+   *   - \tfrac19\bar I\,C^{-1}\otimes C^{-1} + \tfrac13\bar I\,C^{-1}\odot
+   * C^{-1}\f$.
    *
    * A law with \f$\Psi(\bar I_a)\f$ then has
    * \f$S = 2\sum_a \Psi_a G_a\f$ and
-   * \f$\mathbb{C} = 4\sum_{a,b}\Psi_{ab} G_a\otimes G_b + 4\sum_a \Psi_a H_a\f$.
+   * \f$\mathbb{C} = 4\sum_{a,b}\Psi_{ab} G_a\otimes G_b + 4\sum_a \Psi_a
+   * H_a\f$.
    */
   template <int dim, typename Number>
   struct IsochoricKinematics
@@ -59,7 +62,8 @@ namespace evar
 
     /** d bar-I/dC for dX/dC = A and bar-I = J^{-2/3} X. */
     SymmetricTensor<2, dim, Number>
-    first_derivative(const SymmetricTensor<2, dim, Number> &A, const Number &bar_I) const
+    first_derivative(const SymmetricTensor<2, dim, Number> &A,
+                     const Number                          &bar_I) const
     {
       const Number f = -bar_I / 3.;
       return Jm23 * A + f * Cinv;
@@ -67,7 +71,8 @@ namespace evar
 
     /** d^2 bar-I/dC^2 given G = d bar-I/dC (see class documentation). */
     SymmetricTensor<4, dim, Number>
-    second_derivative(const SymmetricTensor<2, dim, Number> &G, const Number &bar_I) const
+    second_derivative(const SymmetricTensor<2, dim, Number> &G,
+                      const Number                          &bar_I) const
     {
       const Number f1 = -bar_I / 9.;
       const Number f2 = bar_I / 3.;
@@ -86,7 +91,9 @@ namespace evar
      * \f$P = \sum_a\Psi_a\bar I_a\f$.
      */
     SymmetricTensor<4, dim, Number>
-    first_order_tangent(const SymmetricTensor<2, dim, Number> &X, const Number &P, const double K) const
+    first_order_tangent(const SymmetricTensor<2, dim, Number> &X,
+                        const Number                          &P,
+                        const double                           K) const
     {
       const Number a = K * J2 - (4. / 9.) * P;
       const Number b = (4. / 3.) * P - K * (J2 - 1.);
@@ -100,7 +107,8 @@ namespace evar
     SymmetricTensor<2, dim, Number>       Cinv;
   };
 
-  /** The structure tensor a (x) a of a fibre direction, in the law's number type. */
+  /** The structure tensor a (x) a of a fibre direction, in the law's number
+   * type. */
   template <int dim, typename Number>
   SymmetricTensor<2, dim, Number>
   structure_tensor(const Tensor<1, dim> &a)

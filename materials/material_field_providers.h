@@ -1,11 +1,11 @@
 #pragma once
 
 #include <deal.II/base/parameter_handler.h>
+
 #include <deal.II/numerics/rtree.h>
 
-#include <modules/core/material_field_provider.h>
-
 #include <materials/vessel_centreline.h>
+#include <modules/core/material_field_provider.h>
 
 #include <limits>
 #include <string>
@@ -37,7 +37,7 @@ namespace evar
     struct Settings
     {
       /** gamma in rad. */
-      double         fibre_angle      = 49.98 * numbers::PI / 180.;
+      double fibre_angle = 49.98 * numbers::PI / 180.;
       /** d_AA in mm. */
       double         healthy_diameter = 22.5;
       DiameterSource diameter_source  = DiameterSource::distance;
@@ -49,7 +49,8 @@ namespace evar
     static Settings
     parse_settings(ParameterHandler &prm);
 
-    CentrelineFieldProvider(VesselCentreline centreline, const Settings &settings);
+    CentrelineFieldProvider(VesselCentreline centreline,
+                            const Settings  &settings);
 
     void
     fill(const Point<3> &X, MaterialPointFields<3> &fields) const override;
@@ -74,8 +75,9 @@ namespace evar
   class PointCloudField
   {
   public:
-    PointCloudField(const std::string &filename,
-                    const double       max_distance = std::numeric_limits<double>::infinity());
+    PointCloudField(
+      const std::string &filename,
+      const double max_distance = std::numeric_limits<double>::infinity());
 
     /** The value at the point nearest to @p X. */
     double
@@ -88,10 +90,10 @@ namespace evar
     }
 
   private:
-    std::string                                 filename;
-    double                                      max_distance;
-    std::vector<double>                         values;
-    RTree<std::pair<Point<3>, unsigned int>>    tree;
+    std::string                              filename;
+    double                                   max_distance;
+    std::vector<double>                      values;
+    RTree<std::pair<Point<3>, unsigned int>> tree;
   };
 
   /** Sets one member of MaterialPointFields from a PointCloudField. */
@@ -101,18 +103,20 @@ namespace evar
     enum class Target
     {
       hounsfield,         ///< MaterialPointFields::hounsfield, HU (E21)
-      ilt_relative_depth, ///< MaterialPointFields::ilt_relative_depth, in [0, 1] (E20)
+      ilt_relative_depth, ///< MaterialPointFields::ilt_relative_depth, in [0,
+                          ///< 1] (E20)
       vessel_diameter,    ///< MaterialPointFields::vessel_diameter, mm (E19)
-      blend_weight        ///< MaterialPointFields::blend_weight, in [0, 1] (E19)
+      blend_weight ///< MaterialPointFields::blend_weight, in [0, 1] (E19)
     };
 
     /** "Hounsfield|ILT relative depth|vessel diameter|blend weight". */
     static Target
     parse_target(const std::string &name);
 
-    CsvFieldProvider(const std::string &filename,
-                     Target             target,
-                     double             max_distance = std::numeric_limits<double>::infinity());
+    CsvFieldProvider(
+      const std::string &filename,
+      Target             target,
+      double max_distance = std::numeric_limits<double>::infinity());
 
     void
     fill(const Point<3> &X, MaterialPointFields<3> &fields) const override;

@@ -15,7 +15,8 @@ namespace evar
    * \f$\Psi_{vol} = \frac{K}{4}(J^2 - 2\ln J - 1)\f$, K the small-strain bulk
    * modulus in MPa (d^2 Psi_vol/dJ^2 = K at J = 1), with
    * \f$S_{vol} = \frac{K}{2}(J^2 - 1) C^{-1}\f$ and
-   * \f$\mathbb{C}_{vol} = K J^2 C^{-1}\otimes C^{-1} - K(J^2 - 1) C^{-1}\odot C^{-1}\f$.
+   * \f$\mathbb{C}_{vol} = K J^2 C^{-1}\otimes C^{-1} - K(J^2 - 1) C^{-1}\odot
+   * C^{-1}\f$.
    *
    * Header-only so that every law keeps its number type.
    */
@@ -44,7 +45,9 @@ namespace evar
     /** S_vol = K/2 (J^2 - 1) C^{-1}, MPa; @p J2 = det C, @p Cinv = C^{-1}. */
     template <int dim, typename Number>
     SymmetricTensor<2, dim, Number>
-    stress(const double K, const Number &J2, const SymmetricTensor<2, dim, Number> &Cinv)
+    stress(const double                           K,
+           const Number                          &J2,
+           const SymmetricTensor<2, dim, Number> &Cinv)
     {
       const Number f = K / 2. * (J2 - 1.);
       return f * Cinv;
@@ -53,7 +56,9 @@ namespace evar
     /** CC_vol = 2 dS_vol/dC, MPa; @p J2 = det C, @p Cinv = C^{-1}. */
     template <int dim, typename Number>
     SymmetricTensor<4, dim, Number>
-    tangent(const double K, const Number &J2, const SymmetricTensor<2, dim, Number> &Cinv)
+    tangent(const double                           K,
+            const Number                          &J2,
+            const SymmetricTensor<2, dim, Number> &Cinv)
     {
       const Number f1 = K * J2;
       const Number f2 = -K * (J2 - 1.);

@@ -1,10 +1,9 @@
 // Aneurysmatic (AAA) wall: Raghavan-Vorp law, METHOD (E18), plus the Ogden
 // volumetric term (E16).
-#include <modules/core/material_law.h>
-#include <modules/core/tensor_utilities.h>
-
 #include <materials/isochoric_invariants.h>
 #include <materials/ogden_volumetric.h>
+#include <modules/core/material_law.h>
+#include <modules/core/tensor_utilities.h>
 
 #include <cmath>
 
@@ -22,17 +21,26 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("a", "0.174", Patterns::Double(0.),
-                        "Linear constant a of (E18); small-strain shear modulus 2 a. "
-                        "Units: MPa. Range: > 0. Published: 174.0 kPa.");
-      prm.declare_entry("b", "1.881", Patterns::Double(0.),
-                        "Quadratic constant b of (E18). Units: MPa. Range: >= 0. "
-                        "Published: 1881.0 kPa.");
-      prm.declare_entry("Bulk modulus", "17.28", Patterns::Double(0.),
-                        "Bulk modulus K of the volumetric term (E16). Units: MPa. "
-                        "Range: > 0. Not published; default from a Poisson ratio of "
-                        "0.49 against the shear modulus 2 a = 0.348 MPa: "
-                        "K = 2 mu (1 + nu)/(3 (1 - 2 nu)) = 17.28 MPa.");
+      prm.declare_entry(
+        "a",
+        "0.174",
+        Patterns::Double(0.),
+        "Linear constant a of (E18); small-strain shear modulus 2 a. "
+        "Units: MPa. Range: > 0. Published: 174.0 kPa.");
+      prm.declare_entry(
+        "b",
+        "1.881",
+        Patterns::Double(0.),
+        "Quadratic constant b of (E18). Units: MPa. Range: >= 0. "
+        "Published: 1881.0 kPa.");
+      prm.declare_entry(
+        "Bulk modulus",
+        "17.28",
+        Patterns::Double(0.),
+        "Bulk modulus K of the volumetric term (E16). Units: MPa. "
+        "Range: > 0. Not published; default from a Poisson ratio of "
+        "0.49 against the shear modulus 2 a = 0.348 MPa: "
+        "K = 2 mu (1 + nu)/(3 (1 - 2 nu)) = 17.28 MPa.");
     }
 
     void
@@ -41,10 +49,17 @@ namespace evar
       a = prm.get_double("a");
       b = prm.get_double("b");
       K = prm.get_double("Bulk modulus");
-      AssertThrow(a > 0., ExcMessage("Raghavan-Vorp AAA wall: 'a' must be greater than zero (MPa)."));
-      AssertThrow(b >= 0., ExcMessage("Raghavan-Vorp AAA wall: 'b' must not be negative (MPa)."));
-      AssertThrow(K > 0.,
-                  ExcMessage("Raghavan-Vorp AAA wall: 'Bulk modulus' must be greater than zero (MPa)."));
+      AssertThrow(
+        a > 0.,
+        ExcMessage(
+          "Raghavan-Vorp AAA wall: 'a' must be greater than zero (MPa)."));
+      AssertThrow(b >= 0.,
+                  ExcMessage(
+                    "Raghavan-Vorp AAA wall: 'b' must not be negative (MPa)."));
+      AssertThrow(
+        K > 0.,
+        ExcMessage(
+          "Raghavan-Vorp AAA wall: 'Bulk modulus' must be greater than zero (MPa)."));
     }
 
     Number
@@ -54,7 +69,8 @@ namespace evar
       using std::sqrt;
       const IsochoricKinematics<dim, Number> kin(C);
       const Number                           x = kin.bar_I1() - 3.;
-      return a * x + b * x * x + OgdenVolumetric::energy(K, Number(sqrt(kin.J2)));
+      return a * x + b * x * x +
+             OgdenVolumetric::energy(K, Number(sqrt(kin.J2)));
     }
 
     SymmetricTensor<2, dim, Number>
@@ -64,7 +80,8 @@ namespace evar
       const IsochoricKinematics<dim, Number> kin(C);
       const Number                           I1 = kin.bar_I1();
       const Number                           f  = 2. * (a + 2. * b * (I1 - 3.));
-      return f * kin.first_derivative(unit_symmetric_tensor<dim, Number>(), I1) +
+      return f *
+               kin.first_derivative(unit_symmetric_tensor<dim, Number>(), I1) +
              OgdenVolumetric::stress(K, kin.J2, kin.Cinv);
     }
 
@@ -92,11 +109,11 @@ namespace evar
       const Number                           I1 = kin.bar_I1();
       const SymmetricTensor<2, dim, Number>  G1 =
         kin.first_derivative(unit_symmetric_tensor<dim, Number>(), I1);
-      const Number psi_1 = a + 2. * b * (I1 - 3.);
-      const Number f1    = 2. * psi_1;
-      const double f11   = 8. * b;
-      const SymmetricTensor<2, dim, Number> X = psi_1 * G1;
-      const Number                          P = psi_1 * I1;
+      const Number                          psi_1 = a + 2. * b * (I1 - 3.);
+      const Number                          f1    = 2. * psi_1;
+      const double                          f11   = 8. * b;
+      const SymmetricTensor<2, dim, Number> X     = psi_1 * G1;
+      const Number                          P     = psi_1 * I1;
       S  = f1 * G1 + OgdenVolumetric::stress(K, kin.J2, kin.Cinv);
       CC = f11 * outer_product(G1, G1) + kin.first_order_tangent(X, P, K);
     }
@@ -119,7 +136,8 @@ namespace evar
     double K = 17.28;
   };
 
-  EVAR_REGISTER_MATERIAL_LAW(RaghavanVorp,
-                             "Raghavan-Vorp AAA wall",
-                             "Aneurysmatic wall, METHOD (E18)+(E16): Raghavan-Vorp, isotropic.")
+  EVAR_REGISTER_MATERIAL_LAW(
+    RaghavanVorp,
+    "Raghavan-Vorp AAA wall",
+    "Aneurysmatic wall, METHOD (E18)+(E16): Raghavan-Vorp, isotropic.")
 } // namespace evar

@@ -1,24 +1,27 @@
 #include <deal.II/base/exceptions.h>
 
-#include <modules/core/point_csv.h>
-
 #include <materials/vessel_centreline.h>
+#include <modules/core/point_csv.h>
 
 #include <algorithm>
 #include <limits>
 
 namespace evar
 {
-  VesselCentreline::VesselCentreline(std::vector<Point<3>> points_in, std::vector<double> diameters_in)
+  VesselCentreline::VesselCentreline(std::vector<Point<3>> points_in,
+                                     std::vector<double>   diameters_in)
     : curve(std::move(points_in), "Vessel centreline")
     , diameters(std::move(diameters_in))
   {
     const unsigned int n = curve.n_points();
     AssertThrow(diameters.empty() || diameters.size() == n,
-                ExcMessage("Vessel centreline: " + std::to_string(diameters.size()) +
-                           " diameters for " + std::to_string(n) + " points."));
+                ExcMessage(
+                  "Vessel centreline: " + std::to_string(diameters.size()) +
+                  " diameters for " + std::to_string(n) + " points."));
     for (const double d : diameters)
-      AssertThrow(d > 0., ExcMessage("Vessel centreline: every diameter must be > 0 mm."));
+      AssertThrow(d > 0.,
+                  ExcMessage(
+                    "Vessel centreline: every diameter must be > 0 mm."));
   }
 
   VesselCentreline
@@ -37,24 +40,28 @@ namespace evar
   {
     const Polyline::Projection p = curve.project(X);
     Frame                      f;
-    f.nearest_point = p.point;
-    f.segment       = p.segment;
-    f.s             = p.fraction;
-    f.distance      = p.distance;
-    const Tensor<1, 3> t =
-      (1. - f.s) * curve.tangent(f.segment) + f.s * curve.tangent(f.segment + 1);
+    f.nearest_point      = p.point;
+    f.segment            = p.segment;
+    f.s                  = p.fraction;
+    f.distance           = p.distance;
+    const Tensor<1, 3> t = (1. - f.s) * curve.tangent(f.segment) +
+                           f.s * curve.tangent(f.segment + 1);
     AssertThrow(t.norm() > 1e-12,
                 ExcMessage("Vessel centreline: tangent undefined on segment " +
-                           std::to_string(f.segment) + " (the curve reverses direction)."));
+                           std::to_string(f.segment) +
+                           " (the curve reverses direction)."));
     f.tangent              = t / t.norm();
     const Tensor<1, 3> r   = X - f.nearest_point;
     const Tensor<1, 3> r_p = r - (r * f.tangent) * f.tangent;
-    const double scale = std::max(1., curve.points().front().distance(curve.points().back()));
-    AssertThrow(r_p.norm() > 1e-10 * scale,
-                ExcMessage("Point (" + std::to_string(X[0]) + ", " + std::to_string(X[1]) + ", " +
-                           std::to_string(X[2]) +
-                           ") lies on the vessel centreline: no radial direction, so no fibre "
-                           "directions. Material points must lie in the vessel wall or ILT."));
+    const double       scale =
+      std::max(1., curve.points().front().distance(curve.points().back()));
+    AssertThrow(
+      r_p.norm() > 1e-10 * scale,
+      ExcMessage(
+        "Point (" + std::to_string(X[0]) + ", " + std::to_string(X[1]) + ", " +
+        std::to_string(X[2]) +
+        ") lies on the vessel centreline: no radial direction, so no fibre "
+        "directions. Material points must lie in the vessel wall or ILT."));
     f.radial          = r_p / r_p.norm();
     f.circumferential = cross_product_3d(f.tangent, f.radial);
     return f;
@@ -63,25 +70,32 @@ namespace evar
   double
   VesselCentreline::diameter(const Frame &f) const
   {
-    AssertThrow(has_diameters(),
-                ExcMessage("This vessel centreline has no per-point diameters (a 4th CSV column)."));
+    AssertThrow(
+      has_diameters(),
+      ExcMessage(
+        "This vessel centreline has no per-point diameters (a 4th CSV column)."));
     return (1. - f.s) * diameters[f.segment] + f.s * diameters[f.segment + 1];
   }
 
   double
   VesselCentreline::mean_proximal_diameter(const double length) const
   {
-    AssertThrow(has_diameters(),
-                ExcMessage("This vessel centreline has no per-point diameters (a 4th CSV column)."));
-    AssertThrow(length > 0., ExcMessage("Proximal length for d_AA must be > 0 mm."));
-    // Trapezoidal mean of the piecewise-linear diameter over arc length [0, length].
-    double integral = 0., s = 0.;
+    AssertThrow(
+      has_diameters(),
+      ExcMessage(
+        "This vessel centreline has no per-point diameters (a 4th CSV column)."));
+    AssertThrow(length > 0.,
+                ExcMessage("Proximal length for d_AA must be > 0 mm."));
+    // Trapezoidal mean of the piecewise-linear diameter over arc length [0,
+    // length].
+    double      integral = 0., s = 0.;
     const auto &points = curve.points();
     for (unsigned int k = 0; k + 1 < points.size() && s < length; ++k)
       {
         const double h   = points[k].distance(points[k + 1]);
         const double use = std::min(h, length - s);
-        const double d_end = diameters[k] + (diameters[k + 1] - diameters[k]) * use / h;
+        const double d_end =
+          diameters[k] + (diameters[k + 1] - diameters[k]) * use / h;
         integral += 0.5 * (diameters[k] + d_end) * use;
         s += use;
       }

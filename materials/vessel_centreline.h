@@ -29,20 +29,21 @@ namespace evar
     /** The frame and distances at one point; see the class documentation. */
     struct Frame
     {
-      Point<3>       nearest_point;
-      unsigned int   segment = 0;  ///< segment [segment, segment + 1] holding P
-      double         s       = 0.; ///< position of P on it, in [0, 1]
-      double         distance = 0.; ///< |X - P|, mm
-      Tensor<1, 3>   tangent;
-      Tensor<1, 3>   radial;
-      Tensor<1, 3>   circumferential;
+      Point<3>     nearest_point;
+      unsigned int segment  = 0;  ///< segment [segment, segment + 1] holding P
+      double       s        = 0.; ///< position of P on it, in [0, 1]
+      double       distance = 0.; ///< |X - P|, mm
+      Tensor<1, 3> tangent;
+      Tensor<1, 3> radial;
+      Tensor<1, 3> circumferential;
     };
 
     /**
      * @p points: at least two, consecutive points distinct. @p diameters:
      * empty, or one lumen diameter (mm, > 0) per point.
      */
-    VesselCentreline(std::vector<Point<3>> points, std::vector<double> diameters = {});
+    VesselCentreline(std::vector<Point<3>> points,
+                     std::vector<double>   diameters = {});
 
     /**
      * Read a centreline from a CSV file (read_point_csv(),

@@ -34,18 +34,33 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("Stent body", "stent", Patterns::Anything(), "The stent body.");
-      prm.declare_entry("Graft body", "graft", Patterns::Anything(), "The graft body.");
-      prm.declare_entry("Final oversizing", "0.30", Patterns::Double(0.),
-                        "D_PC^G / D_Ao - 1 at xi = 1 (METHOD 4.6, 5: up to 30 %). Dimensionless; not smaller "
-                        "than the nominal oversizing D / D_Ao - 1 (equal: the stage changes nothing, as in a "
-                        "direct run with the SG built at the final diameter).");
-      prm.declare_entry("Vessel diameter", "0", Patterns::Double(0.),
-                        "D_Ao (mm), the healthy lumen diameter of the oversizing; 0: the model's (22.5 mm for the "
-                        "synthetic AAA, the lumen diameter of a tube vessel).");
-      prm.declare_entry("Landing zone lengths", "20, 20", Patterns::List(Patterns::Double(0.), 2, 2),
-                        "Proximal and distal lengths (mm) of the SG where it is meant to touch the vessel; the "
-                        "sac check applies between them.");
+      prm.declare_entry("Stent body",
+                        "stent",
+                        Patterns::Anything(),
+                        "The stent body.");
+      prm.declare_entry("Graft body",
+                        "graft",
+                        Patterns::Anything(),
+                        "The graft body.");
+      prm.declare_entry(
+        "Final oversizing",
+        "0.30",
+        Patterns::Double(0.),
+        "D_PC^G / D_Ao - 1 at xi = 1 (METHOD 4.6, 5: up to 30 %). Dimensionless; not smaller "
+        "than the nominal oversizing D / D_Ao - 1 (equal: the stage changes nothing, as in a "
+        "direct run with the SG built at the final diameter).");
+      prm.declare_entry(
+        "Vessel diameter",
+        "0",
+        Patterns::Double(0.),
+        "D_Ao (mm), the healthy lumen diameter of the oversizing; 0: the model's (22.5 mm for the "
+        "synthetic AAA, the lumen diameter of a tube vessel).");
+      prm.declare_entry(
+        "Landing zone lengths",
+        "20, 20",
+        Patterns::List(Patterns::Double(0.), 2, 2),
+        "Proximal and distal lengths (mm) of the SG where it is meant to touch the vessel; the "
+        "sac check applies between them.");
       stent_graft::declare_morpher_parameters(prm);
     }
 
@@ -56,93 +71,132 @@ namespace evar
       graft_name       = prm.get("Graft body");
       final_oversizing = prm.get_double("Final oversizing");
       vessel_diameter  = prm.get_double("Vessel diameter");
-      const auto l     = Utilities::string_to_double(Utilities::split_string_list(prm.get("Landing zone lengths")));
-      landing_zones    = {{l[0], l[1]}};
+      const auto l     = Utilities::string_to_double(
+        Utilities::split_string_list(prm.get("Landing zone lengths")));
+      landing_zones = {{l[0], l[1]}};
       stent_graft::parse_morpher_parameters(prm, morpher_parameters);
     }
 
     void
     check_prerequisites(const std::vector<const Stage *> &before) const override
     {
-      require_stage_before<PlacementStage>(before, *this,
-                                           "placement stage before it in 'Stages' (and normally deployment): it "
-                                           "changes the diameter of a deployed stent-graft.");
+      require_stage_before<PlacementStage>(
+        before,
+        *this,
+        "placement stage before it in 'Stages' (and normally deployment): it "
+        "changes the diameter of a deployed stent-graft.");
     }
 
     void
     start() override
     {
-      const std::string name   = "Stage " + settings().name;
-      const auto &      geo    = stent_graft::model_geometry(get_model_geometry(), settings().name);
-      const auto        before = get_stages_before();
-      D     = geo.stent_graft.nominal_diameter;
-      D_pre = D;
+      const std::string name = "Stage " + settings().name;
+      const auto       &geo =
+        stent_graft::model_geometry(get_model_geometry(), settings().name);
+      const auto before = get_stages_before();
+      D                 = geo.stent_graft.nominal_diameter;
+      D_pre             = D;
       if (const auto *p = find_last_stage<PredeformationStage>(before))
         D_pre = p->predeformed_diameter();
-      D_ao = vessel_diameter > 0. ? vessel_diameter : geo.vessel.reference_diameter;
-      AssertThrow(D_ao > 0., ExcMessage(name + "/Vessel diameter: the model has no reference diameter; give D_Ao."));
+      D_ao =
+        vessel_diameter > 0. ? vessel_diameter : geo.vessel.reference_diameter;
+      AssertThrow(
+        D_ao > 0.,
+        ExcMessage(
+          name +
+          "/Vessel diameter: the model has no reference diameter; give D_Ao."));
       const double nominal = D / D_ao - 1.;
       // Equal: the stage changes nothing (a direct run at the final diameter
       // from the same prm file with only the SG diameter changed).
-      AssertThrow(final_oversizing >= nominal - 1e-9,
-                  ExcMessage(name + "/Final oversizing (" + std::to_string(final_oversizing) +
-                             ") must not be smaller than the nominal oversizing D / D_Ao - 1 = " +
-                             std::to_string(nominal) + " of the stent-graft."));
+      AssertThrow(
+        final_oversizing >= nominal - 1e-9,
+        ExcMessage(
+          name + "/Final oversizing (" + std::to_string(final_oversizing) +
+          ") must not be smaller than the nominal oversizing D / D_Ao - 1 = " +
+          std::to_string(nominal) + " of the stent-graft."));
       D_pc_g = (1. + final_oversizing) * D_ao;
       D_pc_s = D_pc_g * D_pre / D;
 
-      // The final graft must not cut the lumen between the landing zones (the sac, the ILT).
-      const auto         *placement = find_last_stage<PlacementStage>(before);
-      const ControlCurve &c_t       = placement->target_curve();
-      const types::material_id graft = get_body_id(graft_name), stent = get_body_id(stent_name);
-      MorphingOperator probe(get_system(), {graft}, MorphingOperator::Positions::current, morpher_parameters, c_t, c_t,
+      // The final graft must not cut the lumen between the landing zones (the
+      // sac, the ILT).
+      const auto         *placement  = find_last_stage<PlacementStage>(before);
+      const ControlCurve &c_t        = placement->target_curve();
+      const types::material_id graft = get_body_id(graft_name),
+                               stent = get_body_id(stent_name);
+      MorphingOperator probe(get_system(),
+                             {graft},
+                             MorphingOperator::Positions::current,
+                             morpher_parameters,
+                             c_t,
+                             c_t,
                              MorphingSchedule());
-      const auto r_graft = probe.morpher().max_radius();
-      const auto r_lumen = stent_graft::lumen_radius_along(get_system(), c_t, parse_surfaces("vessel lumen", name));
+      const auto       r_graft = probe.morpher().max_radius();
+      const auto       r_lumen =
+        stent_graft::lumen_radius_along(get_system(),
+                                        c_t,
+                                        parse_surfaces("vessel lumen", name));
       const double growth = 0.5 * (D_pc_g - D);
       for (unsigned int j = 0; j < c_t.n_points(); ++j)
         {
           const double s = c_t.arc_length(j);
-          if (s <= landing_zones[0] || s >= c_t.length() - landing_zones[1] || r_graft[j] <= 0.)
+          if (s <= landing_zones[0] || s >= c_t.length() - landing_zones[1] ||
+              r_graft[j] <= 0.)
             continue;
           std::ostringstream msg;
-          msg << std::setprecision(6) << name << "/Final oversizing = " << final_oversizing
-              << ": the graft would cut the sac lumen or the ILT at arc length " << s
-              << " mm of the SG (graft radius " << r_graft[j] << " + " << growth << " mm against a lumen radius of "
-              << r_lumen[j] << " mm outside the landing zones); choose a smaller final oversizing.";
+          msg
+            << std::setprecision(6) << name
+            << "/Final oversizing = " << final_oversizing
+            << ": the graft would cut the sac lumen or the ILT at arc length "
+            << s << " mm of the SG (graft radius " << r_graft[j] << " + "
+            << growth << " mm against a lumen radius of " << r_lumen[j]
+            << " mm outside the landing zones); choose a smaller final oversizing.";
           AssertThrow(r_graft[j] + growth < r_lumen[j], ExcMessage(msg.str()));
         }
 
       // About the curve each reference lies along: C_I, or C_X for a
       // placement 'Bend-free body' (its reference was carried onto it).
-      const ControlCurve &c_stent = placement->reference_curve(stent);
-      const ControlCurve &c_graft = placement->reference_curve(graft);
+      const ControlCurve &c_stent  = placement->reference_curve(stent);
+      const ControlCurve &c_graft  = placement->reference_curve(graft);
       const auto          schedule = [](const double dr) {
         std::ostringstream e;
         e << std::setprecision(17) << "xi*" << dr;
         return MorphingSchedule("0", e.str(), "0");
       };
-      stent_morphing = std::make_unique<MorphingOperator>(get_system(), std::set<types::material_id>{stent},
-                                                          MorphingOperator::Positions::reference, morpher_parameters,
-                                                          c_stent, c_stent, schedule(0.5 * (D_pc_s - D_pre)));
-      graft_morphing = std::make_unique<MorphingOperator>(get_system(), std::set<types::material_id>{graft},
-                                                          MorphingOperator::Positions::reference, morpher_parameters,
-                                                          c_graft, c_graft, schedule(growth));
-      get_pcout() << "  continuation: graft D = " << D << " -> " << D_pc_g << " mm, stent D_Pre = " << D_pre << " -> "
-                  << D_pc_s << " mm (oversizing " << nominal << " -> " << final_oversizing << ")" << std::endl;
+      stent_morphing = std::make_unique<MorphingOperator>(
+        get_system(),
+        std::set<types::material_id>{stent},
+        MorphingOperator::Positions::reference,
+        morpher_parameters,
+        c_stent,
+        c_stent,
+        schedule(0.5 * (D_pc_s - D_pre)));
+      graft_morphing = std::make_unique<MorphingOperator>(
+        get_system(),
+        std::set<types::material_id>{graft},
+        MorphingOperator::Positions::reference,
+        morpher_parameters,
+        c_graft,
+        c_graft,
+        schedule(growth));
+      get_pcout() << "  continuation: graft D = " << D << " -> " << D_pc_g
+                  << " mm, stent D_Pre = " << D_pre << " -> " << D_pc_s
+                  << " mm (oversizing " << nominal << " -> " << final_oversizing
+                  << ")" << std::endl;
       set_result("oversizing", nominal);
     }
 
     std::any
     save_state() const override
     {
-      return std::make_pair(stent_morphing->morpher().state(), graft_morphing->morpher().state());
+      return std::make_pair(stent_morphing->morpher().state(),
+                            graft_morphing->morpher().state());
     }
 
     void
     restore_state(const std::any &state) override
     {
-      const auto &s = std::any_cast<const std::pair<Morpher::State, Morpher::State> &>(state);
+      const auto &s =
+        std::any_cast<const std::pair<Morpher::State, Morpher::State> &>(state);
       stent_morphing->morpher().restore(s.first);
       graft_morphing->morpher().restore(s.second);
     }
@@ -164,7 +218,8 @@ namespace evar
     void
     before_step(const double xi) override
     {
-      const auto change = [this](const types::material_id body, const auto &map) {
+      const auto change = [this](const types::material_id body,
+                                 const auto              &map) {
         change_reference_configuration(body, map);
       };
       stent_morphing->apply_to_reference(xi, change);
@@ -173,16 +228,17 @@ namespace evar
     }
 
   private:
-    std::string                       stent_name, graft_name;
-    double                            final_oversizing = 0.3, vessel_diameter = 0.;
-    std::array<double, 2>             landing_zones{{20., 20.}};
-    MorpherParameters                 morpher_parameters;
-    double                            D = 0., D_pre = 0., D_ao = 0., D_pc_g = 0., D_pc_s = 0.;
+    std::string           stent_name, graft_name;
+    double                final_oversizing = 0.3, vessel_diameter = 0.;
+    std::array<double, 2> landing_zones{{20., 20.}};
+    MorpherParameters     morpher_parameters;
+    double D = 0., D_pre = 0., D_ao = 0., D_pc_g = 0., D_pc_s = 0.;
     std::unique_ptr<MorphingOperator> stent_morphing, graft_morphing;
   };
 
-  EVAR_REGISTER_STAGE(ContinuationStage,
-                      "continuation",
-                      "Parameter continuation of the SG diameter (METHOD 4.6): map M on the references of stent "
-                      "and graft up to 'Final oversizing', D_Pre/D kept; each step's oversizing in results.csv.")
+  EVAR_REGISTER_STAGE(
+    ContinuationStage,
+    "continuation",
+    "Parameter continuation of the SG diameter (METHOD 4.6): map M on the references of stent "
+    "and graft up to 'Final oversizing', D_Pre/D kept; each step's oversizing in results.csv.")
 } // namespace evar

@@ -2,7 +2,6 @@
 #include <deal.II/base/symmetric_tensor.h>
 
 #include <modules/core/point_csv.h>
-
 #include <morphing/control_curve.h>
 
 #include <algorithm>
@@ -113,11 +112,14 @@ namespace evar
   } // namespace
 
   ControlCurve
-  curvature_scaled(const ControlCurve &curve, const std::vector<double> &factors)
+  curvature_scaled(const ControlCurve        &curve,
+                   const std::vector<double> &factors)
   {
     const auto        &p = curve.points();
     const unsigned int n = p.size();
-    AssertThrow(factors.size() == n, ExcMessage("curvature_scaled: one factor per curve point needed."));
+    AssertThrow(factors.size() == n,
+                ExcMessage(
+                  "curvature_scaled: one factor per curve point needed."));
     std::vector<Point<3>> q(n);
     q[0] = p[0];
     if (n > 1)
@@ -126,12 +128,13 @@ namespace evar
     Tensor<2, 3> M = unit_symmetric_tensor<3>();
     for (unsigned int j = 1; j + 1 < n; ++j)
       {
-        const Tensor<1, 3> a = (p[j] - p[j - 1]) / p[j].distance(p[j - 1]);
-        const Tensor<1, 3> b = (p[j + 1] - p[j]) / p[j + 1].distance(p[j]);
+        const Tensor<1, 3> a    = (p[j] - p[j - 1]) / p[j].distance(p[j - 1]);
+        const Tensor<1, 3> b    = (p[j + 1] - p[j]) / p[j + 1].distance(p[j]);
         Tensor<1, 3>       axis = cross_product_3d(a, b);
         const double       s    = axis.norm();
         const double       phi  = std::atan2(s, a * b);
-        Tensor<2, 3>       turn = unit_symmetric_tensor<3>(), new_turn = unit_symmetric_tensor<3>();
+        Tensor<2, 3>       turn = unit_symmetric_tensor<3>(),
+                     new_turn   = unit_symmetric_tensor<3>();
         if (s > 1e-14)
           {
             axis /= s;

@@ -147,5 +147,6 @@ namespace evar
    * @p factors has one entry per point (the end entries are not used).
    */
   ControlCurve
-  curvature_scaled(const ControlCurve &curve, const std::vector<double> &factors);
+  curvature_scaled(const ControlCurve        &curve,
+                   const std::vector<double> &factors);
 } // namespace evar

@@ -3,7 +3,6 @@
 #include <deal.II/base/tensor.h>
 
 #include <modules/geometry/polyline.h>
-
 #include <morphing/control_curve.h>
 
 #include <vector>

@@ -49,13 +49,18 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("Stent-graft bodies", "stent, graft", Patterns::List(Patterns::Anything()),
+      prm.declare_entry("Stent-graft bodies",
+                        "stent, graft",
+                        Patterns::List(Patterns::Anything()),
                         "The bodies whose constraint sets are released.");
-      prm.declare_entry("Release ramp", "0", Patterns::Double(0., 1.),
-                        "Fraction r of the stage over which the reaction of a released constraint set "
-                        "is ramped down as a dead nodal force; sets are released at xi_j = (1 - r)(j+1)/n_C "
-                        "so that every ramp ends by xi = 1. 0: METHOD's abrupt release at xi_j = (j+1)/n_C. "
-                        "Range: [0, 1).");
+      prm.declare_entry(
+        "Release ramp",
+        "0",
+        Patterns::Double(0., 1.),
+        "Fraction r of the stage over which the reaction of a released constraint set "
+        "is ramped down as a dead nodal force; sets are released at xi_j = (1 - r)(j+1)/n_C "
+        "so that every ramp ends by xi = 1. 0: METHOD's abrupt release at xi_j = (j+1)/n_C. "
+        "Range: [0, 1).");
     }
 
     void
@@ -63,28 +68,34 @@ namespace evar
     {
       body_names = get_names(prm, "Stent-graft bodies");
       ramp       = prm.get_double("Release ramp");
-      AssertThrow(ramp < 1., ExcMessage("Stage " + settings().name + "/Release ramp must be < 1, is " +
-                                        std::to_string(ramp) + "."));
+      AssertThrow(ramp < 1.,
+                  ExcMessage("Stage " + settings().name +
+                             "/Release ramp must be < 1, is " +
+                             std::to_string(ramp) + "."));
     }
 
     void
     check_prerequisites(const std::vector<const Stage *> &before) const override
     {
-      require_stage_before<PlacementStage>(before, *this,
-                                           "placement stage before it in 'Stages': deployment releases the "
-                                           "constraints that placement imposes.");
+      require_stage_before<PlacementStage>(
+        before,
+        *this,
+        "placement stage before it in 'Stages': deployment releases the "
+        "constraints that placement imposes.");
     }
 
     void
     start() override
     {
-      const auto *        p     = find_last_stage<PlacementStage>(get_stages_before());
-      const ControlCurve &c_t   = p->target_curve();
-      const auto          t     = curve_tangents(c_t.points());
-      const unsigned int  n_c   = c_t.n_points();
-      bodies = stent_graft::body_ids(body_names, get_body_names(),
-                                     [this](const std::string &n) { return get_body_id(n); },
-                                     "Stage " + settings().name + "/Stent-graft bodies");
+      const auto *p = find_last_stage<PlacementStage>(get_stages_before());
+      const ControlCurve &c_t = p->target_curve();
+      const auto          t   = curve_tangents(c_t.points());
+      const unsigned int  n_c = c_t.n_points();
+      bodies                  = stent_graft::body_ids(
+        body_names,
+        get_body_names(),
+        [this](const std::string &n) { return get_body_id(n); },
+        "Stage " + settings().name + "/Stent-graft bodies");
       n_sets = n_c;
       held.clear();
       set_of.clear();
@@ -96,7 +107,10 @@ namespace evar
             const Point<3> x = get_system().current_position(node);
             unsigned int   j = stent_graft::slab_of(c_t, t, x);
             if (j == numbers::invalid_unsigned_int)
-              j = x.distance(c_t.points().front()) <= x.distance(c_t.points().back()) ? 0 : n_c - 1;
+              j = x.distance(c_t.points().front()) <=
+                      x.distance(c_t.points().back()) ?
+                    0 :
+                    n_c - 1;
             for (unsigned int d = 0; d < 3; ++d)
               {
                 set_of[node.dofs[d]] = j;
@@ -106,7 +120,8 @@ namespace evar
     }
 
     void
-    add_constraints(const double xi, std::map<types::global_dof_index, double> &targets) override
+    add_constraints(const double                               xi,
+                    std::map<types::global_dof_index, double> &targets) override
     {
       for (const auto &node : get_system().nodes)
         if (bodies.count(node.body) && !released(set_of.at(node.dofs[0]), xi))
@@ -123,8 +138,8 @@ namespace evar
     void
     restore_state(const std::any &state) override
     {
-      std::tie(xi_done, reactions) =
-        std::any_cast<std::pair<double, std::map<types::global_dof_index, double>>>(state);
+      std::tie(xi_done, reactions) = std::any_cast<
+        std::pair<double, std::map<types::global_dof_index, double>>>(state);
     }
 
     void
@@ -165,13 +180,18 @@ namespace evar
     }
 
     void
-    add_nodal_forces(const double xi, std::map<types::global_dof_index, double> &forces) const override
+    add_nodal_forces(
+      const double                               xi,
+      std::map<types::global_dof_index, double> &forces) const override
     {
       if (ramp == 0.)
         return;
       for (const auto &f : reactions)
         {
-          const double factor = std::clamp(1. - (xi - release_xi(set_of.at(f.first))) / ramp, 0., 1.);
+          const double factor =
+            std::clamp(1. - (xi - release_xi(set_of.at(f.first))) / ramp,
+                       0.,
+                       1.);
           if (factor > 0.)
             forces[f.first] = factor * f.second;
         }
@@ -188,10 +208,13 @@ namespace evar
     {
       unsigned int n = 0;
       for (const auto &node : get_system().nodes)
-        if (node.owned && bodies.count(node.body) && !released(set_of.at(node.dofs[0]), 1.))
+        if (node.owned && bodies.count(node.body) &&
+            !released(set_of.at(node.dofs[0]), 1.))
           ++n;
       n = Utilities::MPI::sum(n, get_mpi_communicator());
-      get_pcout() << "  deployment: " << n << " stent-graft nodes still prescribed at the stage end" << std::endl;
+      get_pcout() << "  deployment: " << n
+                  << " stent-graft nodes still prescribed at the stage end"
+                  << std::endl;
     }
 
   private:
@@ -214,13 +237,15 @@ namespace evar
     std::map<types::global_dof_index, double>       held;
     std::map<types::global_dof_index, unsigned int> set_of;
     double                                          ramp = 0.;
-    /** xi of the last converged step; reactions (N) of released dofs (owned), taken at their release. */
-    double                                          xi_done = 0.;
-    std::map<types::global_dof_index, double>       reactions;
+    /** xi of the last converged step; reactions (N) of released dofs (owned),
+     * taken at their release. */
+    double                                    xi_done = 0.;
+    std::map<types::global_dof_index, double> reactions;
   };
 
-  EVAR_REGISTER_STAGE(DeploymentStage,
-                      "deployment",
-                      "SG deployment (METHOD 4.5): the placement constraint sets released from proximal to "
-                      "distal over the stage; at xi = 1 no SG node is prescribed.")
+  EVAR_REGISTER_STAGE(
+    DeploymentStage,
+    "deployment",
+    "SG deployment (METHOD 4.5): the placement constraint sets released from proximal to "
+    "distal over the stage; at xi = 1 no SG node is prescribed.")
 } // namespace evar

@@ -95,7 +95,14 @@ namespace evar
                    const std::vector<NodeId>   &node_ids,
                    const std::vector<Point<3>> &node_positions,
                    const MPI_Comm               comm)
-    : Morpher(parameters, initial_curve, target_curve, schedule, node_ids, node_positions, node_positions, comm)
+    : Morpher(parameters,
+              initial_curve,
+              target_curve,
+              schedule,
+              node_ids,
+              node_positions,
+              node_positions,
+              comm)
   {}
 
   Morpher::Morpher(const MorpherParameters     &parameters,
@@ -116,7 +123,8 @@ namespace evar
     AssertThrow(target_curve.n_points() == n_C,
                 ExcMessage("Morpher: initial and target curves need the same "
                            "number of points (correspondence by index)."));
-    AssertThrow(node_ids.size() == node_positions.size() && slab_positions.size() == node_positions.size(),
+    AssertThrow(node_ids.size() == node_positions.size() &&
+                  slab_positions.size() == node_positions.size(),
                 ExcMessage("Morpher: one position per node id needed."));
     dr0_ = schedule_.radius_change(0.);
 

@@ -52,30 +52,34 @@ namespace evar
       current_in_reference_slabs
     };
 
-    /** A reference change of one body: what SolidSystem::change_reference_configuration() takes. */
-    using ReferenceChange =
-      std::function<void(const types::material_id,
-                         const std::function<Point<3>(const Node<3> &, const Point<3> &)> &)>;
+    /** A reference change of one body: what
+     * SolidSystem::change_reference_configuration() takes. */
+    using ReferenceChange = std::function<
+      void(const types::material_id,
+           const std::function<Point<3>(const Node<3> &, const Point<3> &)> &)>;
 
-    MorphingOperator(const SolidSystem<3> &             system,
+    MorphingOperator(const SolidSystem<3>               &system,
                      const std::set<types::material_id> &bodies,
                      const Positions                     positions,
-                     const MorpherParameters &           parameters,
-                     const ControlCurve &                initial_curve,
-                     const ControlCurve &                target_curve,
-                     const MorphingSchedule &            schedule);
+                     const MorpherParameters            &parameters,
+                     const ControlCurve                 &initial_curve,
+                     const ControlCurve                 &target_curve,
+                     const MorphingSchedule             &schedule);
 
-    /** One body, starting from its reference positions, with a system this operator may change. */
-    MorphingOperator(SolidSystem<3> &         system,
+    /** One body, starting from its reference positions, with a system this
+     * operator may change. */
+    MorphingOperator(SolidSystem<3>          &system,
                      const types::material_id body,
                      const MorpherParameters &parameters,
-                     const ControlCurve &     initial_curve,
-                     const ControlCurve &     target_curve,
-                     const MorphingSchedule & schedule);
+                     const ControlCurve      &initial_curve,
+                     const ControlCurve      &target_curve,
+                     const MorphingSchedule  &schedule);
 
-    /** Map m at pseudo-time xi: target displacements of the constrained nodes. */
+    /** Map m at pseudo-time xi: target displacements of the constrained nodes.
+     */
     void
-    add_dirichlet_targets(const double xi, std::map<types::global_dof_index, double> &targets);
+    add_dirichlet_targets(const double                               xi,
+                          std::map<types::global_dof_index, double> &targets);
 
     /** Map M at pseudo-time xi: new stress-free reference of the bodies, through @p change. */
     void
@@ -108,8 +112,8 @@ namespace evar
     }
 
   private:
-    const SolidSystem<3> &             system;
-    SolidSystem<3> *                   mutable_system = nullptr;
+    const SolidSystem<3>              &system;
+    SolidSystem<3>                    *mutable_system = nullptr;
     const std::set<types::material_id> body_ids;
     std::unique_ptr<Morpher>           morph;
   };

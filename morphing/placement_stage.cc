@@ -17,29 +17,46 @@ namespace evar
   void
   PlacementStage::declare_parameters(ParameterHandler &prm)
   {
-    prm.declare_entry("Stent-graft bodies", "stent, graft", Patterns::List(Patterns::Anything()),
+    prm.declare_entry("Stent-graft bodies",
+                      "stent, graft",
+                      Patterns::List(Patterns::Anything()),
                       "The bodies moved together by the map m (one Morpher).");
-    prm.declare_entry("Contact couplings", "", Patterns::List(Patterns::Anything()),
-                      "Couplings (graft outer against vessel lumen) switched on from the first step "
-                      "beyond xi = 1/2, the re-expansion; off before it in this stage.");
-    prm.declare_entry("Crimped diameter", "0", Patterns::Double(0.),
-                      "D0 (mm): the SG is crimped by (D - D0)/2 in radius before it moves onto C_T "
-                      "(METHOD 4.3). 0: the crimp that brings the SG's outer surface to 80 % of the "
-                      "narrowest lumen diameter over the landing span.");
-    prm.declare_entry("Proximal landing position", "-1", Patterns::Double(),
-                      "Arc length (mm) along the vessel centreline (from its first point) where the "
-                      "SG's proximal end lands; C_T is the centreline from there over the SG length. "
-                      "Negative: the start of the model's proximal landing zone.");
-    prm.declare_entry("Minimum clearance", "0.5", Patterns::Double(0.),
-                      "Smallest radial gap (mm) between the crimped SG and the lumen over the landing "
-                      "span; a smaller one stops the run before the first step. Range: >= 0.");
-    prm.declare_entry("Bend-free bodies", "", Patterns::List(Patterns::Anything(), 0),
-                      "Stent-graft bodies whose stress-free reference is carried along with the curve while "
-                      "it moves from C_I onto C_T (xi <= 1/2), each slab rigidly, onto C_T with its curvature "
-                      "scaled by the slab's current over reference radius: they hold (nearly) no stress from "
-                      "being bent onto C_T, only from crimp and re-expansion. Empty (METHOD): every body is "
-                      "bent from a straight reference, which the slab map does by stretching the outside of "
-                      "a bend by r / R_b. The EVAR cases name stent and graft (doc/method.md 4.3).");
+    prm.declare_entry(
+      "Contact couplings",
+      "",
+      Patterns::List(Patterns::Anything()),
+      "Couplings (graft outer against vessel lumen) switched on from the first step "
+      "beyond xi = 1/2, the re-expansion; off before it in this stage.");
+    prm.declare_entry(
+      "Crimped diameter",
+      "0",
+      Patterns::Double(0.),
+      "D0 (mm): the SG is crimped by (D - D0)/2 in radius before it moves onto C_T "
+      "(METHOD 4.3). 0: the crimp that brings the SG's outer surface to 80 % of the "
+      "narrowest lumen diameter over the landing span.");
+    prm.declare_entry(
+      "Proximal landing position",
+      "-1",
+      Patterns::Double(),
+      "Arc length (mm) along the vessel centreline (from its first point) where the "
+      "SG's proximal end lands; C_T is the centreline from there over the SG length. "
+      "Negative: the start of the model's proximal landing zone.");
+    prm.declare_entry(
+      "Minimum clearance",
+      "0.5",
+      Patterns::Double(0.),
+      "Smallest radial gap (mm) between the crimped SG and the lumen over the landing "
+      "span; a smaller one stops the run before the first step. Range: >= 0.");
+    prm.declare_entry(
+      "Bend-free bodies",
+      "",
+      Patterns::List(Patterns::Anything(), 0),
+      "Stent-graft bodies whose stress-free reference is carried along with the curve while "
+      "it moves from C_I onto C_T (xi <= 1/2), each slab rigidly, onto C_T with its curvature "
+      "scaled by the slab's current over reference radius: they hold (nearly) no stress from "
+      "being bent onto C_T, only from crimp and re-expansion. Empty (METHOD): every body is "
+      "bent from a straight reference, which the slab map does by stretching the outside of "
+      "a bend by r / R_b. The EVAR cases name stent and graft (doc/method.md 4.3).");
     stent_graft::declare_morpher_parameters(prm);
   }
 
@@ -85,7 +102,7 @@ namespace evar
             else
               {
                 const unsigned int a = *(after - 1), b = *after;
-                v[j]                 = v[a] + (v[b] - v[a]) * double(j - a) / double(b - a);
+                v[j] = v[a] + (v[b] - v[a]) * double(j - a) / double(b - a);
               }
           }
     }
@@ -95,41 +112,62 @@ namespace evar
   PlacementStage::start()
   {
     const std::string name = "Stage " + settings().name;
-    const auto &      geo  = stent_graft::model_geometry(get_model_geometry(), settings().name);
-    const auto        couplings = get_coupling_names();
+    const auto       &geo =
+      stent_graft::model_geometry(get_model_geometry(), settings().name);
+    const auto couplings = get_coupling_names();
     for (const auto &c : contact_names)
       {
-        AssertThrow(std::find(couplings.begin(), couplings.end(), c) != couplings.end(),
-                    ExcMessage(name + "/Contact couplings: '" + c + "' is not one of the 'Couplings'."));
+        AssertThrow(std::find(couplings.begin(), couplings.end(), c) !=
+                      couplings.end(),
+                    ExcMessage(name + "/Contact couplings: '" + c +
+                               "' is not one of the 'Couplings'."));
         set_coupling_active(c, false);
       }
     contact_on = false;
     diameter   = geo.stent_graft.nominal_diameter;
     if (landing < 0.)
       landing = stent_graft::default_landing_position(geo);
-    c_i = stent_graft::initial_curve(geo);
-    c_t = stent_graft::target_curve(geo, landing, name + "/Proximal landing position");
-    const auto bodies =
-      stent_graft::body_ids(body_names, get_body_names(), [this](const std::string &n) { return get_body_id(n); },
-                            name + "/Stent-graft bodies");
+    c_i               = stent_graft::initial_curve(geo);
+    c_t               = stent_graft::target_curve(geo,
+                                    landing,
+                                    name + "/Proximal landing position");
+    const auto bodies = stent_graft::body_ids(
+      body_names,
+      get_body_names(),
+      [this](const std::string &n) { return get_body_id(n); },
+      name + "/Stent-graft bodies");
 
-    // Largest SG radius about C_I per curve point (at the stage start), and the lumen about C_T.
-    MorphingOperator probe(get_system(), bodies, MorphingOperator::Positions::current, morpher_parameters, c_i, c_i,
+    // Largest SG radius about C_I per curve point (at the stage start), and the
+    // lumen about C_T.
+    MorphingOperator          probe(get_system(),
+                           bodies,
+                           MorphingOperator::Positions::current,
+                           morpher_parameters,
+                           c_i,
+                           c_i,
                            MorphingSchedule());
-    const std::vector<double> r_sg     = probe.morpher().max_radius();
-    const std::vector<double> r_lumen  = stent_graft::lumen_radius_along(get_system(), c_t, parse_surfaces("vessel lumen", name));
-    const double              r_sg_max = *std::max_element(r_sg.begin(), r_sg.end());
-    double                    r_lumen_min = std::numeric_limits<double>::infinity();
+    const std::vector<double> r_sg = probe.morpher().max_radius();
+    const std::vector<double> r_lumen =
+      stent_graft::lumen_radius_along(get_system(),
+                                      c_t,
+                                      parse_surfaces("vessel lumen", name));
+    const double r_sg_max    = *std::max_element(r_sg.begin(), r_sg.end());
+    double       r_lumen_min = std::numeric_limits<double>::infinity();
     for (const double r : r_lumen)
       r_lumen_min = std::min(r_lumen_min, r);
-    AssertThrow(std::isfinite(r_lumen_min),
-                ExcMessage(name + ": no vessel lumen node lies along C_T: check 'Proximal landing position'."));
+    AssertThrow(
+      std::isfinite(r_lumen_min),
+      ExcMessage(
+        name +
+        ": no vessel lumen node lies along C_T: check 'Proximal landing position'."));
     if (crimped_diameter == 0.)
       crimped_diameter = diameter - 2. * (r_sg_max - 0.8 * r_lumen_min);
     AssertThrow(crimped_diameter > 0. && crimped_diameter < diameter,
-                ExcMessage(name + "/Crimped diameter: D0 = " + std::to_string(crimped_diameter) +
-                           " mm must lie between 0 and the nominal diameter D = " + std::to_string(diameter) +
-                           " mm."));
+                ExcMessage(
+                  name + "/Crimped diameter: D0 = " +
+                  std::to_string(crimped_diameter) +
+                  " mm must lie between 0 and the nominal diameter D = " +
+                  std::to_string(diameter) + " mm."));
     const double crimp = 0.5 * (diameter - crimped_diameter);
     double       worst = std::numeric_limits<double>::infinity();
     unsigned int where = 0;
@@ -140,34 +178,54 @@ namespace evar
           where = j;
         }
     std::ostringstream msg;
-    msg << std::setprecision(6) << "D0 = " << crimped_diameter << " mm: smallest clearance between the crimped SG and "
-        << "the lumen " << worst << " mm at arc length " << c_t.arc_length(where) << " mm of C_T (lumen radius "
-        << r_lumen[where] << " mm, crimped SG radius " << r_sg[where] - crimp << " mm)";
-    get_pcout() << "  placement: C_T from arc length " << landing << " mm, " << c_t.n_points() << " points; "
-                << msg.str() << std::endl;
-    AssertThrow(worst >= minimum_clearance,
-                ExcMessage(name + "/Crimped diameter: the crimped SG does not clear the lumen over the landing span "
-                                  "by 'Minimum clearance' (" +
-                           std::to_string(minimum_clearance) + " mm): " + msg.str() + "."));
+    msg << std::setprecision(6) << "D0 = " << crimped_diameter
+        << " mm: smallest clearance between the crimped SG and "
+        << "the lumen " << worst << " mm at arc length "
+        << c_t.arc_length(where) << " mm of C_T (lumen radius "
+        << r_lumen[where] << " mm, crimped SG radius " << r_sg[where] - crimp
+        << " mm)";
+    get_pcout() << "  placement: C_T from arc length " << landing << " mm, "
+                << c_t.n_points() << " points; " << msg.str() << std::endl;
+    AssertThrow(
+      worst >= minimum_clearance,
+      ExcMessage(
+        name +
+        "/Crimped diameter: the crimped SG does not clear the lumen over the landing span "
+        "by 'Minimum clearance' (" +
+        std::to_string(minimum_clearance) + " mm): " + msg.str() + "."));
 
     std::ostringstream constants;
-    constants << std::setprecision(17) << "D=" << diameter << ", D0=" << crimped_diameter;
+    constants << std::setprecision(17) << "D=" << diameter
+              << ", D0=" << crimped_diameter;
     // Slabs by reference positions (the nodes of a thickness edge stay in
     // one slab), the motion from the current ones (no jump at xi = 0).
     morphing = std::make_unique<MorphingOperator>(
-      get_system(), bodies, MorphingOperator::Positions::current_in_reference_slabs, morpher_parameters, c_i, c_t,
-      MorphingSchedule("min(2*xi, 1)", "xi < 0.5 ? -xi*(D - D0) : (xi - 1)*(D - D0)", "0", constants.str()));
+      get_system(),
+      bodies,
+      MorphingOperator::Positions::current_in_reference_slabs,
+      morpher_parameters,
+      c_i,
+      c_t,
+      MorphingSchedule("min(2*xi, 1)",
+                       "xi < 0.5 ? -xi*(D - D0) : (xi - 1)*(D - D0)",
+                       "0",
+                       constants.str()));
 
     bend_free.clear();
     if (!bend_free_names.empty())
       {
-        const auto ids = stent_graft::body_ids(bend_free_names, get_body_names(),
-                                               [this](const std::string &n) { return get_body_id(n); },
-                                               name + "/Bend-free bodies");
+        const auto ids = stent_graft::body_ids(
+          bend_free_names,
+          get_body_names(),
+          [this](const std::string &n) { return get_body_id(n); },
+          name + "/Bend-free bodies");
         for (const auto b : ids)
           {
-            AssertThrow(bodies.count(b), ExcMessage(name + "/Bend-free bodies: every one must also be one of the "
-                                                           "'Stent-graft bodies'."));
+            AssertThrow(
+              bodies.count(b),
+              ExcMessage(name +
+                         "/Bend-free bodies: every one must also be one of the "
+                         "'Stent-graft bodies'."));
             // The reference lies at radius r_X about the curve where the
             // body is at r_x (a predeformed stent: r_X > r_x). Bent by the
             // slab map onto a curve of curvature kappa, a fibre at r, theta
@@ -178,18 +236,24 @@ namespace evar
             // mean r_x / r_X in each slab (the guarded C_T of the map m, not
             // guarded again); one curve per body, as their ratios differ.
             BendFree &bf = bend_free[b];
-            bf.curve     = curvature_scaled(morphing->morpher().target_curve(), radius_ratio(b));
+            bf.curve     = curvature_scaled(morphing->morpher().target_curve(),
+                                        radius_ratio(b));
             MorpherParameters reference_parameters  = morpher_parameters;
             reference_parameters.guard_target_curve = false;
-            bf.morphing                             = std::make_shared<MorphingOperator>(
-              get_system(), std::set<types::material_id>{b}, MorphingOperator::Positions::reference,
-              reference_parameters, c_i, bf.curve, MorphingSchedule("min(2*xi, 1)", "0", "0"));
+            bf.morphing = std::make_shared<MorphingOperator>(
+              get_system(),
+              std::set<types::material_id>{b},
+              MorphingOperator::Positions::reference,
+              reference_parameters,
+              c_i,
+              bf.curve,
+              MorphingSchedule("min(2*xi, 1)", "0", "0"));
           }
         std::string listed;
         for (const auto &b : bend_free_names)
           listed += (listed.empty() ? "" : ", ") + b;
-        get_pcout() << "  placement: the stress-free reference of " << listed << " follows the curve onto C_T"
-                    << std::endl;
+        get_pcout() << "  placement: the stress-free reference of " << listed
+                    << " follows the curve onto C_T" << std::endl;
       }
   }
 
@@ -202,8 +266,10 @@ namespace evar
     for (const auto &node : get_system().nodes)
       if (node.owned && node.body == body)
         {
-          const Point<3>     x = get_system().current_position(node), X = get_system().reference_position(node);
-          const unsigned int j = stent_graft::slab_of(c_i, t, X); // the map's slabs
+          const Point<3> x = get_system().current_position(node),
+                         X = get_system().reference_position(node);
+          const unsigned int j =
+            stent_graft::slab_of(c_i, t, X); // the map's slabs
           if (j == numbers::invalid_unsigned_int)
             continue;
           const auto radius = [&](const Point<3> &p) {
@@ -273,9 +339,10 @@ namespace evar
     // restores the reference shift with the rest of the state on a cutback;
     // beyond xi = 1/2 the map no longer moves it).
     for (auto &bf : bend_free)
-      bf.second.morphing->apply_to_reference(xi, [this](const types::material_id body, const auto &map) {
-        change_reference_configuration(body, map);
-      });
+      bf.second.morphing->apply_to_reference(
+        xi, [this](const types::material_id body, const auto &map) {
+          change_reference_configuration(body, map);
+        });
     if (!contact_on && xi > 0.5 + 1e-12)
       {
         for (const auto &c : contact_names)
@@ -285,7 +352,9 @@ namespace evar
   }
 
   void
-  PlacementStage::add_constraints(const double xi, std::map<types::global_dof_index, double> &targets)
+  PlacementStage::add_constraints(
+    const double                               xi,
+    std::map<types::global_dof_index, double> &targets)
   {
     morphing->add_dirichlet_targets(xi, targets);
   }
@@ -298,8 +367,9 @@ namespace evar
         set_coupling_active(c, true);
   }
 
-  EVAR_REGISTER_STAGE(PlacementStage,
-                      "placement",
-                      "SG placement (METHOD 4.3): map m on the stent-graft, crimped to D0 while it moves from C_I "
-                      "onto C_T (xi < 1/2), re-expanded with contact (xi >= 1/2); every SG node prescribed.")
+  EVAR_REGISTER_STAGE(
+    PlacementStage,
+    "placement",
+    "SG placement (METHOD 4.3): map m on the stent-graft, crimped to D0 while it moves from C_I "
+    "onto C_T (xi < 1/2), re-expanded with contact (xi >= 1/2); every SG node prescribed.")
 } // namespace evar

@@ -62,7 +62,8 @@ namespace evar
     parse_parameters(ParameterHandler &prm) override;
 
     void
-    check_prerequisites(const std::vector<const Stage *> &stages_before) const override;
+    check_prerequisites(
+      const std::vector<const Stage *> &stages_before) const override;
 
     void
     start() override;
@@ -83,12 +84,15 @@ namespace evar
     before_step(const double xi) override;
 
     void
-    add_constraints(const double xi, std::map<types::global_dof_index, double> &targets) override;
+    add_constraints(
+      const double                               xi,
+      std::map<types::global_dof_index, double> &targets) override;
 
     void
     end() override;
 
-    /** C_T as the SG follows it: after the self-intersection guard of set-up (after start()). */
+    /** C_T as the SG follows it: after the self-intersection guard of set-up
+     * (after start()). */
     const ControlCurve &
     target_curve() const
     {
@@ -114,7 +118,8 @@ namespace evar
       return it != bend_free.end() ? it->second.curve : c_i;
     }
 
-    /** The arc length of the proximal landing position on the vessel centreline (after start()), mm. */
+    /** The arc length of the proximal landing position on the vessel centreline
+     * (after start()), mm. */
     double
     landing_position() const
     {
@@ -133,14 +138,15 @@ namespace evar
     std::vector<std::string>          body_names;
     std::vector<std::string>          contact_names;
     std::vector<std::string>          bend_free_names;
-    double                            crimped_diameter = 0.;
-    double                            landing          = -1.;
+    double                            crimped_diameter  = 0.;
+    double                            landing           = -1.;
     double                            minimum_clearance = 0.5;
     double                            diameter          = 0.;
     MorpherParameters                 morpher_parameters;
     ControlCurve                      c_i, c_t;
     std::unique_ptr<MorphingOperator> morphing;
-    /** A 'Bend-free body': the curve C_X its reference follows and the map M onto it. */
+    /** A 'Bend-free body': the curve C_X its reference follows and the map M
+     * onto it. */
     struct BendFree
     {
       ControlCurve                      curve;

@@ -72,7 +72,7 @@ namespace evar
     std::set<types::material_id>      predictor_bodies;
     ControlCurve                      curve;
     std::vector<Tensor<1, 3>>         tangents;
-    double                            xi_done = 0.;
+    double                            xi_done        = 0.;
     double                            predeformation = 0.15;
     double                            diameter       = 0.;
     std::string                       axis;

@@ -28,10 +28,12 @@ namespace evar
     void
     check_prerequisites(const std::vector<const Stage *> &before) const override
     {
-      AssertThrow(find_last_stage<PlacementStage>(before) != nullptr,
-                  ExcMessage("Stage " + settings().name +
-                             " (pressure switch) needs a placement stage before it in 'Stages': the covered "
-                             "lumen is computed from the placed stent-graft."));
+      AssertThrow(
+        find_last_stage<PlacementStage>(before) != nullptr,
+        ExcMessage(
+          "Stage " + settings().name +
+          " (pressure switch) needs a placement stage before it in 'Stages': the covered "
+          "lumen is computed from the placed stent-graft."));
     }
 
     void
@@ -41,10 +43,13 @@ namespace evar
       const ControlCurve &c_t = p->target_curve();
       const double        L   = c_t.length();
       unsigned int        n   = 0;
-      relabel_boundary_faces([&](const auto &cell, const unsigned int f, const types::boundary_id id) {
+      relabel_boundary_faces([&](const auto              &cell,
+                                 const unsigned int       f,
+                                 const types::boundary_id id) {
         if (id != BoundaryIds::lumen)
           return id;
-        const double s = stent_graft::projected_arc_length(c_t, get_system().current_face_centre(cell, f));
+        const double s = stent_graft::projected_arc_length(
+          c_t, get_system().current_face_centre(cell, f));
         if (s > 0. && s < L)
           {
             n += cell->is_locally_owned() ? 1 : 0;
@@ -52,14 +57,17 @@ namespace evar
           }
         return id;
       });
-      get_pcout() << "  pressure switch: " << Utilities::MPI::sum(n, get_mpi_communicator())
-                  << " vessel lumen faces covered by the stent-graft (now 'vessel lumen covered')" << std::endl;
+      get_pcout()
+        << "  pressure switch: "
+        << Utilities::MPI::sum(n, get_mpi_communicator())
+        << " vessel lumen faces covered by the stent-graft (now 'vessel lumen covered')"
+        << std::endl;
     }
-
   };
 
-  EVAR_REGISTER_STAGE(PressureSwitchStage,
-                      "pressure switch",
-                      "Pressure switch (METHOD 4.4): the vessel lumen covered by the placed SG becomes "
-                      "'vessel lumen covered' (zero pressure), the loads change by the stage's 'Load values'.")
+  EVAR_REGISTER_STAGE(
+    PressureSwitchStage,
+    "pressure switch",
+    "Pressure switch (METHOD 4.4): the vessel lumen covered by the placed SG becomes "
+    "'vessel lumen covered' (zero pressure), the loads change by the stage's 'Load values'.")
 } // namespace evar

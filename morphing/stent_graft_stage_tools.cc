@@ -12,12 +12,15 @@ namespace evar
   namespace stent_graft
   {
     const ModelGeometry &
-    model_geometry(const std::shared_ptr<const ModelGeometry> &geometry, const std::string &stage)
+    model_geometry(const std::shared_ptr<const ModelGeometry> &geometry,
+                   const std::string                          &stage)
     {
-      AssertThrow(geometry && geometry->has_vessel && geometry->has_stent_graft,
-                  ExcMessage("Stage " + stage +
-                             " needs the EVAR model with a vessel and a stent-graft: 'Mesh/Type = EVAR model', "
-                             "'Geometry/Vessel source' not 'none' and 'Geometry/Stent-graft = true'."));
+      AssertThrow(
+        geometry && geometry->has_vessel && geometry->has_stent_graft,
+        ExcMessage(
+          "Stage " + stage +
+          " needs the EVAR model with a vessel and a stent-graft: 'Mesh/Type = EVAR model', "
+          "'Geometry/Vessel source' not 'none' and 'Geometry/Stent-graft = true'."));
       return *geometry;
     }
 
@@ -30,24 +33,32 @@ namespace evar
     double
     default_landing_position(const ModelGeometry &geometry)
     {
-      AssertThrow(geometry.vessel.regions.proximal_landing.valid(),
-                  ExcMessage("The vessel has no known proximal landing zone: give 'Proximal landing position'."));
+      AssertThrow(
+        geometry.vessel.regions.proximal_landing.valid(),
+        ExcMessage(
+          "The vessel has no known proximal landing zone: give 'Proximal landing position'."));
       return geometry.vessel.regions.proximal_landing.begin;
     }
 
     ControlCurve
-    target_curve(const ModelGeometry &geometry, const double s0, const std::string &parameter)
+    target_curve(const ModelGeometry &geometry,
+                 const double         s0,
+                 const std::string   &parameter)
     {
       const Centreline &c_i    = geometry.stent_graft.control_curve;
       const double      length = geometry.vessel.centreline.length();
-      AssertThrow(s0 >= 0. && s0 + c_i.length() <= length + 1e-9,
-                  ExcMessage(parameter + " = " + std::to_string(s0) + " mm puts the stent-graft (length " +
-                             std::to_string(c_i.length()) +
-                             " mm) outside the vessel: the landing span must lie within the vessel "
-                             "centreline, arc length 0 to " +
-                             std::to_string(length) + " mm."));
+      AssertThrow(
+        s0 >= 0. && s0 + c_i.length() <= length + 1e-9,
+        ExcMessage(
+          parameter + " = " + std::to_string(s0) +
+          " mm puts the stent-graft (length " + std::to_string(c_i.length()) +
+          " mm) outside the vessel: the landing span must lie within the vessel "
+          "centreline, arc length 0 to " +
+          std::to_string(length) + " mm."));
       return ControlCurve(
-        geometry.vessel.centreline.sub_curve(s0, std::min(c_i.length(), length - s0), c_i.size()).get_points());
+        geometry.vessel.centreline
+          .sub_curve(s0, std::min(c_i.length(), length - s0), c_i.size())
+          .get_points());
     }
 
     double
@@ -65,7 +76,8 @@ namespace evar
           if (d < best - 1e-12)
             {
               best = d;
-              // Beyond an end point: report how far beyond (outside [0, length]).
+              // Beyond an end point: report how far beyond (outside [0,
+              // length]).
               if (k == 0 && a < 0.)
                 s_best = a * le;
               else if (k + 2 == x.size() && a > 1.)
@@ -78,9 +90,11 @@ namespace evar
     }
 
     unsigned int
-    slab_of(const ControlCurve &curve, const std::vector<Tensor<1, 3>> &t, const Point<3> &p)
+    slab_of(const ControlCurve              &curve,
+            const std::vector<Tensor<1, 3>> &t,
+            const Point<3>                  &p)
     {
-      const auto &       x    = curve.points();
+      const auto        &x    = curve.points();
       const unsigned int n    = x.size();
       unsigned int       best = numbers::invalid_unsigned_int;
       double             dist = std::numeric_limits<double>::max();
@@ -88,8 +102,9 @@ namespace evar
         {
           const double a       = (p - x[j]) * t[j];
           const double h_minus = j == 0 ? 0. : 0.5 * x[j].distance(x[j - 1]);
-          const double h_plus  = j + 1 == n ? 0. : 0.5 * x[j + 1].distance(x[j]);
-          if (a >= -h_minus - 1e-12 && a <= h_plus + 1e-12 && p.distance(x[j]) < dist)
+          const double h_plus = j + 1 == n ? 0. : 0.5 * x[j + 1].distance(x[j]);
+          if (a >= -h_minus - 1e-12 && a <= h_plus + 1e-12 &&
+              p.distance(x[j]) < dist)
             {
               dist = p.distance(x[j]);
               best = j;
@@ -102,8 +117,10 @@ namespace evar
     {
       /** Distance of @p p from the tangent line of curve point j. */
       double
-      radius_about(const ControlCurve &curve, const std::vector<Tensor<1, 3>> &t, const unsigned int j,
-                   const Point<3> &p)
+      radius_about(const ControlCurve              &curve,
+                   const std::vector<Tensor<1, 3>> &t,
+                   const unsigned int               j,
+                   const Point<3>                  &p)
       {
         const Tensor<1, 3> q = p - curve.point(j);
         return (q - (q * t[j]) * t[j]).norm();
@@ -111,7 +128,8 @@ namespace evar
     } // namespace
 
     std::vector<double>
-    lumen_radius_along(const SolidSystem<3> &system, const ControlCurve &curve,
+    lumen_radius_along(const SolidSystem<3>               &system,
+                       const ControlCurve                 &curve,
                        const std::set<types::boundary_id> &lumen_ids)
     {
       const unsigned int  n = curve.n_points();
@@ -120,14 +138,16 @@ namespace evar
       for (const auto &cell : system.dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary() && lumen_ids.count(cell->face(f)->boundary_id()))
+            if (cell->face(f)->at_boundary() &&
+                lumen_ids.count(cell->face(f)->boundary_id()))
               for (const unsigned int v : cell->face(f)->vertex_indices())
                 {
                   Point<3> p;
                   for (unsigned int d = 0; d < 3; ++d)
                     {
                       const auto dof = cell->face(f)->vertex_dof_index(v, d);
-                      p[d] = cell->face(f)->vertex(v)[d] + system.reference_shift[dof] + system.solution[dof];
+                      p[d]           = cell->face(f)->vertex(v)[d] +
+                             system.reference_shift[dof] + system.solution[dof];
                     }
                   const unsigned int j = slab_of(curve, t, p);
                   if (j != numbers::invalid_unsigned_int)
@@ -139,8 +159,9 @@ namespace evar
     }
 
     std::vector<double>
-    diameter_profile(const SolidSystem<3> &system, const std::set<types::material_id> &bodies,
-                     const ControlCurve &curve)
+    diameter_profile(const SolidSystem<3>               &system,
+                     const std::set<types::material_id> &bodies,
+                     const ControlCurve                 &curve)
     {
       const unsigned int  n = curve.n_points();
       const auto          t = curve_tangents(curve.points());
@@ -173,7 +194,8 @@ namespace evar
     }
 
     void
-    parse_morpher_parameters(ParameterHandler &prm, MorpherParameters &parameters)
+    parse_morpher_parameters(ParameterHandler  &prm,
+                             MorpherParameters &parameters)
     {
       prm.enter_subsection("Morphing");
       parameters.parse_parameters(prm);
@@ -181,15 +203,20 @@ namespace evar
     }
 
     std::set<types::material_id>
-    body_ids(const std::vector<std::string> &names, const std::vector<std::string> &known,
-             const std::function<types::material_id(const std::string &)> &id_of, const std::string &parameter)
+    body_ids(
+      const std::vector<std::string>                               &names,
+      const std::vector<std::string>                               &known,
+      const std::function<types::material_id(const std::string &)> &id_of,
+      const std::string                                            &parameter)
     {
-      AssertThrow(!names.empty(), ExcMessage(parameter + " is empty: name at least one body."));
+      AssertThrow(!names.empty(),
+                  ExcMessage(parameter + " is empty: name at least one body."));
       std::set<types::material_id> ids;
       for (const auto &n : names)
         {
           AssertThrow(std::find(known.begin(), known.end(), n) != known.end(),
-                      ExcMessage(parameter + ": '" + n + "' is not one of the 'Bodies'."));
+                      ExcMessage(parameter + ": '" + n +
+                                 "' is not one of the 'Bodies'."));
           ids.insert(id_of(n));
         }
       return ids;

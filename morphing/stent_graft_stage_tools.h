@@ -23,11 +23,14 @@ namespace evar
 {
   namespace stent_graft
   {
-    /** The model geometry of the run, or a message naming what is missing (@p stage needs it). */
+    /** The model geometry of the run, or a message naming what is missing (@p
+     * stage needs it). */
     const ModelGeometry &
-    model_geometry(const std::shared_ptr<const ModelGeometry> &geometry, const std::string &stage);
+    model_geometry(const std::shared_ptr<const ModelGeometry> &geometry,
+                   const std::string                          &stage);
 
-    /** C_I (METHOD 2, 4): the straight SG centreline of the model with its n_C points. */
+    /** C_I (METHOD 2, 4): the straight SG centreline of the model with its n_C
+     * points. */
     ControlCurve
     initial_curve(const ModelGeometry &geometry);
 
@@ -37,9 +40,12 @@ namespace evar
      * @p parameter if the span leaves the vessel centreline.
      */
     ControlCurve
-    target_curve(const ModelGeometry &geometry, const double landing_position, const std::string &parameter);
+    target_curve(const ModelGeometry &geometry,
+                 const double         landing_position,
+                 const std::string   &parameter);
 
-    /** The arc length of the proximal landing position of the model (start of its proximal landing zone). */
+    /** The arc length of the proximal landing position of the model (start of
+     * its proximal landing zone). */
     double
     default_landing_position(const ModelGeometry &geometry);
 
@@ -51,7 +57,8 @@ namespace evar
      * Collective.
      */
     std::vector<double>
-    lumen_radius_along(const SolidSystem<3> &system, const ControlCurve &curve,
+    lumen_radius_along(const SolidSystem<3>               &system,
+                       const ControlCurve                 &curve,
                        const std::set<types::boundary_id> &lumen_ids);
 
     /**
@@ -71,7 +78,9 @@ namespace evar
      * are curve_tangents(curve.points()).
      */
     unsigned int
-    slab_of(const ControlCurve &curve, const std::vector<Tensor<1, 3>> &tangents, const Point<3> &p);
+    slab_of(const ControlCurve              &curve,
+            const std::vector<Tensor<1, 3>> &tangents,
+            const Point<3>                  &p);
 
     /**
      * Mean diameter (mm) of the nodes of @p bodies (current positions) about
@@ -81,20 +90,26 @@ namespace evar
      * Collective.
      */
     std::vector<double>
-    diameter_profile(const SolidSystem<3> &system, const std::set<types::material_id> &bodies,
-                     const ControlCurve &curve);
+    diameter_profile(const SolidSystem<3>               &system,
+                     const std::set<types::material_id> &bodies,
+                     const ControlCurve                 &curve);
 
-    /** Declare MorpherParameters in a subsection 'Morphing' of the current one (a stage's morphing settings). */
+    /** Declare MorpherParameters in a subsection 'Morphing' of the current one
+     * (a stage's morphing settings). */
     void
     declare_morpher_parameters(ParameterHandler &prm);
 
     /** Parse what declare_morpher_parameters() declared into @p parameters. */
     void
-    parse_morpher_parameters(ParameterHandler &prm, MorpherParameters &parameters);
+    parse_morpher_parameters(ParameterHandler  &prm,
+                             MorpherParameters &parameters);
 
     /** Body ids of the names in @p names (a stage parameter @p parameter); throws naming the unknown name. */
     std::set<types::material_id>
-    body_ids(const std::vector<std::string> &names, const std::vector<std::string> &known,
-             const std::function<types::material_id(const std::string &)> &id_of, const std::string &parameter);
+    body_ids(
+      const std::vector<std::string>                               &names,
+      const std::vector<std::string>                               &known,
+      const std::function<types::material_id(const std::string &)> &id_of,
+      const std::string                                            &parameter);
   } // namespace stent_graft
 } // namespace evar

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/parameter_handler.h>
+
 #include <deal.II/grid/tria.h>
 
 #include <morphing/arc_line_curve.h>
@@ -36,9 +37,9 @@ namespace evar
     double       marker_length    = 0.1;
     unsigned int marker_stride    = 4;
 
-    MorpherParameters             morpher;
+    MorpherParameters morpher;
     /** n_C of C_I and C_T (subsection Morphing, "Number of curve points"). */
-    unsigned int n_curve_points = 160;
+    unsigned int                  n_curve_points = 160;
     MorphingSchedule              schedule;
     std::shared_ptr<ArcLineCurve> target;
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/point.h>
+
 #include <deal.II/grid/tria.h>
 
 #include <vector>

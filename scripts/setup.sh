@@ -17,6 +17,7 @@ packages=(
   g++
   make
   ccache
+  clang-format-14  # the format check (tests/check_format.sh): deal.II's .clang-format, one pinned version
   openmpi-bin
   gmsh             # meshes the import test's .geo
   python3-matplotlib # scripts/report.py plots and renders (Debian's /usr/bin/python3)

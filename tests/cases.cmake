@@ -1,5 +1,9 @@
 # Cases: application runs, bad input, parameter files.
 
+# Every C++ file is formatted with deal.II's .clang-format (clang-format-14).
+add_test(NAME format_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(format_check PROPERTIES LABELS "regression")
+
 add_test(NAME parameters_parse_all_prm
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parse_all_prm.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}/prm)
 set_tests_properties(parameters_parse_all_prm PROPERTIES LABELS "regression" ENVIRONMENT "${EVAR_MPI_ENV}")

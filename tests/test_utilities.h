@@ -14,12 +14,17 @@
 
 namespace evar::test_tools
 {
-  /** Apply f(Cauchy stress, reference position) at every owned quadrature point. */
+  /** Apply f(Cauchy stress, reference position) at every owned quadrature
+   * point. */
   inline void
-  for_each_point(SolidSystem<3> &                                                           s,
-                 const std::function<void(const SymmetricTensor<2, 3> &, const Point<3> &)> &f)
+  for_each_point(SolidSystem<3>                              &s,
+                 const std::function<void(const SymmetricTensor<2, 3> &,
+                                          const Point<3> &)> &f)
   {
-    FEValues<3>                 fe_values(s.reference_mapping(), s.fe, s.quadrature, update_quadrature_points);
+    FEValues<3>                 fe_values(s.reference_mapping(),
+                          s.fe,
+                          s.quadrature,
+                          update_quadrature_points);
     Vector<double>              local_u(s.fe.dofs_per_cell);
     std::vector<PointResult<3>> results;
     for (const auto &cell : s.dof_handler.active_cell_iterators())
@@ -27,7 +32,8 @@ namespace evar::test_tools
         {
           fe_values.reinit(cell);
           cell->get_dof_values(s.solution, local_u);
-          const auto     states = std::as_const(s.quadrature_point_states).get_data(cell);
+          const auto states =
+            std::as_const(s.quadrature_point_states).get_data(cell);
           CellContext<3> ctx;
           ctx.cell               = cell;
           ctx.local_displacement = &local_u;
@@ -56,7 +62,8 @@ namespace evar::test_tools
    * (below it round-off, not the method, sets the residual).
    */
   inline double
-  best_newton_order(const std::vector<double> &residuals, const double floor = 1e-12)
+  best_newton_order(const std::vector<double> &residuals,
+                    const double               floor = 1e-12)
   {
     double ref = 0.;
     for (const double r : residuals)
@@ -64,7 +71,10 @@ namespace evar::test_tools
     double best = 0.;
     for (unsigned int k = 0; k + 2 < residuals.size(); ++k)
       if (residuals[k + 2] > floor * ref && residuals[k + 1] < residuals[k])
-        best = std::max(best, convergence_order(residuals[k], residuals[k + 1], residuals[k + 2]));
+        best = std::max(best,
+                        convergence_order(residuals[k],
+                                          residuals[k + 1],
+                                          residuals[k + 2]));
     return best;
   }
 
@@ -73,7 +83,8 @@ namespace evar::test_tools
    * (rank-independent; bodies may have nodes at the same position).
    */
   inline std::map<std::tuple<long, long, long, int>, Tensor<1, 3>>
-  displacement_by_position(const SolidSystem<3> &s, const double resolution = 1e-9)
+  displacement_by_position(const SolidSystem<3> &s,
+                           const double          resolution = 1e-9)
   {
     std::map<std::tuple<long, long, long, int>, Tensor<1, 3>> out;
     for (const auto &n : s.nodes)
@@ -84,7 +95,8 @@ namespace evar::test_tools
             u[d] = s.solution[n.dofs[d]];
           out[{std::lround(n.mesh_position[0] / resolution),
                std::lround(n.mesh_position[1] / resolution),
-               std::lround(n.mesh_position[2] / resolution), static_cast<int>(n.body)}] = u;
+               std::lround(n.mesh_position[2] / resolution),
+               static_cast<int>(n.body)}] = u;
         }
     return out;
   }
@@ -94,10 +106,12 @@ namespace evar::test_tools
    * with @p b a complete serial solution held by every rank.
    */
   inline double
-  relative_difference(const SolidSystem<3> &a, const SolidSystem<3> &b, const MPI_Comm comm)
+  relative_difference(const SolidSystem<3> &a,
+                      const SolidSystem<3> &b,
+                      const MPI_Comm        comm)
   {
-    const auto ua = displacement_by_position(a);
-    const auto ub = displacement_by_position(b);
+    const auto ua   = displacement_by_position(a);
+    const auto ub   = displacement_by_position(b);
     double     diff = 0., scale = 0.;
     for (const auto &e : ub)
       scale = std::max(scale, e.second.norm());

@@ -5,6 +5,7 @@
 // stack. DFad (the derivative array on the heap) spent about a quarter of an
 // assembly in malloc and free (perf on prm/evar_demo.prm).
 #include <deal.II/base/template_constraints.h>
+
 #include <deal.II/differentiation/ad.h>
 
 #include <Sacado.hpp>
@@ -28,11 +29,13 @@ namespace evar
   inline void
   check_ad_size(const unsigned int n, const char *where)
   {
-    AssertThrow(n <= max_ad_derivatives,
-                dealii::ExcMessage(std::string(where) + ": " + std::to_string(n) +
-                                   " AD derivatives, more than max_ad_derivatives = " +
-                                   std::to_string(max_ad_derivatives) +
-                                   " (modules/core/ad_number.h); a higher element degree needs a larger bound."));
+    AssertThrow(
+      n <= max_ad_derivatives,
+      dealii::ExcMessage(
+        std::string(where) + ": " + std::to_string(n) +
+        " AD derivatives, more than max_ad_derivatives = " +
+        std::to_string(max_ad_derivatives) +
+        " (modules/core/ad_number.h); a higher element degree needs a larger bound."));
   }
 } // namespace evar
 

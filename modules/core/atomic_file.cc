@@ -32,11 +32,15 @@ namespace evar
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
       out << text;
       out.flush();
-      AssertThrow(out.good(), ExcMessage("Output: cannot write '" + tmp + "' (" + std::strerror(errno) +
-                                         "): check the output directory and the free disk space."));
+      AssertThrow(out.good(),
+                  ExcMessage(
+                    "Output: cannot write '" + tmp + "' (" +
+                    std::strerror(errno) +
+                    "): check the output directory and the free disk space."));
     }
     AssertThrow(std::rename(tmp.c_str(), path.c_str()) == 0,
-                ExcMessage("Output: cannot rename '" + tmp + "' to '" + path + "' (" + std::strerror(errno) + ")."));
+                ExcMessage("Output: cannot rename '" + tmp + "' to '" + path +
+                           "' (" + std::strerror(errno) + ")."));
   }
 
   void

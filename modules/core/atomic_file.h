@@ -29,7 +29,8 @@ namespace evar
 
     explicit AtomicFile(const std::string &path, Mode mode = replace);
 
-    /** Writes and renames; throws (naming the file) if that fails. Once only. */
+    /** Writes and renames; throws (naming the file) if that fails. Once only.
+     */
     void
     commit();
 

@@ -2,7 +2,9 @@
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
+
 #include <deal.II/fe/fe_values.h>
+
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
@@ -26,23 +28,24 @@ namespace evar
   template <int dim>
   void
   assemble_follower_pressure(const FEFaceValues<dim> &fe_face_values,
-                             const Vector<double> &   local_displacement,
+                             const Vector<double>    &local_displacement,
                              const double             pressure,
-                             FullMatrix<double> *     cell_matrix,
-                             Vector<double> &         cell_residual);
+                             FullMatrix<double>      *cell_matrix,
+                             Vector<double>          &cell_residual);
 
   /**
    * Robin spring support, METHOD (E2): P N = -k u per reference area, k in
    * MPa/mm. The caller passes u plus the displacement MULF folded away, so
-   * springs stay loaded through prestressing. Residual \int k u . N_i e_a dA, tangent \int k N_i N_j delta_ab dA.
+   * springs stay loaded through prestressing. Residual \int k u . N_i e_a dA,
+   * tangent \int k N_i N_j delta_ab dA.
    */
   template <int dim>
   void
   assemble_robin_spring(const FEFaceValues<dim> &fe_face_values,
-                        const Vector<double> &   local_displacement,
+                        const Vector<double>    &local_displacement,
                         const double             stiffness,
-                        FullMatrix<double> *     cell_matrix,
-                        Vector<double> &         cell_residual);
+                        FullMatrix<double>      *cell_matrix,
+                        Vector<double>          &cell_residual);
 
   /**
    * Dead traction t_0 = value * direction per reference area (no tangent):
@@ -51,8 +54,8 @@ namespace evar
   template <int dim>
   void
   assemble_dead_traction(const FEFaceValues<dim> &fe_face_values,
-                         const Tensor<1, dim> &   traction,
-                         Vector<double> &         cell_residual);
+                         const Tensor<1, dim>    &traction,
+                         Vector<double>          &cell_residual);
 
   /**
    * A load on a set of boundary ids with a magnitude given as a function of
@@ -78,13 +81,13 @@ namespace evar
     double
     value(const double t) const;
 
-    std::string              name;
-    Type                     type = Type::follower_pressure;
-    std::set<unsigned int>   boundary_ids;
-    std::string              expression;
-    double                   unit_factor = 1.;
+    std::string            name;
+    Type                   type = Type::follower_pressure;
+    std::set<unsigned int> boundary_ids;
+    std::string            expression;
+    double                 unit_factor = 1.;
     /** Unit direction of a dead 'traction' load. */
-    Tensor<1, 3>             direction;
+    Tensor<1, 3> direction;
 
   private:
     std::shared_ptr<FunctionParser<1>> function;

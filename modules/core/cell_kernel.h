@@ -2,9 +2,12 @@
 
 #include <deal.II/base/quadrature.h>
 #include <deal.II/base/symmetric_tensor.h>
+
 #include <deal.II/dofs/dof_handler.h>
+
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping.h>
+
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
@@ -32,10 +35,11 @@ namespace evar
   template <int dim>
   struct CellContext
   {
-    typename DoFHandler<dim>::active_cell_iterator                  cell;
-    const Vector<double> *                                          local_displacement = nullptr;
-    const std::vector<std::shared_ptr<const QuadraturePointState<dim>>> *states = nullptr;
-    const MaterialLaw<dim> *                                        law                = nullptr;
+    typename DoFHandler<dim>::active_cell_iterator cell;
+    const Vector<double>                          *local_displacement = nullptr;
+    const std::vector<std::shared_ptr<const QuadraturePointState<dim>>>
+                           *states = nullptr;
+    const MaterialLaw<dim> *law    = nullptr;
     /** The same law in the AD number type (kernels whose tangent is AD). */
     const MaterialLaw<dim, ADNumber> *law_ad = nullptr;
   };
@@ -45,8 +49,9 @@ namespace evar
   struct PointResult
   {
     SymmetricTensor<2, dim> cauchy_stress;
-    SymmetricTensor<2, dim> green_lagrange_strain; // of the total F, from the stress-free state
-    double                  jacobian = 1.;
+    SymmetricTensor<2, dim>
+           green_lagrange_strain; // of the total F, from the stress-free state
+    double jacobian = 1.;
   };
 
   /**
@@ -73,11 +78,12 @@ namespace evar
       return "element technology";
     }
 
-    /** Set up with the reference-configuration mapping, element and quadrature. */
+    /** Set up with the reference-configuration mapping, element and quadrature.
+     */
     virtual void
-    initialize(const Mapping<dim> &       mapping,
-               const FiniteElement<dim> & fe,
-               const Quadrature<dim> &    quadrature) = 0;
+    initialize(const Mapping<dim>       &mapping,
+               const FiniteElement<dim> &fe,
+               const Quadrature<dim>    &quadrature) = 0;
 
     /**
      * Residual (and tangent if @p cell_matrix is not null) of one cell.
@@ -86,12 +92,13 @@ namespace evar
      */
     virtual bool
     assemble(const CellContext<dim> &context,
-             FullMatrix<double> *    cell_matrix,
-             Vector<double> &        cell_residual) = 0;
+             FullMatrix<double>     *cell_matrix,
+             Vector<double>         &cell_residual) = 0;
 
     /** Stress and strain at each quadrature point of the cell, for output. */
     virtual void
-    point_results(const CellContext<dim> &context, std::vector<PointResult<dim>> &results) = 0;
+    point_results(const CellContext<dim>        &context,
+                  std::vector<PointResult<dim>> &results) = 0;
 
     /**
      * The incremental deformation gradient F_u with which the kernel
@@ -101,7 +108,8 @@ namespace evar
      * I + Grad u (the default; the system then computes it).
      */
     virtual bool
-    incremental_deformation_gradients(const CellContext<dim> &context, std::vector<Tensor<2, dim>> &F_u)
+    incremental_deformation_gradients(const CellContext<dim>      &context,
+                                      std::vector<Tensor<2, dim>> &F_u)
     {
       (void)context;
       (void)F_u;
@@ -130,7 +138,8 @@ namespace evar
     static std::unique_ptr<CellKernel<dim>>
     create(const std::string &name);
 
-    /** Declare, in the current subsection, one subsection per kernel with its parameters. */
+    /** Declare, in the current subsection, one subsection per kernel with its
+     * parameters. */
     static void
     declare_parameters(ParameterHandler &prm)
     {
@@ -152,18 +161,22 @@ namespace evar
    */
   template <int dim>
   PointResult<dim>
-  point_result(const MaterialLaw<dim> &        law,
-               const Tensor<2, dim> &          F,
+  point_result(const MaterialLaw<dim>         &law,
+               const Tensor<2, dim>           &F,
                const MaterialPointFields<dim> &fields);
 
   /** Kinematics shared by kernels: F_u = I + Grad u from local coefficients. */
   template <int dim>
   Tensor<2, dim>
-  displacement_gradient(const FEValues<dim> &fe_values,
+  displacement_gradient(const FEValues<dim>  &fe_values,
                         const Vector<double> &local_displacement,
                         const unsigned int    q);
 } // namespace evar
 
 /** Register the element kernel class template Kernel<dim> under @p name (bottom of its .cc). */
 #define EVAR_REGISTER_CELL_KERNEL(Kernel, name, description) \
-  EVAR_REGISTER_PLUGIN(::evar::CellKernelList, ::evar::CellKernel<3>, Kernel<3>, name, description)
+  EVAR_REGISTER_PLUGIN(::evar::CellKernelList,               \
+                       ::evar::CellKernel<3>,                \
+                       Kernel<3>,                            \
+                       name,                                 \
+                       description)

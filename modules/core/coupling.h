@@ -1,8 +1,9 @@
 #pragma once
 
 #include <deal.II/base/index_set.h>
-#include <deal.II/base/types.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/types.h>
+
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_sparsity_pattern.h>
@@ -12,10 +13,10 @@
 #include <modules/core/plugins.h>
 
 #include <any>
-#include <set>
-#include <utility>
 #include <memory>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace evar
@@ -29,9 +30,9 @@ namespace evar
    * Something that adds to the residual and tangent beyond cells and
    * boundary loads (mortar tying, contact): a plugin selected with
    * `set Type = <name>` in a subsection `Coupling <instance name>`, whose
-   * parameters (declare_parameters()) sit in that subsection. doc/architecture.md,
-   * "One Newton step". Per assembly the system calls, on every
-   * active coupling, collectively:
+   * parameters (declare_parameters()) sit in that subsection.
+   * doc/architecture.md, "One Newton step". Per assembly the system calls, on
+   * every active coupling, collectively:
    *  1. prepare(): search and exchange of the geometry the coupling needs
    *     at the current state; returns true if its matrix entries or its
    *     off-rank dofs changed since the last call (the system then rebuilds
@@ -70,7 +71,8 @@ namespace evar
     }
 
     virtual bool
-    prepare(const SolidSystem<dim> &system, const AffineConstraints<double> &constraints)
+    prepare(const SolidSystem<dim>          &system,
+            const AffineConstraints<double> &constraints)
     {
       (void)system;
       (void)constraints;
@@ -83,15 +85,17 @@ namespace evar
       (void)dofs;
     }
     virtual void
-    add_sparsity_entries(const SolidSystem<dim> &system, TrilinosWrappers::SparsityPattern &sp) const = 0;
-    /** Returns false if the current iterate is unusable (the step is cut back). */
+    add_sparsity_entries(const SolidSystem<dim>            &system,
+                         TrilinosWrappers::SparsityPattern &sp) const = 0;
+    /** Returns false if the current iterate is unusable (the step is cut back).
+     */
     virtual bool
-    assemble(const SolidSystem<dim> &          system,
-             const AffineConstraints<double> & constraints,
-             const AffineConstraints<double> & zero_constraints,
-             TrilinosWrappers::SparseMatrix *  matrix,
-             TrilinosWrappers::MPI::Vector &   rhs,
-             TrilinosWrappers::MPI::Vector &   residual) = 0;
+    assemble(const SolidSystem<dim>          &system,
+             const AffineConstraints<double> &constraints,
+             const AffineConstraints<double> &zero_constraints,
+             TrilinosWrappers::SparseMatrix  *matrix,
+             TrilinosWrappers::MPI::Vector   &rhs,
+             TrilinosWrappers::MPI::Vector   &residual) = 0;
     /** After a converged step (history variables). Collective. */
     virtual void
     commit_step(const SolidSystem<dim> &system)
@@ -99,7 +103,8 @@ namespace evar
       (void)system;
     }
 
-    /** One line for the screen after a converged step (may be empty). Collective. */
+    /** One line for the screen after a converged step (may be empty).
+     * Collective. */
     virtual std::string
     report(const SolidSystem<dim> &system) const
     {
@@ -112,11 +117,13 @@ namespace evar
      */
     struct OutputField
     {
-      std::vector<std::string>      component_names; // equal names = one vector-valued field
+      std::vector<std::string>
+        component_names; // equal names = one vector-valued field
       TrilinosWrappers::MPI::Vector values;
     };
     virtual void
-    output_fields(const SolidSystem<dim> &system, std::vector<OutputField> &fields) const
+    output_fields(const SolidSystem<dim>   &system,
+                  std::vector<OutputField> &fields) const
     {
       (void)system;
       (void)fields;
@@ -129,7 +136,8 @@ namespace evar
      * carry no contact force. Collective.
      */
     virtual double
-    normal_force(const SolidSystem<dim> &system, const std::set<types::boundary_id> &slave_ids) const
+    normal_force(const SolidSystem<dim>             &system,
+                 const std::set<types::boundary_id> &slave_ids) const
     {
       (void)system;
       (void)slave_ids;
@@ -144,7 +152,8 @@ namespace evar
      * Collective.
      */
     virtual double
-    largest_normal_pressure(const SolidSystem<dim> &system, const std::set<types::boundary_id> &slave_ids) const
+    largest_normal_pressure(const SolidSystem<dim>             &system,
+                            const std::set<types::boundary_id> &slave_ids) const
     {
       (void)system;
       (void)slave_ids;
@@ -159,7 +168,8 @@ namespace evar
      * with); 0 for couplings without contact. Collective.
      */
     virtual double
-    contact_area(const SolidSystem<dim> &system, const std::set<types::boundary_id> &slave_ids) const
+    contact_area(const SolidSystem<dim>             &system,
+                 const std::set<types::boundary_id> &slave_ids) const
     {
       (void)system;
       (void)slave_ids;
@@ -172,7 +182,8 @@ namespace evar
      * over all ranks. Collective.
      */
     virtual void
-    add_results(const SolidSystem<dim> &system, std::vector<std::pair<std::string, double>> &results) const
+    add_results(const SolidSystem<dim>                      &system,
+                std::vector<std::pair<std::string, double>> &results) const
     {
       (void)system;
       (void)results;
@@ -190,4 +201,5 @@ namespace evar
 
 /** Register the coupling class @p Class under @p name (bottom of its .cc). */
 #define EVAR_REGISTER_COUPLING(Class, name, description) \
-  EVAR_REGISTER_PLUGIN(::evar::CouplingList, ::evar::Coupling<3>, Class, name, description)
+  EVAR_REGISTER_PLUGIN(                                  \
+    ::evar::CouplingList, ::evar::Coupling<3>, Class, name, description)

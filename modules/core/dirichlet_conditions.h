@@ -2,7 +2,9 @@
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
+
 #include <deal.II/dofs/dof_handler.h>
+
 #include <deal.II/fe/component_mask.h>
 #include <deal.II/fe/mapping.h>
 
@@ -35,9 +37,9 @@ namespace evar
 
     /** Add target values u_i(t) of every constrained dof this rank knows. */
     void
-    collect(const double                                t,
-            const Mapping<3> &                          mapping,
-            const DoFHandler<3> &                       dof_handler,
+    collect(const double                               t,
+            const Mapping<3>                          &mapping,
+            const DoFHandler<3>                       &dof_handler,
             std::map<types::global_dof_index, double> &targets) const;
 
     /** Every constrained boundary id with the parameter that names it (for
@@ -49,10 +51,11 @@ namespace evar
     std::vector<std::pair<types::boundary_id, ComponentMask>> fixed;
     std::set<types::boundary_id>                              prescribed_ids;
     ComponentMask                                             prescribed_mask;
-    std::shared_ptr<FunctionParser<3>>                        prescribed_function;
+    std::shared_ptr<FunctionParser<3>> prescribed_function;
   };
 
   /** "xz" -> mask with x and z set; clear error naming @p parameter otherwise. */
   ComponentMask
-  parse_component_mask(const std::string &letters, const std::string &parameter);
+  parse_component_mask(const std::string &letters,
+                       const std::string &parameter);
 } // namespace evar

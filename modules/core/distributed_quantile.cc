@@ -7,15 +7,17 @@
 namespace evar
 {
   std::vector<double>
-  weighted_quantiles(const std::vector<std::vector<std::pair<double, double>>> &local_samples,
-                     const double                                                fraction,
-                     const MPI_Comm                                              comm)
+  weighted_quantiles(
+    const std::vector<std::vector<std::pair<double, double>>> &local_samples,
+    const double                                               fraction,
+    const MPI_Comm                                             comm)
   {
     using namespace dealii;
     AssertThrow(fraction > 0. && fraction <= 1.,
-                ExcMessage("weighted_quantiles: the fraction must lie in (0, 1]."));
-    const unsigned int n   = local_samples.size();
-    const double       big = std::numeric_limits<double>::max();
+                ExcMessage(
+                  "weighted_quantiles: the fraction must lie in (0, 1]."));
+    const unsigned int  n   = local_samples.size();
+    const double        big = std::numeric_limits<double>::max();
     std::vector<double> lo(n, big), hi(n, -big), total(n, 0.);
     for (unsigned int k = 0; k < n; ++k)
       for (const auto &s : local_samples[k])
@@ -55,14 +57,15 @@ namespace evar
         if (at_lo[k] >= target[k])
           result[k] = lo[k]; // the smallest value already carries the fraction
         else
-          open[k] = true;    // invariant: W(lo) < target <= W(hi)
+          open[k] = true; // invariant: W(lo) < target <= W(hi)
       }
     const auto converged = [&](const unsigned int k) {
-      return hi[k] - lo[k] <= 1e-14 * std::max(std::abs(lo[k]), std::abs(hi[k]));
+      return hi[k] - lo[k] <=
+             1e-14 * std::max(std::abs(lo[k]), std::abs(hi[k]));
     };
     for (unsigned int iteration = 0; iteration < 2000; ++iteration)
       {
-        bool any = false;
+        bool                any = false;
         std::vector<double> mid(hi);
         for (unsigned int k = 0; k < n; ++k)
           if (open[k] && !converged(k))

@@ -21,7 +21,8 @@ namespace evar
    * Collective.
    */
   std::vector<double>
-  weighted_quantiles(const std::vector<std::vector<std::pair<double, double>>> &local_samples,
-                     const double                                                fraction,
-                     const MPI_Comm                                              comm);
+  weighted_quantiles(
+    const std::vector<std::vector<std::pair<double, double>>> &local_samples,
+    const double                                               fraction,
+    const MPI_Comm                                             comm);
 } // namespace evar

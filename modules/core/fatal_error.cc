@@ -22,11 +22,13 @@ namespace evar
     AssertThrowMPI(ierr);
     if (const char *w = std::getenv("EVAR_ERROR_WAIT_SECONDS"))
       {
-        char *       end   = nullptr;
+        char        *end   = nullptr;
         const double value = std::strtod(w, &end);
-        AssertThrow(end != w && *end == '\0' && value >= 0.,
-                    ExcMessage("EVAR_ERROR_WAIT_SECONDS must be a number of seconds >= 0, is '" +
-                               std::string(w) + "'."));
+        AssertThrow(
+          end != w && *end == '\0' && value >= 0.,
+          ExcMessage(
+            "EVAR_ERROR_WAIT_SECONDS must be a number of seconds >= 0, is '" +
+            std::string(w) + "'."));
         wait_seconds = value;
       }
   }
@@ -40,7 +42,9 @@ namespace evar
   }
 
   int
-  FatalError::end_run(const std::string &prefix, const std::string &message, const int exit_code) const
+  FatalError::end_run(const std::string &prefix,
+                      const std::string &message,
+                      const int          exit_code) const
   {
     const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
     MPI_Request        request;
@@ -52,7 +56,9 @@ namespace evar
         MPI_Test(&request, &all_here, MPI_STATUS_IGNORE);
         if (all_here)
           break;
-        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > wait_seconds)
+        if (std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                          start)
+              .count() > wait_seconds)
           break;
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
@@ -60,9 +66,10 @@ namespace evar
     if (!all_here)
       {
         // Only this rank (or some) stopped: the others wait in the solve.
-        std::cerr << prefix << "[on rank " << rank << " of " << Utilities::MPI::n_mpi_processes(comm)
-                  << "; the other ranks did not stop with it within " << wait_seconds
-                  << " s, so all are aborted]\n"
+        std::cerr << prefix << "[on rank " << rank << " of "
+                  << Utilities::MPI::n_mpi_processes(comm)
+                  << "; the other ranks did not stop with it within "
+                  << wait_seconds << " s, so all are aborted]\n"
                   << message << std::endl;
         std::cerr.flush();
         MPI_Abort(MPI_COMM_WORLD, exit_code);
@@ -70,7 +77,8 @@ namespace evar
       }
 
     // Every rank caught an exception: print each distinct message once.
-    const std::vector<std::string> messages = Utilities::MPI::gather(comm, message, 0);
+    const std::vector<std::string> messages =
+      Utilities::MPI::gather(comm, message, 0);
     if (rank == 0)
       {
         std::map<std::string, std::vector<unsigned int>> by_message;
@@ -100,7 +108,10 @@ namespace evar
       return;
     const std::string me = std::to_string(Utilities::MPI::this_mpi_process(c));
     for (const auto &rank : Utilities::split_string_list(r, ','))
-      AssertThrow(rank != me,
-                  ExcMessage("failure injected on this rank by EVAR_FAIL_ON_RANK (a test hook) at " + where + "."));
+      AssertThrow(
+        rank != me,
+        ExcMessage(
+          "failure injected on this rank by EVAR_FAIL_ON_RANK (a test hook) at " +
+          where + "."));
   }
 } // namespace evar

@@ -44,7 +44,9 @@ namespace evar
      * message on this rank and aborts all ranks with @p exit_code.
      */
     int
-    end_run(const std::string &prefix, const std::string &message, int exit_code = 1) const;
+    end_run(const std::string &prefix,
+            const std::string &message,
+            int                exit_code = 1) const;
 
     /**
      * Test hook: throws on the ranks listed (comma-separated) in the

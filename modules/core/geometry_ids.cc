@@ -1,5 +1,4 @@
 #include <deal.II/base/exceptions.h>
-
 #include <deal.II/base/utilities.h>
 
 #include <modules/core/geometry_ids.h>
@@ -55,8 +54,10 @@ namespace evar
         case stent_lateral:
           return "stent_lateral";
         default:
-          if (id >= graft_outer_limb_first && id < graft_outer_limb_first + max_limbs)
-            return "graft_outer_limb_" + std::to_string(id - graft_outer_limb_first);
+          if (id >= graft_outer_limb_first &&
+              id < graft_outer_limb_first + max_limbs)
+            return "graft_outer_limb_" +
+                   std::to_string(id - graft_outer_limb_first);
           return "boundary_" + std::to_string(id);
       }
   }
@@ -64,12 +65,14 @@ namespace evar
   dealii::types::material_id
   body_id_from_name(const std::string &name)
   {
-    for (const auto id : {BodyIds::wall, BodyIds::ilt, BodyIds::stent, BodyIds::graft})
+    for (const auto id :
+         {BodyIds::wall, BodyIds::ilt, BodyIds::stent, BodyIds::graft})
       if (body_name(id) == name)
         return id;
     AssertThrow(false,
-                dealii::ExcMessage("Unknown body name '" + name +
-                                   "'; known bodies: wall, ilt, stent, graft."));
+                dealii::ExcMessage(
+                  "Unknown body name '" + name +
+                  "'; known bodies: wall, ilt, stent, graft."));
     return 0;
   }
 
@@ -77,8 +80,17 @@ namespace evar
   boundary_id_from_name(const std::string &name)
   {
     using namespace BoundaryIds;
-    for (const auto id : {lumen, lumen_covered, abluminal, inlet, outlet, graft_luminal, graft_outer,
-                          graft_end, stent_exterior, stent_interior, stent_lateral})
+    for (const auto id : {lumen,
+                          lumen_covered,
+                          abluminal,
+                          inlet,
+                          outlet,
+                          graft_luminal,
+                          graft_outer,
+                          graft_end,
+                          stent_exterior,
+                          stent_interior,
+                          stent_lateral})
       if (boundary_name(id) == name)
         return id;
     const std::string prefix = "graft_outer_limb_";
@@ -86,24 +98,30 @@ namespace evar
       {
         const std::string digits = name.substr(prefix.size());
         AssertThrow(!digits.empty() && digits.size() <= 3 &&
-                      digits.find_first_not_of("0123456789") == std::string::npos,
-                    dealii::ExcMessage("Boundary name '" + name + "': '" + prefix + "' needs a limb number."));
+                      digits.find_first_not_of("0123456789") ==
+                        std::string::npos,
+                    dealii::ExcMessage("Boundary name '" + name + "': '" +
+                                       prefix + "' needs a limb number."));
         const unsigned int k = std::stoul(digits);
-        AssertThrow(k < max_limbs, dealii::ExcMessage("Limb index too large in '" + name + "'."));
+        AssertThrow(k < max_limbs,
+                    dealii::ExcMessage("Limb index too large in '" + name +
+                                       "'."));
         return graft_outer_limb(k);
       }
     AssertThrow(false,
-                dealii::ExcMessage("Unknown boundary name '" + name +
-                                   "'; known: lumen, abluminal, inlet, outlet, graft_luminal, "
-                                   "graft_outer, graft_end, stent_exterior, stent_interior, "
-                                   "stent_lateral, graft_outer_limb_<k>."));
+                dealii::ExcMessage(
+                  "Unknown boundary name '" + name +
+                  "'; known: lumen, abluminal, inlet, outlet, graft_luminal, "
+                  "graft_outer, graft_end, stent_exterior, stent_interior, "
+                  "stent_lateral, graft_outer_limb_<k>."));
     return 0;
   }
 
   namespace
   {
     /** The named surfaces with fixed id sets. */
-    const std::vector<std::pair<std::string, std::set<dealii::types::boundary_id>>> &
+    const std::vector<
+      std::pair<std::string, std::set<dealii::types::boundary_id>>> &
     named_surfaces()
     {
       using namespace BoundaryIds;
@@ -111,7 +129,8 @@ namespace evar
         std::set<dealii::types::boundary_id> outer{graft_outer};
         for (unsigned int k = 0; k < max_limbs; ++k)
           outer.insert(graft_outer_limb(k));
-        return std::vector<std::pair<std::string, std::set<dealii::types::boundary_id>>>{
+        return std::vector<
+          std::pair<std::string, std::set<dealii::types::boundary_id>>>{
           {"vessel lumen", {lumen, lumen_covered}},
           {"vessel lumen uncovered", {lumen}},
           {"vessel lumen covered", {lumen_covered}},
@@ -133,15 +152,20 @@ namespace evar
   parse_surfaces(const std::string &list, const std::string &parameter)
   {
     std::set<dealii::types::boundary_id> ids;
-    const std::string                    limb_prefix = "graft outer under limb ";
+    const std::string limb_prefix = "graft outer under limb ";
     for (const std::string &item : dealii::Utilities::split_string_list(list))
       {
-        if (!item.empty() && item.find_first_not_of("0123456789") == std::string::npos)
+        if (!item.empty() &&
+            item.find_first_not_of("0123456789") == std::string::npos)
           {
             // At most 9 digits: std::stoul of more could overflow.
-            AssertThrow(item.size() <= 9 && std::stoul(item) < dealii::numbers::internal_face_boundary_id,
-                        dealii::ExcMessage(parameter + ": boundary id " + item + " is too large."));
-            ids.insert(static_cast<dealii::types::boundary_id>(std::stoul(item)));
+            AssertThrow(item.size() <= 9 &&
+                          std::stoul(item) <
+                            dealii::numbers::internal_face_boundary_id,
+                        dealii::ExcMessage(parameter + ": boundary id " + item +
+                                           " is too large."));
+            ids.insert(
+              static_cast<dealii::types::boundary_id>(std::stoul(item)));
             continue;
           }
         bool found = false;
@@ -154,17 +178,21 @@ namespace evar
         if (!found && item.compare(0, limb_prefix.size(), limb_prefix) == 0)
           {
             const std::string k = item.substr(limb_prefix.size());
-            AssertThrow(!k.empty() && k.size() <= 3 && k.find_first_not_of("0123456789") == std::string::npos &&
-                          std::stoul(k) >= 1 && std::stoul(k) <= BoundaryIds::max_limbs,
-                        dealii::ExcMessage(parameter + ": '" + item + "' needs a limb number 1.." +
-                                           std::to_string(BoundaryIds::max_limbs) + "."));
+            AssertThrow(
+              !k.empty() && k.size() <= 3 &&
+                k.find_first_not_of("0123456789") == std::string::npos &&
+                std::stoul(k) >= 1 && std::stoul(k) <= BoundaryIds::max_limbs,
+              dealii::ExcMessage(parameter + ": '" + item +
+                                 "' needs a limb number 1.." +
+                                 std::to_string(BoundaryIds::max_limbs) + "."));
             ids.insert(BoundaryIds::graft_outer_limb(std::stoul(k) - 1));
             found = true;
           }
         AssertThrow(found,
-                    dealii::ExcMessage(parameter + ": unknown surface '" + item +
-                                       "'. Give boundary ids or surface names:\n" +
-                                       surface_names_documentation()));
+                    dealii::ExcMessage(
+                      parameter + ": unknown surface '" + item +
+                      "'. Give boundary ids or surface names:\n" +
+                      surface_names_documentation()));
       }
     return ids;
   }
@@ -179,7 +207,8 @@ namespace evar
         if (s.first == "graft outer")
           doc += "11 and 100..199 (the limb regions)";
         else if (s.first == "vessel lumen")
-          doc += "1 and 5 (uncovered and covered by the SG after the pressure switch)";
+          doc +=
+            "1 and 5 (uncovered and covered by the SG after the pressure switch)";
         else
           doc += std::to_string(*s.second.begin());
         doc += "\n";

@@ -57,17 +57,20 @@ namespace evar
     constexpr dealii::types::boundary_id outlet = 4;
     /** Graft luminal surface (pressure (E1), tying master side (E3)). */
     constexpr dealii::types::boundary_id graft_luminal = 10;
-    /** Graft outer surface not covered by any stent limb (contact slave (E4)). */
+    /** Graft outer surface not covered by any stent limb (contact slave (E4)).
+     */
     constexpr dealii::types::boundary_id graft_outer = 11;
     /** The two annular end faces of the graft tube (traction free). */
     constexpr dealii::types::boundary_id graft_end = 12;
-    /** Stent wire exterior face, lying on the graft luminal surface (tying (E3)). */
+    /** Stent wire exterior face, lying on the graft luminal surface (tying
+     * (E3)). */
     constexpr dealii::types::boundary_id stent_exterior = 20;
     /** Stent wire interior face (towards the SG axis, traction free). */
     constexpr dealii::types::boundary_id stent_interior = 21;
     /** Stent wire lateral faces (traction free). */
     constexpr dealii::types::boundary_id stent_lateral = 22;
-    /** First id of the per-limb graft outer regions: limb k has id graft_outer_limb_first + k. */
+    /** First id of the per-limb graft outer regions: limb k has id
+     * graft_outer_limb_first + k. */
     constexpr dealii::types::boundary_id graft_outer_limb_first = 100;
     /** Largest number of stent limbs the id range supports. */
     constexpr unsigned int max_limbs = 100;
@@ -83,12 +86,13 @@ namespace evar
     constexpr bool
     is_graft_outer(const dealii::types::boundary_id id)
     {
-      return id == graft_outer ||
-             (id >= graft_outer_limb_first && id < graft_outer_limb_first + max_limbs);
+      return id == graft_outer || (id >= graft_outer_limb_first &&
+                                   id < graft_outer_limb_first + max_limbs);
     }
   } // namespace BoundaryIds
 
-  /** A short name of a body id ("wall", "ilt", "stent", "graft"), for output and messages. */
+  /** A short name of a body id ("wall", "ilt", "stent", "graft"), for output
+   * and messages. */
   std::string
   body_name(const dealii::types::material_id id);
 
@@ -96,11 +100,13 @@ namespace evar
   std::string
   boundary_name(const dealii::types::boundary_id id);
 
-  /** Body id from its name (the inverse of body_name()); throws on an unknown name. */
+  /** Body id from its name (the inverse of body_name()); throws on an unknown
+   * name. */
   dealii::types::material_id
   body_id_from_name(const std::string &name);
 
-  /** Boundary id from its name (the inverse of boundary_name()); throws on an unknown name. */
+  /** Boundary id from its name (the inverse of boundary_name()); throws on an
+   * unknown name. */
   dealii::types::boundary_id
   boundary_id_from_name(const std::string &name);
 

@@ -1,8 +1,7 @@
 #pragma once
 
-#include <deal.II/base/point.h>
-
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
 
 #include <modules/core/material_point_fields.h>
 #include <modules/core/plugins.h>
@@ -41,7 +40,8 @@ namespace evar
     fill(const Point<dim> &X, MaterialPointFields<dim> &fields) const = 0;
   };
 
-  /** Applies several providers in order (a later one overrides an earlier one). */
+  /** Applies several providers in order (a later one overrides an earlier one).
+   */
   template <int dim>
   class CompositeFieldProvider : public MaterialFieldProvider<dim>
   {
@@ -67,7 +67,8 @@ namespace evar
 namespace evar
 {
   /** The registry of material field providers (modules/core/plugins.h). */
-  using MaterialFieldProviderList = plugins::PluginList<MaterialFieldProvider<3>>;
+  using MaterialFieldProviderList =
+    plugins::PluginList<MaterialFieldProvider<3>>;
 
   /**
    * Field providers as a body selects them ("Field providers" in subsection
@@ -76,7 +77,8 @@ namespace evar
   class MaterialFieldProviderFactory
   {
   public:
-    /** Declare "Field provider <name>" subsections for every registered provider. */
+    /** Declare "Field provider <name>" subsections for every registered
+     * provider. */
     static void
     declare_parameters(ParameterHandler &prm)
     {
@@ -95,14 +97,16 @@ namespace evar
      * from SimulatorAccess there, as ASPECT does).
      */
     static std::shared_ptr<CompositeFieldProvider<3>>
-    create(const std::vector<std::string> &                         names,
-           ParameterHandler &                                       prm,
-           const std::function<void(MaterialFieldProvider<3> &)> &initialize = {})
+    create(
+      const std::vector<std::string>                        &names,
+      ParameterHandler                                      &prm,
+      const std::function<void(MaterialFieldProvider<3> &)> &initialize = {})
     {
       auto composite = std::make_shared<CompositeFieldProvider<3>>();
       for (const auto &name : names)
         {
-          std::shared_ptr<MaterialFieldProvider<3>> provider = MaterialFieldProviderList::create(name);
+          std::shared_ptr<MaterialFieldProvider<3>> provider =
+            MaterialFieldProviderList::create(name);
           if (initialize)
             initialize(*provider);
           prm.enter_subsection("Field provider " + name);
@@ -116,6 +120,9 @@ namespace evar
 } // namespace evar
 
 /** Register the material field provider class @p Class under @p name (bottom of its .cc). */
-#define EVAR_REGISTER_FIELD_PROVIDER(Class, name, description)                                     \
-  EVAR_REGISTER_PLUGIN(::evar::MaterialFieldProviderList, ::evar::MaterialFieldProvider<3>, Class, \
-                       name, description)
+#define EVAR_REGISTER_FIELD_PROVIDER(Class, name, description) \
+  EVAR_REGISTER_PLUGIN(::evar::MaterialFieldProviderList,      \
+                       ::evar::MaterialFieldProvider<3>,       \
+                       Class,                                  \
+                       name,                                   \
+                       description)

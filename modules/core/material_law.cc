@@ -6,7 +6,9 @@ namespace evar
   {
     template <typename Law>
     std::unique_ptr<Law>
-    parsed(std::unique_ptr<Law> law, const std::string &name, ParameterHandler &prm)
+    parsed(std::unique_ptr<Law> law,
+           const std::string   &name,
+           ParameterHandler    &prm)
     {
       prm.enter_subsection(name);
       law->parse_parameters(prm);
@@ -17,14 +19,16 @@ namespace evar
 
   template <int dim>
   std::unique_ptr<MaterialLaw<dim>>
-  MaterialLawFactory<dim>::create(const std::string &name, ParameterHandler &prm)
+  MaterialLawFactory<dim>::create(const std::string &name,
+                                  ParameterHandler  &prm)
   {
     return parsed(MaterialLawList::get(name).create.create(), name, prm);
   }
 
   template <int dim>
   std::unique_ptr<MaterialLaw<dim, ADNumber>>
-  MaterialLawFactory<dim>::create_ad(const std::string &name, ParameterHandler &prm)
+  MaterialLawFactory<dim>::create_ad(const std::string &name,
+                                     ParameterHandler  &prm)
   {
     return parsed(MaterialLawList::get(name).create.create_ad(), name, prm);
   }

@@ -3,6 +3,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
+
 #include <deal.II/differentiation/ad.h>
 
 #include <modules/core/ad_number.h>
@@ -54,7 +55,7 @@ namespace evar
 
     virtual Number
     strain_energy(const SymmetricTensor<2, dim, Number> &C,
-                  const MaterialPointFields<dim> &       fields) const = 0;
+                  const MaterialPointFields<dim>        &fields) const = 0;
 
     virtual SymmetricTensor<2, dim, Number>
     second_piola_kirchhoff(const SymmetricTensor<2, dim, Number> &C,
@@ -62,7 +63,7 @@ namespace evar
 
     virtual SymmetricTensor<4, dim, Number>
     material_tangent(const SymmetricTensor<2, dim, Number> &C,
-                     const MaterialPointFields<dim> &       fields) const = 0;
+                     const MaterialPointFields<dim>        &fields) const = 0;
 
     /**
      * S and CC together; laws override this when sharing intermediate
@@ -70,9 +71,9 @@ namespace evar
      */
     virtual void
     stress_and_tangent(const SymmetricTensor<2, dim, Number> &C,
-                       const MaterialPointFields<dim> &       fields,
-                       SymmetricTensor<2, dim, Number> &      S,
-                       SymmetricTensor<4, dim, Number> &      CC) const
+                       const MaterialPointFields<dim>        &fields,
+                       SymmetricTensor<2, dim, Number>       &S,
+                       SymmetricTensor<4, dim, Number>       &CC) const
     {
       S  = second_piola_kirchhoff(C, fields);
       CC = material_tangent(C, fields);
@@ -98,7 +99,8 @@ namespace evar
   };
 
   /** The registry of material laws (modules/core/plugins.h). */
-  using MaterialLawList = plugins::PluginList<MaterialLaw<3>, MaterialLawFactories>;
+  using MaterialLawList =
+    plugins::PluginList<MaterialLaw<3>, MaterialLawFactories>;
 
   /**
    * Typed access to MaterialLawList: selection pattern, declaration of every
@@ -125,7 +127,8 @@ namespace evar
       return MaterialLawList::names();
     }
 
-    /** Declare, in the current subsection, one subsection per registered law. */
+    /** Declare, in the current subsection, one subsection per registered law.
+     */
     static void
     declare_parameters(ParameterHandler &prm)
     {
@@ -143,19 +146,23 @@ namespace evar
 
 /**
  * Register a material law class template Law<dim, Number> (derived from
- * MaterialLaw<dim, Number>, with a static declare_parameters(ParameterHandler&))
+ * MaterialLaw<dim, Number>, with a static
+ * declare_parameters(ParameterHandler&))
  * under @p name. Put it at the bottom of the law's .cc file, inside namespace evar.
  */
-#define EVAR_REGISTER_MATERIAL_LAW(Law, name, description)                                         \
-  namespace                                                                                        \
-  {                                                                                                \
-    const ::evar::plugins::RegisterHelper<::evar::MaterialLawList>                                 \
-      evar_material_law_registration_##Law(                                                        \
-        name, description, &Law<3, double>::declare_parameters,                                    \
-        ::evar::MaterialLawFactories{[]() -> std::unique_ptr<::evar::MaterialLaw<3>> {             \
-                                       return std::make_unique<Law<3, double>>();                  \
-                                     },                                                            \
-                                     []() -> std::unique_ptr<::evar::MaterialLaw<3, ::evar::ADNumber>> { \
-                                       return std::make_unique<Law<3, ::evar::ADNumber>>();        \
-                                     }});                                                          \
+#define EVAR_REGISTER_MATERIAL_LAW(Law, name, description)                    \
+  namespace                                                                   \
+  {                                                                           \
+    const ::evar::plugins::RegisterHelper<::evar::MaterialLawList>            \
+      evar_material_law_registration_##Law(                                   \
+        name,                                                                 \
+        description,                                                          \
+        &Law<3, double>::declare_parameters,                                  \
+        ::evar::MaterialLawFactories{                                         \
+          []() -> std::unique_ptr<::evar::MaterialLaw<3>> {                   \
+            return std::make_unique<Law<3, double>>();                        \
+          },                                                                  \
+          []() -> std::unique_ptr<::evar::MaterialLaw<3, ::evar::ADNumber>> { \
+            return std::make_unique<Law<3, ::evar::ADNumber>>();              \
+          }});                                                                \
   }

@@ -23,7 +23,8 @@ namespace evar
     /** Local vessel diameter d in mm (E19). */
     double vessel_diameter = 0.;
 
-    /** Blend weight lambda(d) in [0,1] between healthy and aneurysmatic wall (E19). */
+    /** Blend weight lambda(d) in [0,1] between healthy and aneurysmatic wall
+     * (E19). */
     double blend_weight = 0.;
 
     /** Relative depth in the ILT: 0 luminal, 0.5 medial, 1 abluminal (E20). */

@@ -1,14 +1,15 @@
 #pragma once
 
-#include <map>
-
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/symmetric_tensor.h>
+
 #include <deal.II/dofs/dof_handler.h>
+
 #include <deal.II/lac/vector.h>
 
 #include <modules/core/cell_kernel.h>
 
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,18 +33,21 @@ namespace evar
 
     /** The averages on the locally owned @p cell. */
     void
-    average(const DoFHandler<3>::active_cell_iterator &cell, SymmetricTensor<2, 3> &cauchy_stress,
-            SymmetricTensor<2, 3> &green_lagrange_strain, double &jacobian);
+    average(const DoFHandler<3>::active_cell_iterator &cell,
+            SymmetricTensor<2, 3>                     &cauchy_stress,
+            SymmetricTensor<2, 3>                     &green_lagrange_strain,
+            double                                    &jacobian);
 
   private:
-    const SolidSystem<3> &      system;
+    const SolidSystem<3>       &system;
     Vector<double>              local_u;
     std::vector<PointResult<3>> results;
   };
 
   /** The largest cell-average von Mises Cauchy stress (MPa) of @p body over all ranks. Collective. */
   double
-  largest_von_mises(const SolidSystem<3> &system, const types::material_id body);
+  largest_von_mises(const SolidSystem<3>    &system,
+                    const types::material_id body);
 
   /**
    * Field output: one .pvtu (+ one .vtu per rank) per output step and a .pvd
@@ -53,12 +57,14 @@ namespace evar
    * body id, MPI rank and the material fields (vessel diameter, blend weight,
    * ILT relative depth, Hounsfield value, first fibre direction). Positions
    * are the stress-free reference
-   * configuration; "Warp by vector" with the displacement shows the current one.
+   * configuration; "Warp by vector" with the displacement shows the current
+   * one.
    */
   class OutputWriter
   {
   public:
-    OutputWriter(const std::string &directory, const std::string &base_name = "solution");
+    OutputWriter(const std::string &directory,
+                 const std::string &base_name = "solution");
 
     /**
      * Write step @p time (pseudo-time); returns the .pvtu name. Every step is
@@ -66,13 +72,17 @@ namespace evar
      * <base name>_<series>.pvd (one series per stage; spaces become '_').
      */
     std::string
-    write(const SolidSystem<3> &system, const double time, const std::string &series = "");
+    write(const SolidSystem<3> &system,
+          const double          time,
+          const std::string    &series = "");
 
     const std::string directory;
     const std::string base_name;
 
-    /** The steps written so far (a checkpoint keeps them so that the .pvd files continue). */
-    std::vector<std::pair<double, std::string>>                        records;
-    std::map<std::string, std::vector<std::pair<double, std::string>>> series_records;
+    /** The steps written so far (a checkpoint keeps them so that the .pvd files
+     * continue). */
+    std::vector<std::pair<double, std::string>> records;
+    std::map<std::string, std::vector<std::pair<double, std::string>>>
+      series_records;
   };
 } // namespace evar

@@ -28,9 +28,10 @@ namespace evar
   } // namespace
 
   std::shared_ptr<FunctionParser<1>>
-  make_time_function(const std::string &expression, const std::string &parameter_name)
+  make_time_function(const std::string &expression,
+                     const std::string &parameter_name)
   {
-    auto f = std::make_shared<FunctionParser<1>>(1);
+    auto   f     = std::make_shared<FunctionParser<1>>(1);
     double value = 0.;
     try
       {
@@ -40,12 +41,16 @@ namespace evar
     catch (const std::exception &e)
       {
         AssertThrow(false,
-                    ExcMessage("Parameter '" + parameter_name + "': cannot parse the expression '" +
-                               expression + "' as a function of t (" + parser_message(e) + ")."));
+                    ExcMessage("Parameter '" + parameter_name +
+                               "': cannot parse the expression '" + expression +
+                               "' as a function of t (" + parser_message(e) +
+                               ")."));
       }
     AssertThrow(std::isfinite(value),
-                ExcMessage("Parameter '" + parameter_name + "': the expression '" + expression +
-                           "' is not finite at t = 0 (" + std::to_string(value) + ")."));
+                ExcMessage("Parameter '" + parameter_name +
+                           "': the expression '" + expression +
+                           "' is not finite at t = 0 (" +
+                           std::to_string(value) + ")."));
     return f;
   }
 
@@ -63,22 +68,30 @@ namespace evar
     const Point<3> off_axis(1.7, 2.3, 3.1);
     try
       {
-        f->initialize("x,y,z,t", expression, std::map<std::string, double>(), true);
+        f->initialize("x,y,z,t",
+                      expression,
+                      std::map<std::string, double>(),
+                      true);
         f->vector_value(Point<3>(), v);
         f->vector_value(off_axis, w);
       }
     catch (const std::exception &e)
       {
         AssertThrow(false,
-                    ExcMessage("Parameter '" + parameter_name + "': cannot parse '" + expression + "' as " +
-                               std::to_string(n_components) + " ';'-separated functions of x,y,z,t (" +
+                    ExcMessage("Parameter '" + parameter_name +
+                               "': cannot parse '" + expression + "' as " +
+                               std::to_string(n_components) +
+                               " ';'-separated functions of x,y,z,t (" +
                                parser_message(e) + ")."));
       }
     for (unsigned int c = 0; c < n_components; ++c)
       AssertThrow(std::isfinite(v[c]) || std::isfinite(w[c]),
-                  ExcMessage("Parameter '" + parameter_name + "': component " + std::to_string(c) + " of '" +
-                             expression + "' is not finite at t = 0, neither at x = y = z = 0 (" +
-                             std::to_string(v[c]) + ") nor at (1.7, 2.3, 3.1) (" + std::to_string(w[c]) + ")."));
+                  ExcMessage(
+                    "Parameter '" + parameter_name + "': component " +
+                    std::to_string(c) + " of '" + expression +
+                    "' is not finite at t = 0, neither at x = y = z = 0 (" +
+                    std::to_string(v[c]) + ") nor at (1.7, 2.3, 3.1) (" +
+                    std::to_string(w[c]) + ")."));
     return f;
   }
 
@@ -94,9 +107,11 @@ namespace evar
     check_readable(const std::string &filename)
     {
       std::ifstream in(filename);
-      AssertThrow(in.good(),
-                  ExcMessage("Cannot open the parameter file '" + filename +
-                             "': check the path (relative paths start at the current directory)."));
+      AssertThrow(
+        in.good(),
+        ExcMessage(
+          "Cannot open the parameter file '" + filename +
+          "': check the path (relative paths start at the current directory)."));
     }
   } // namespace
 
@@ -113,16 +128,19 @@ namespace evar
         std::ostringstream msg;
         e.print_info(msg);
         AssertThrow(false,
-                    ExcMessage("Invalid parameter file '" + filename + "':\n" + msg.str() +
-                               "Run with --print-parameters to see every entry, its "
-                               "default and its documentation."));
+                    ExcMessage(
+                      "Invalid parameter file '" + filename + "':\n" +
+                      msg.str() +
+                      "Run with --print-parameters to see every entry, its "
+                      "default and its documentation."));
       }
   }
 
   void
-  parse_parameter_file_partially(const std::string &                            filename,
-                                 const std::function<void(ParameterHandler &)> &declare,
-                                 const std::function<void(ParameterHandler &)> &read)
+  parse_parameter_file_partially(
+    const std::string                             &filename,
+    const std::function<void(ParameterHandler &)> &declare,
+    const std::function<void(ParameterHandler &)> &read)
   {
     check_readable(filename);
     ParameterHandler prm;
@@ -135,7 +153,9 @@ namespace evar
       {
         std::ostringstream msg;
         e.print_info(msg);
-        AssertThrow(false, ExcMessage("Invalid parameter file '" + filename + "':\n" + msg.str()));
+        AssertThrow(false,
+                    ExcMessage("Invalid parameter file '" + filename + "':\n" +
+                               msg.str()));
       }
     read(prm);
   }

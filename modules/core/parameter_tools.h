@@ -16,7 +16,8 @@ namespace evar
    * a message naming the parameter if the expression does not parse.
    */
   std::shared_ptr<FunctionParser<1>>
-  make_time_function(const std::string &expression, const std::string &parameter_name);
+  make_time_function(const std::string &expression,
+                     const std::string &parameter_name);
 
   /**
    * A vector function of (x, y, z, t) from ';'-separated muparser
@@ -44,7 +45,8 @@ namespace evar
    * else to declare, e.g. the body and stage names), skipping everything else.
    */
   void
-  parse_parameter_file_partially(const std::string &                            filename,
-                                 const std::function<void(ParameterHandler &)> &declare,
-                                 const std::function<void(ParameterHandler &)> &read);
+  parse_parameter_file_partially(
+    const std::string                             &filename,
+    const std::function<void(ParameterHandler &)> &declare,
+    const std::function<void(ParameterHandler &)> &read);
 } // namespace evar

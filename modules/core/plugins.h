@@ -66,7 +66,8 @@ namespace evar
      * "stage"). @p Factory is what creates an instance; the default is a
      * function returning a new Interface.
      */
-    template <typename Interface, typename Factory = std::function<std::unique_ptr<Interface>()>>
+    template <typename Interface,
+              typename Factory = std::function<std::unique_ptr<Interface>()>>
     class PluginList
     {
     public:
@@ -80,18 +81,24 @@ namespace evar
 
       /** Register a plugin; throws if @p name is registered already for this kind. */
       static void
-      register_plugin(const std::string &                       name,
-                      const std::string &                       description,
+      register_plugin(const std::string                      &name,
+                      const std::string                      &description,
                       std::function<void(ParameterHandler &)> declare,
-                      Factory                                   create)
+                      Factory                                 create)
       {
-        AssertThrow(!name.empty() && name.find_first_of("|,") == std::string::npos,
-                    ExcMessage("A " + Interface::plugin_kind() + " plugin name must be non-empty and contain "
-                               "neither '|' nor ',': '" + name + "'."));
+        AssertThrow(!name.empty() &&
+                      name.find_first_of("|,") == std::string::npos,
+                    ExcMessage("A " + Interface::plugin_kind() +
+                               " plugin name must be non-empty and contain "
+                               "neither '|' nor ',': '" +
+                               name + "'."));
         AssertThrow(entries().count(name) == 0,
-                    ExcMessage("Two " + Interface::plugin_kind() + " plugins are registered under the name '" +
-                               name + "': plugin names must be unique within their kind."));
-        entries()[name] = Entry{name, description, std::move(declare), std::move(create)};
+                    ExcMessage(
+                      "Two " + Interface::plugin_kind() +
+                      " plugins are registered under the name '" + name +
+                      "': plugin names must be unique within their kind."));
+        entries()[name] =
+          Entry{name, description, std::move(declare), std::move(create)};
       }
 
       /** The entry of @p name; throws naming the registered plugins otherwise. */
@@ -100,8 +107,8 @@ namespace evar
       {
         const auto it = entries().find(name);
         AssertThrow(it != entries().end(),
-                    ExcMessage("Unknown " + Interface::plugin_kind() + " '" + name + "'. Registered: " +
-                               list(", ") + "."));
+                    ExcMessage("Unknown " + Interface::plugin_kind() + " '" +
+                               name + "'. Registered: " + list(", ") + "."));
         return it->second;
       }
 
@@ -141,7 +148,8 @@ namespace evar
         return doc;
       }
 
-      /** Declare each plugin's parameters in a subsection named after the plugin. */
+      /** Declare each plugin's parameters in a subsection named after the
+       * plugin. */
       static void
       declare_parameters_in_subsections(ParameterHandler &prm)
       {
@@ -180,7 +188,8 @@ namespace evar
         return l;
       }
 
-      /** Function-local static: safe against the static initialisation order. */
+      /** Function-local static: safe against the static initialisation order.
+       */
       static std::map<std::string, Entry> &
       entries()
       {
@@ -206,7 +215,8 @@ namespace evar
           }
         catch (const std::exception &e)
           {
-            std::cerr << "evar: plugin registration failed: " << e.what() << std::endl;
+            std::cerr << "evar: plugin registration failed: " << e.what()
+                      << std::endl;
             std::abort();
           }
       }
@@ -217,7 +227,9 @@ namespace evar
     std::function<std::unique_ptr<Interface>()>
     make_factory()
     {
-      return []() -> std::unique_ptr<Interface> { return std::make_unique<Class>(); };
+      return []() -> std::unique_ptr<Interface> {
+        return std::make_unique<Class>();
+      };
     }
   } // namespace plugins
 } // namespace evar
@@ -230,11 +242,13 @@ namespace evar
  * as a plugin of the kind whose registry is @p List, with the default
  * factory. The per-kind macros (EVAR_REGISTER_STAGE, ...) expand to this.
  */
-#define EVAR_REGISTER_PLUGIN(List, Interface, Class, name, description)                          \
-  namespace                                                                                      \
-  {                                                                                              \
-    const ::evar::plugins::RegisterHelper<List> EVAR_PLUGIN_CONCAT(evar_plugin_registration_,   \
-                                                                   __LINE__)(                    \
-      name, description, &Class::declare_parameters,                                             \
-      ::evar::plugins::make_factory<Interface, Class>());                                        \
+#define EVAR_REGISTER_PLUGIN(List, Interface, Class, name, description) \
+  namespace                                                             \
+  {                                                                     \
+    const ::evar::plugins::RegisterHelper<List> EVAR_PLUGIN_CONCAT(     \
+      evar_plugin_registration_,                                        \
+      __LINE__)(name,                                                   \
+                description,                                            \
+                &Class::declare_parameters,                             \
+                ::evar::plugins::make_factory<Interface, Class>());     \
   }

@@ -24,10 +24,12 @@ namespace evar
     }
 
     std::string
-    expected_columns(const unsigned int min_values, const unsigned int max_values)
+    expected_columns(const unsigned int min_values,
+                     const unsigned int max_values)
     {
       return "x,y,z followed by " + std::to_string(min_values) +
-             (max_values > min_values ? "-" + std::to_string(max_values) : "") + " value(s)";
+             (max_values > min_values ? "-" + std::to_string(max_values) : "") +
+             " value(s)";
     }
 
     /**
@@ -39,10 +41,11 @@ namespace evar
     {
       std::vector<std::string> fields;
       std::string              current;
-      bool                     field_since_separator = true; // nothing to complain about at the start
-      bool                     at_start              = true;
-      char                     last_separator        = 0;
-      const auto               finish_field          = [&]() {
+      bool                     field_since_separator =
+        true; // nothing to complain about at the start
+      bool       at_start       = true;
+      char       last_separator = 0;
+      const auto finish_field   = [&]() {
         if (!current.empty())
           {
             fields.push_back(current);
@@ -52,14 +55,17 @@ namespace evar
           }
       };
       for (const char c : line)
-        if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f')
+        if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' ||
+            c == '\f')
           finish_field();
         else if (c == ',' || c == ';')
           {
             finish_field();
-            AssertThrow(field_since_separator && !at_start,
-                        ExcMessage(where + ": empty field before '" + std::string(1, c) +
-                                   "' (two separators in a row or a separator at the start)."));
+            AssertThrow(
+              field_since_separator && !at_start,
+              ExcMessage(
+                where + ": empty field before '" + std::string(1, c) +
+                "' (two separators in a row or a separator at the start)."));
             field_since_separator = false;
             last_separator        = c;
           }
@@ -67,7 +73,8 @@ namespace evar
           current += c;
       finish_field();
       AssertThrow(field_since_separator,
-                  ExcMessage(where + ": trailing " + (last_separator == ',' ? "comma" : "semicolon") +
+                  ExcMessage(where + ": trailing " +
+                             (last_separator == ',' ? "comma" : "semicolon") +
                              " (empty last column)."));
       return fields;
     }
@@ -80,18 +87,24 @@ namespace evar
   }
 
   PointCsv
-  read_point_csv(const std::string &filename, const unsigned int min_values, const unsigned int max_values)
+  read_point_csv(const std::string &filename,
+                 const unsigned int min_values,
+                 const unsigned int max_values)
   {
     std::ifstream in(filename);
-    AssertThrow(in,
-                ExcMessage("Cannot open the CSV file '" + filename + "': it is missing or cannot be "
-                           "opened for reading (" + std::strerror(errno) +
-                           "). Check the file name in the parameter file (relative names are "
-                           "relative to the working directory)."));
+    AssertThrow(
+      in,
+      ExcMessage(
+        "Cannot open the CSV file '" + filename +
+        "': it is missing or cannot be "
+        "opened for reading (" +
+        std::strerror(errno) +
+        "). Check the file name in the parameter file (relative names are "
+        "relative to the working directory)."));
     PointCsv     out;
     std::string  line;
     unsigned int line_no = 0, n_columns = 0, first_data_line = 0;
-    bool         first   = true;
+    bool         first = true;
     while (std::getline(in, line))
       {
         ++line_no;
@@ -112,10 +125,15 @@ namespace evar
         first = false;
         for (unsigned int i = 0; i < fields.size(); ++i)
           AssertThrow(parse_number(fields[i], row[i]) && std::isfinite(row[i]),
-                      ExcMessage(where + ": '" + fields[i] + "' is not a number (finite numbers " +
-                                 "only). Expected " + expected_columns(min_values, max_values) + "."));
-        AssertThrow(row.size() >= 3 + min_values && row.size() <= 3 + max_values,
-                    ExcMessage(where + ": " + std::to_string(row.size()) + " columns, expected " +
+                      ExcMessage(where + ": '" + fields[i] +
+                                 "' is not a number (finite numbers " +
+                                 "only). Expected " +
+                                 expected_columns(min_values, max_values) +
+                                 "."));
+        AssertThrow(row.size() >= 3 + min_values &&
+                      row.size() <= 3 + max_values,
+                    ExcMessage(where + ": " + std::to_string(row.size()) +
+                               " columns, expected " +
                                expected_columns(min_values, max_values) + "."));
         if (n_columns == 0)
           {
@@ -124,8 +142,9 @@ namespace evar
           }
         AssertThrow(row.size() == n_columns,
                     ExcMessage(where + ": " + std::to_string(row.size()) +
-                               " columns, but the first data line (line " + std::to_string(first_data_line) +
-                               ") has " + std::to_string(n_columns) + "."));
+                               " columns, but the first data line (line " +
+                               std::to_string(first_data_line) + ") has " +
+                               std::to_string(n_columns) + "."));
         out.points.emplace_back(row[0], row[1], row[2]);
         out.values.emplace_back(row.begin() + 3, row.end());
         out.line_numbers.push_back(line_no);

@@ -12,9 +12,11 @@ namespace evar
   /** Points with values read from a CSV file, see read_point_csv(). */
   struct PointCsv
   {
-    std::vector<Point<3>>            points;
-    std::vector<std::vector<double>> values;       ///< values[i]: the columns after x,y,z of point i
-    std::vector<unsigned int>        line_numbers; ///< line_numbers[i]: the file line of point i (from 1)
+    std::vector<Point<3>> points;
+    std::vector<std::vector<double>>
+      values; ///< values[i]: the columns after x,y,z of point i
+    std::vector<unsigned int>
+      line_numbers; ///< line_numbers[i]: the file line of point i (from 1)
   };
 
   /**
@@ -36,9 +38,12 @@ namespace evar
    * there is one.
    */
   PointCsv
-  read_point_csv(const std::string &filename, const unsigned int min_values, const unsigned int max_values);
+  read_point_csv(const std::string &filename,
+                 const unsigned int min_values,
+                 const unsigned int max_values);
 
-  /** The prefix "CSV file '<filename>', line <line>" of read_point_csv()'s messages, for callers' checks. */
+  /** The prefix "CSV file '<filename>', line <line>" of read_point_csv()'s
+   * messages, for callers' checks. */
   std::string
   csv_location(const std::string &filename, const unsigned int line);
 } // namespace evar

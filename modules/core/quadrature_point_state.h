@@ -18,7 +18,8 @@ namespace evar
   struct QuadraturePointState
   {
     /** Prestress deformation gradient F_p; identity where unused. */
-    Tensor<2, dim> prestress_deformation_gradient = unit_symmetric_tensor<dim>();
+    Tensor<2, dim> prestress_deformation_gradient =
+      unit_symmetric_tensor<dim>();
 
     /** Material fields (fibres, blend weight, ILT depth, Hounsfield). */
     MaterialPointFields<dim> fields;

@@ -32,7 +32,8 @@ namespace evar
       return e / e.norm();
     }
 
-    /** Solve the symmetric 3x3 system A x = b (A from its entries 00, 01, 02, 11, 12, 22). */
+    /** Solve the symmetric 3x3 system A x = b (A from its entries 00, 01, 02,
+     * 11, 12, 22). */
     Tensor<1, 3>
     solve3(const double *a, const Tensor<1, 3> &b, bool &ok)
     {
@@ -40,12 +41,14 @@ namespace evar
       A[0][0] = a[0];
       A[0][1] = A[1][0] = a[1];
       A[0][2] = A[2][0] = a[2];
-      A[1][1] = a[3];
+      A[1][1]           = a[3];
       A[1][2] = A[2][1] = a[4];
-      A[2][2] = a[5];
-      const double det   = determinant(A);
-      const double scale = std::max({std::abs(a[0]), std::abs(a[3]), std::abs(a[5])});
-      ok                 = std::isfinite(det) && std::abs(det) > 1e-300 && std::abs(det) > 1e-14 * std::pow(scale, 3);
+      A[2][2]           = a[5];
+      const double det  = determinant(A);
+      const double scale =
+        std::max({std::abs(a[0]), std::abs(a[3]), std::abs(a[5])});
+      ok = std::isfinite(det) && std::abs(det) > 1e-300 &&
+           std::abs(det) > 1e-14 * std::pow(scale, 3);
       if (!ok)
         return Tensor<1, 3>();
       return invert(A) * b;
@@ -54,8 +57,8 @@ namespace evar
 
   std::vector<RingFit>
   fit_rings(const std::vector<std::vector<Point<3>>> &local_points,
-            const std::vector<Tensor<1, 3>> &          normals,
-            const MPI_Comm                             comm)
+            const std::vector<Tensor<1, 3>>          &normals,
+            const MPI_Comm                            comm)
   {
     const unsigned int n_rings = local_points.size();
     AssertThrow(normals.empty() || normals.size() == n_rings,
@@ -74,7 +77,8 @@ namespace evar
     buffer = summed(buffer, comm);
     for (unsigned int k = 0; k < n_rings; ++k)
       {
-        fits[k].n_points = static_cast<unsigned int>(std::lround(buffer[4 * k]));
+        fits[k].n_points =
+          static_cast<unsigned int>(std::lround(buffer[4 * k]));
         if (fits[k].n_points > 0)
           for (unsigned int d = 0; d < 3; ++d)
             fits[k].centroid[d] = buffer[4 * k + 1 + d] / buffer[4 * k];
@@ -105,7 +109,8 @@ namespace evar
             for (unsigned int a = 0; a < 3; ++a)
               for (unsigned int b = a; b < 3; ++b)
                 C[a][b] = buffer[6 * k + i++];
-            n = (fits[k].n_points >= 3) ? eigenvectors(C)[2].second : Tensor<1, 3>({0., 0., 1.});
+            n = (fits[k].n_points >= 3) ? eigenvectors(C)[2].second :
+                                          Tensor<1, 3>({0., 0., 1.});
           }
         fits[k].normal = n;
         e1[k]          = orthogonal_unit(n);
@@ -123,7 +128,7 @@ namespace evar
         {
           const auto   uv = in_plane(k, p);
           const double u = uv[0], v = uv[1], w = u * u + v * v;
-          double *     s = &buffer[9 * k];
+          double      *s = &buffer[9 * k];
           s[0] += u * u;
           s[1] += u * v;
           s[2] += u;
@@ -135,18 +140,20 @@ namespace evar
           s[8] += w;
         }
     buffer = summed(buffer, comm);
-    std::vector<std::array<double, 3>> circle(n_rings, {{0., 0., 0.}}); // a, b, R in the plane
-    std::vector<bool>                  fitted(n_rings, false);
+    std::vector<std::array<double, 3>> circle(
+      n_rings, {{0., 0., 0.}}); // a, b, R in the plane
+    std::vector<bool> fitted(n_rings, false);
     for (unsigned int k = 0; k < n_rings; ++k)
       {
         if (fits[k].n_points < 3)
           continue;
-        const double *s = &buffer[9 * k];
+        const double *s  = &buffer[9 * k];
         bool          ok = false;
-        const auto    x = solve3(s, Tensor<1, 3>({-s[6], -s[7], -s[8]}), ok);
+        const auto    x  = solve3(s, Tensor<1, 3>({-s[6], -s[7], -s[8]}), ok);
         if (!ok)
           continue;
-        const double a = -0.5 * x[0], b = -0.5 * x[1], R2 = a * a + b * b - x[2];
+        const double a = -0.5 * x[0], b = -0.5 * x[1],
+                     R2 = a * a + b * b - x[2];
         if (!(R2 > 0.))
           continue;
         circle[k] = {{a, b, std::sqrt(R2)}};
@@ -163,12 +170,14 @@ namespace evar
             for (const auto &p : local_points[k])
               {
                 const auto   uv = in_plane(k, p);
-                const double du = uv[0] - circle[k][0], dv = uv[1] - circle[k][1];
-                const double r = std::sqrt(du * du + dv * dv);
+                const double du = uv[0] - circle[k][0],
+                             dv = uv[1] - circle[k][1];
+                const double r  = std::sqrt(du * du + dv * dv);
                 if (r == 0.)
                   continue;
-                const double J[3] = {-du / r, -dv / r, -1.}, f = r - circle[k][2];
-                double *     s    = &buffer[9 * k];
+                const double J[3] = {-du / r, -dv / r, -1.},
+                             f    = r - circle[k][2];
+                double *s         = &buffer[9 * k];
                 s[0] += J[0] * J[0];
                 s[1] += J[0] * J[1];
                 s[2] += J[0] * J[2];
@@ -186,7 +195,8 @@ namespace evar
             {
               const double *s  = &buffer[9 * k];
               bool          ok = false;
-              const auto    dx = solve3(s, Tensor<1, 3>({-s[6], -s[7], -s[8]}), ok);
+              const auto    dx =
+                solve3(s, Tensor<1, 3>({-s[6], -s[7], -s[8]}), ok);
               if (!ok)
                 continue;
               for (unsigned int i = 0; i < 3; ++i)
@@ -198,8 +208,8 @@ namespace evar
       }
 
     // The measures of every ring.
-    std::vector<double> sums(n_rings, 0.), mins(n_rings, std::numeric_limits<double>::max()),
-      maxs(3 * n_rings, 0.);
+    std::vector<double> sums(n_rings, 0.),
+      mins(n_rings, std::numeric_limits<double>::max()), maxs(3 * n_rings, 0.);
     for (unsigned int k = 0; k < n_rings; ++k)
       for (const auto &p : local_points[k])
         {
@@ -207,10 +217,13 @@ namespace evar
           const double du = uv[0] - circle[k][0], dv = uv[1] - circle[k][1];
           const double r = std::sqrt(du * du + dv * dv);
           sums[k] += r;
-          mins[k]          = std::min(mins[k], r);
-          maxs[3 * k]      = std::max(maxs[3 * k], r);
-          maxs[3 * k + 1]  = std::max(maxs[3 * k + 1], std::abs(r - circle[k][2]));
-          maxs[3 * k + 2]  = std::max(maxs[3 * k + 2], std::abs((p - fits[k].centroid) * fits[k].normal));
+          mins[k]     = std::min(mins[k], r);
+          maxs[3 * k] = std::max(maxs[3 * k], r);
+          maxs[3 * k + 1] =
+            std::max(maxs[3 * k + 1], std::abs(r - circle[k][2]));
+          maxs[3 * k + 2] =
+            std::max(maxs[3 * k + 2],
+                     std::abs((p - fits[k].centroid) * fits[k].normal));
         }
     sums = summed(sums, comm);
     std::vector<double> global_mins(n_rings), global_maxs(3 * n_rings);
@@ -221,14 +234,15 @@ namespace evar
         RingFit &f = fits[k];
         if (f.n_points == 0)
           continue;
-        f.centre      = f.centroid + circle[k][0] * e1[k] + circle[k][1] * e2[k];
+        f.centre = f.centroid + circle[k][0] * e1[k] + circle[k][1] * e2[k];
         f.mean_radius = sums[k] / f.n_points;
         f.radius      = fitted[k] ? circle[k][2] : f.mean_radius;
         f.min_radius  = global_mins[k];
         f.max_radius  = global_maxs[3 * k];
         // Without a fitted circle the deviation is from the mean distance.
-        f.max_deviation    = fitted[k] ? global_maxs[3 * k + 1] : std::max(f.max_radius - f.mean_radius,
-                                                                            f.mean_radius - f.min_radius);
+        f.max_deviation    = fitted[k] ? global_maxs[3 * k + 1] :
+                                         std::max(f.max_radius - f.mean_radius,
+                                               f.mean_radius - f.min_radius);
         f.max_out_of_plane = global_maxs[3 * k + 2];
       }
     return fits;

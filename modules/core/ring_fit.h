@@ -47,7 +47,8 @@ namespace evar
     {
       return 2. * mean_radius;
     }
-    /** Ovality (d_max - d_min) / d_mean with d = 2 r_i: 0 for a circle, 2(a-b)/d_mean for an ellipse. */
+    /** Ovality (d_max - d_min) / d_mean with d = 2 r_i: 0 for a circle,
+     * 2(a-b)/d_mean for an ellipse. */
     double
     ovality() const
     {
@@ -68,6 +69,6 @@ namespace evar
    */
   std::vector<RingFit>
   fit_rings(const std::vector<std::vector<Point<3>>> &local_points,
-            const std::vector<Tensor<1, 3>> &          normals,
-            const MPI_Comm                             comm);
+            const std::vector<Tensor<1, 3>>          &normals,
+            const MPI_Comm                            comm);
 } // namespace evar

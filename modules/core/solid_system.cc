@@ -1,8 +1,11 @@
 #include <deal.II/base/mpi.h>
+
 #include <deal.II/dofs/dof_tools.h>
+
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
+
 #include <deal.II/lac/sparsity_tools.h>
 
 #include <modules/core/checkpoint.h>
@@ -11,7 +14,6 @@
 #include <algorithm>
 #include <iostream>
 #include <sstream>
-
 #include <unordered_map>
 #include <utility>
 
@@ -19,7 +21,8 @@ namespace evar
 {
   namespace
   {
-    /** The additional information of a deal.II exception (no file, line or stack), else what(). */
+    /** The additional information of a deal.II exception (no file, line or
+     * stack), else what(). */
     std::string
     short_message(const std::exception &e)
     {
@@ -50,7 +53,8 @@ namespace evar
   SolidSystem<dim>::add_body(Body<dim> b)
   {
     AssertThrow(bodies.count(b.id) == 0,
-                ExcMessage("Two bodies have material id " + std::to_string(b.id) + "."));
+                ExcMessage("Two bodies have material id " +
+                           std::to_string(b.id) + "."));
     bodies.emplace(b.id, std::move(b));
   }
 
@@ -59,9 +63,11 @@ namespace evar
   SolidSystem<dim>::body(const types::material_id id) const
   {
     const auto it = bodies.find(id);
-    AssertThrow(it != bodies.end(),
-                ExcMessage("The mesh has cells with material id " + std::to_string(id) +
-                           " but no body declares that id ('Material id' in a 'Body' subsection)."));
+    AssertThrow(
+      it != bodies.end(),
+      ExcMessage(
+        "The mesh has cells with material id " + std::to_string(id) +
+        " but no body declares that id ('Material id' in a 'Body' subsection)."));
     return it->second;
   }
 
@@ -81,11 +87,18 @@ namespace evar
     locally_owned_dofs = dof_handler.locally_owned_dofs();
     DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant_dofs);
 
-    solution.reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
-    reference_shift.reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
-    prestress_displacement.reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
-    mapping = std::make_unique<MappingQEulerian<dim, TrilinosWrappers::MPI::Vector>>(
-      fe.degree, dof_handler, reference_shift);
+    solution.reinit(locally_owned_dofs,
+                    locally_relevant_dofs,
+                    mpi_communicator);
+    reference_shift.reinit(locally_owned_dofs,
+                           locally_relevant_dofs,
+                           mpi_communicator);
+    prestress_displacement.reinit(locally_owned_dofs,
+                                  locally_relevant_dofs,
+                                  mpi_communicator);
+    mapping =
+      std::make_unique<MappingQEulerian<dim, TrilinosWrappers::MPI::Vector>>(
+        fe.degree, dof_handler, reference_shift);
 
     for (auto &b : bodies)
       b.second.kernel->initialize(*mapping, fe, quadrature);
@@ -115,10 +128,16 @@ namespace evar
     // The pattern does not depend on which dofs are constrained (deployment
     // releases constraints step by step); rows of other ranks' dofs that
     // this rank touches are writable (couplings across partitions).
-    TrilinosWrappers::SparsityPattern sp(locally_owned_dofs, locally_owned_dofs, coupled_dofs,
+    TrilinosWrappers::SparsityPattern sp(locally_owned_dofs,
+                                         locally_owned_dofs,
+                                         coupled_dofs,
                                          mpi_communicator);
-    DoFTools::make_sparsity_pattern(dof_handler, sp, AffineConstraints<double>(), true,
-                                    Utilities::MPI::this_mpi_process(mpi_communicator));
+    DoFTools::make_sparsity_pattern(dof_handler,
+                                    sp,
+                                    AffineConstraints<double>(),
+                                    true,
+                                    Utilities::MPI::this_mpi_process(
+                                      mpi_communicator));
     for (const auto &c : couplings)
       if (c->active)
         c->add_sparsity_entries(*this, sp);
@@ -149,7 +168,8 @@ namespace evar
 
   template <int dim>
   void
-  SolidSystem<dim>::set_coupling_active(const std::string &name, const bool active)
+  SolidSystem<dim>::set_coupling_active(const std::string &name,
+                                        const bool         active)
   {
     Coupling<dim> *coupling = nullptr;
     std::string    names;
@@ -160,8 +180,9 @@ namespace evar
           coupling = c.get();
       }
     AssertThrow(coupling != nullptr,
-                ExcMessage("There is no coupling '" + name + "'; the couplings are: " +
-                           (names.empty() ? std::string("none") : names) + "."));
+                ExcMessage(
+                  "There is no coupling '" + name + "'; the couplings are: " +
+                  (names.empty() ? std::string("none") : names) + "."));
     if (coupling->active == active)
       return;
     coupling->active = active;
@@ -184,7 +205,8 @@ namespace evar
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
         for (const auto &state : quadrature_point_states.get_data(cell))
-          s.prestress_deformation_gradients.push_back(state->prestress_deformation_gradient);
+          s.prestress_deformation_gradients.push_back(
+            state->prestress_deformation_gradient);
     s.kernel_states = kernel_states();
     for (const auto &c : couplings)
       s.coupling_states.push_back(c->save_state());
@@ -203,7 +225,8 @@ namespace evar
 
   template <int dim>
   void
-  SolidSystem<dim>::restore_kernel_states(const std::map<types::material_id, std::any> &states)
+  SolidSystem<dim>::restore_kernel_states(
+    const std::map<types::material_id, std::any> &states)
   {
     for (auto &b : bodies)
       b.second.kernel->restore_state(states.at(b.first));
@@ -216,11 +239,12 @@ namespace evar
     solution               = s.solution;
     reference_shift        = s.reference_shift;
     prestress_displacement = s.prestress_displacement;
-    std::size_t k = 0;
+    std::size_t k          = 0;
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
         for (const auto &state : quadrature_point_states.get_data(cell))
-          state->prestress_deformation_gradient = s.prestress_deformation_gradients.at(k++);
+          state->prestress_deformation_gradient =
+            s.prestress_deformation_gradients.at(k++);
     restore_kernel_states(s.kernel_states);
     for (unsigned int i = 0; i < couplings.size(); ++i)
       couplings[i]->restore_state(s.coupling_states.at(i));
@@ -270,24 +294,31 @@ namespace evar
       if (cell->is_locally_owned())
         {
           const auto it = F_p.find(cell->id());
-          AssertThrow(it != F_p.end(), ExcMessage("The checkpoint has no quadrature-point state of cell " +
-                                                  cell->id().to_string() + "."));
+          AssertThrow(
+            it != F_p.end(),
+            ExcMessage("The checkpoint has no quadrature-point state of cell " +
+                       cell->id().to_string() + "."));
           const auto states = quadrature_point_states.get_data(cell);
           AssertThrow(it->second.size() == states.size(),
-                      ExcMessage("The checkpoint has another quadrature rule."));
+                      ExcMessage(
+                        "The checkpoint has another quadrature rule."));
           for (unsigned int q = 0; q < states.size(); ++q)
             states[q]->prestress_deformation_gradient = it->second[q];
         }
-    AssertThrow(in.read<unsigned int>() == bodies.size(), ExcMessage("The checkpoint has other bodies."));
+    AssertThrow(in.read<unsigned int>() == bodies.size(),
+                ExcMessage("The checkpoint has other bodies."));
     for (auto &b : bodies)
       {
-        AssertThrow(in.read<unsigned int>() == b.first, ExcMessage("The checkpoint has other bodies."));
+        AssertThrow(in.read<unsigned int>() == b.first,
+                    ExcMessage("The checkpoint has other bodies."));
         b.second.kernel->load_checkpoint(in);
       }
-    AssertThrow(in.read<unsigned int>() == couplings.size(), ExcMessage("The checkpoint has other couplings."));
+    AssertThrow(in.read<unsigned int>() == couplings.size(),
+                ExcMessage("The checkpoint has other couplings."));
     for (auto &c : couplings)
       {
-        AssertThrow(in.read<std::string>() == c->name, ExcMessage("The checkpoint has other couplings."));
+        AssertThrow(in.read<std::string>() == c->name,
+                    ExcMessage("The checkpoint has other couplings."));
         in.read(c->active);
         c->load_checkpoint(in);
       }
@@ -304,10 +335,13 @@ namespace evar
     nodes.clear();
     const FiniteElement<dim> &base = fe.base_element(0);
     const Quadrature<dim>     support(base.get_unit_support_points());
-    const MappingQ1<dim> mesh_mapping;
-    FEValues<dim>        fe_values(mesh_mapping, fe, support, update_quadrature_points);
+    const MappingQ1<dim>      mesh_mapping;
+    FEValues<dim>             fe_values(mesh_mapping,
+                            fe,
+                            support,
+                            update_quadrature_points);
     std::unordered_map<types::global_dof_index, unsigned int> node_of_dof;
-    std::vector<types::global_dof_index>                     dofs(fe.dofs_per_cell);
+    std::vector<types::global_dof_index> dofs(fe.dofs_per_cell);
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (!cell->is_artificial())
         {
@@ -316,7 +350,7 @@ namespace evar
           std::vector<Node<dim>> cell_nodes(base.dofs_per_cell);
           for (unsigned int i = 0; i < fe.dofs_per_cell; ++i)
             {
-              const auto ci                       = fe.system_to_component_index(i);
+              const auto ci = fe.system_to_component_index(i);
               cell_nodes[ci.second].dofs[ci.first] = dofs[i];
             }
           for (unsigned int k = 0; k < base.dofs_per_cell; ++k)
@@ -324,9 +358,9 @@ namespace evar
               Node<dim> &n = cell_nodes[k];
               if (node_of_dof.count(n.dofs[0]))
                 continue;
-              n.mesh_position = fe_values.quadrature_point(k);
-              n.body          = cell->material_id();
-              n.owned         = locally_owned_dofs.is_element(n.dofs[0]);
+              n.mesh_position        = fe_values.quadrature_point(k);
+              n.body                 = cell->material_id();
+              n.owned                = locally_owned_dofs.is_element(n.dofs[0]);
               node_of_dof[n.dofs[0]] = nodes.size();
               nodes.push_back(n);
             }
@@ -356,21 +390,24 @@ namespace evar
   template <int dim>
   void
   SolidSystem<dim>::relabel_boundary_faces(
-    const std::function<types::boundary_id(const typename DoFHandler<dim>::active_cell_iterator &,
-                                           const unsigned int,
-                                           const types::boundary_id)> &new_id)
+    const std::function<
+      types::boundary_id(const typename DoFHandler<dim>::active_cell_iterator &,
+                         const unsigned int,
+                         const types::boundary_id)> &new_id)
   {
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (!cell->is_artificial())
         for (const auto f : cell->face_indices())
           if (cell->face(f)->at_boundary())
-            cell->face(f)->set_boundary_id(new_id(cell, f, cell->face(f)->boundary_id()));
+            cell->face(f)->set_boundary_id(
+              new_id(cell, f, cell->face(f)->boundary_id()));
   }
 
   template <int dim>
   Point<dim>
-  SolidSystem<dim>::current_face_centre(const typename DoFHandler<dim>::active_cell_iterator &cell,
-                                        const unsigned int                                    f) const
+  SolidSystem<dim>::current_face_centre(
+    const typename DoFHandler<dim>::active_cell_iterator &cell,
+    const unsigned int                                    f) const
   {
     const auto face = cell->face(f);
     Point<dim> c;
@@ -378,7 +415,8 @@ namespace evar
       for (unsigned int d = 0; d < dim; ++d)
         {
           const auto dof = face->vertex_dof_index(v, d);
-          c[d] += (face->vertex(v)[d] + reference_shift[dof] + solution[dof]) / face->n_vertices();
+          c[d] += (face->vertex(v)[d] + reference_shift[dof] + solution[dof]) /
+                  face->n_vertices();
         }
     return c;
   }
@@ -409,7 +447,7 @@ namespace evar
   template <int dim>
   bool
   SolidSystem<dim>::assemble(const std::vector<BoundaryLoad> &loads,
-                             const std::vector<double> &      load_values,
+                             const std::vector<double>       &load_values,
                              const AffineConstraints<double> &constraints,
                              const AffineConstraints<double> &zero_constraints,
                              const bool                       assemble_matrix)
@@ -421,10 +459,12 @@ namespace evar
     // collectives the others go on to (the matrix compress, the timers): a
     // hang. Its message is printed with the rank, the iterate counts as
     // unusable on every rank (the step is halved or cut back).
-    bool coupling_failed = false;
-    const auto report_coupling_failure = [&](const std::string &c, const std::exception &e) {
-      std::cerr << "  coupling '" << c << "' failed on rank " << Utilities::MPI::this_mpi_process(mpi_communicator)
-                << ": " << short_message(e) << std::endl;
+    bool       coupling_failed         = false;
+    const auto report_coupling_failure = [&](const std::string    &c,
+                                             const std::exception &e) {
+      std::cerr << "  coupling '" << c << "' failed on rank "
+                << Utilities::MPI::this_mpi_process(mpi_communicator) << ": "
+                << short_message(e) << std::endl;
       coupling_failed = true;
     };
     bool pattern_changed = false;
@@ -441,16 +481,19 @@ namespace evar
     if (Utilities::MPI::logical_or(pattern_changed, mpi_communicator))
       rebuild_pattern();
 
-    system_rhs = 0.;
-    residual   = 0.;
+    system_rhs                    = 0.;
+    residual                      = 0.;
     double element_forces_squared = 0.;
 
-    const unsigned int                   n = fe.dofs_per_cell;
-    FullMatrix<double>                   cell_matrix(n, n);
-    Vector<double>                       cell_residual(n), cell_rhs(n), local_u(n), local_spring_u(n);
+    const unsigned int n = fe.dofs_per_cell;
+    FullMatrix<double> cell_matrix(n, n);
+    Vector<double> cell_residual(n), cell_rhs(n), local_u(n), local_spring_u(n);
     std::vector<types::global_dof_index> dofs(n);
-    FEFaceValues<dim> fe_face_values(*mapping, fe, face_quadrature,
-                                     update_values | update_gradients | update_normal_vectors |
+    FEFaceValues<dim>                    fe_face_values(*mapping,
+                                     fe,
+                                     face_quadrature,
+                                     update_values | update_gradients |
+                                       update_normal_vectors |
                                        update_JxW_values);
 
     AssertThrow(load_values.size() == loads.size(), ExcInternalError());
@@ -464,9 +507,10 @@ namespace evar
           cell_residual = 0.;
           cell->get_dof_indices(dofs);
           cell->get_dof_values(solution, local_u);
-          const auto states = std::as_const(quadrature_point_states).get_data(cell);
+          const auto states =
+            std::as_const(quadrature_point_states).get_data(cell);
 
-          Body<dim> &b = bodies.at(cell->material_id());
+          Body<dim>       &b = bodies.at(cell->material_id());
           CellContext<dim> ctx;
           ctx.cell               = cell;
           ctx.local_displacement = &local_u;
@@ -480,14 +524,18 @@ namespace evar
           bool cell_ok = false;
           try
             {
-              cell_ok = b.kernel->assemble(ctx, assemble_matrix ? &cell_matrix : nullptr, cell_residual);
+              cell_ok =
+                b.kernel->assemble(ctx,
+                                   assemble_matrix ? &cell_matrix : nullptr,
+                                   cell_residual);
             }
           catch (const std::exception &e)
             {
               if (!kernel_failed)
-                std::cerr << "  element of body '" << b.name << "' failed on rank "
-                          << Utilities::MPI::this_mpi_process(mpi_communicator) << ": " << short_message(e)
-                          << std::endl;
+                std::cerr << "  element of body '" << b.name
+                          << "' failed on rank "
+                          << Utilities::MPI::this_mpi_process(mpi_communicator)
+                          << ": " << short_message(e) << std::endl;
               kernel_failed = true;
               ok            = false;
               continue;
@@ -508,39 +556,54 @@ namespace evar
                   {
                     fe_face_values.reinit(cell, f);
                     if (loads[l].type == BoundaryLoad::Type::follower_pressure)
-                      assemble_follower_pressure(fe_face_values, local_u, load_values[l],
-                                                 assemble_matrix ? &cell_matrix : nullptr,
+                      assemble_follower_pressure(fe_face_values,
+                                                 local_u,
+                                                 load_values[l],
+                                                 assemble_matrix ?
+                                                   &cell_matrix :
+                                                   nullptr,
                                                  cell_residual);
                     else if (loads[l].type == BoundaryLoad::Type::robin_spring)
                       {
-                        cell->get_dof_values(prestress_displacement, local_spring_u);
+                        cell->get_dof_values(prestress_displacement,
+                                             local_spring_u);
                         local_spring_u += local_u;
-                        assemble_robin_spring(fe_face_values, local_spring_u, load_values[l],
-                                            assemble_matrix ? &cell_matrix : nullptr,
-                                            cell_residual);
+                        assemble_robin_spring(fe_face_values,
+                                              local_spring_u,
+                                              load_values[l],
+                                              assemble_matrix ? &cell_matrix :
+                                                                nullptr,
+                                              cell_residual);
                       }
                     else
                       assemble_dead_traction(fe_face_values,
-                                             Tensor<1, dim>(load_values[l] * loads[l].direction),
+                                             Tensor<1, dim>(load_values[l] *
+                                                            loads[l].direction),
                                              cell_residual);
                   }
 
           for (unsigned int i = 0; i < n; ++i)
             cell_rhs[i] = -cell_residual[i];
           if (assemble_matrix)
-            constraints.distribute_local_to_global(cell_matrix, cell_rhs, dofs, system_matrix,
-                                                   system_rhs);
+            constraints.distribute_local_to_global(
+              cell_matrix, cell_rhs, dofs, system_matrix, system_rhs);
           else
             constraints.distribute_local_to_global(cell_rhs, dofs, system_rhs);
-          zero_constraints.distribute_local_to_global(cell_residual, dofs, residual);
+          zero_constraints.distribute_local_to_global(cell_residual,
+                                                      dofs,
+                                                      residual);
         }
 
     for (const auto &c : couplings)
       if (c->active && !coupling_failed)
         try
           {
-            if (!c->assemble(*this, constraints, zero_constraints, assemble_matrix ? &system_matrix : nullptr,
-                             system_rhs, residual))
+            if (!c->assemble(*this,
+                             constraints,
+                             zero_constraints,
+                             assemble_matrix ? &system_matrix : nullptr,
+                             system_rhs,
+                             residual))
               ok = false;
           }
         catch (const std::exception &e)
@@ -552,13 +615,17 @@ namespace evar
 
     // Dead nodal forces (a stage's ramped-down reactions): R -= f at free rows.
     for (const auto &f : nodal_forces)
-      if (locally_owned_dofs.is_element(f.first) && !zero_constraints.is_constrained(f.first))
+      if (locally_owned_dofs.is_element(f.first) &&
+          !zero_constraints.is_constrained(f.first))
         {
-          residual.add(std::vector<types::global_dof_index>{f.first}, std::vector<double>{-f.second});
-          system_rhs.add(std::vector<types::global_dof_index>{f.first}, std::vector<double>{f.second});
+          residual.add(std::vector<types::global_dof_index>{f.first},
+                       std::vector<double>{-f.second});
+          system_rhs.add(std::vector<types::global_dof_index>{f.first},
+                         std::vector<double>{f.second});
         }
 
-    // Automatic stabilisation: f_s = m (u - u_0) at free rows, m on the diagonal.
+    // Automatic stabilisation: f_s = m (u - u_0) at free rows, m on the
+    // diagonal.
     double stab_f2 = 0., stab_work = 0.;
     if (stabilisation)
       {
@@ -586,9 +653,11 @@ namespace evar
       system_matrix.compress(VectorOperation::add);
     system_rhs.compress(VectorOperation::add);
     residual.compress(VectorOperation::add);
-    internal_force_norm_ = std::sqrt(Utilities::MPI::sum(element_forces_squared, mpi_communicator));
-    stabilisation_force_norm_ = std::sqrt(Utilities::MPI::sum(stab_f2, mpi_communicator));
-    stabilisation_work_       = Utilities::MPI::sum(stab_work, mpi_communicator);
+    internal_force_norm_ =
+      std::sqrt(Utilities::MPI::sum(element_forces_squared, mpi_communicator));
+    stabilisation_force_norm_ =
+      std::sqrt(Utilities::MPI::sum(stab_f2, mpi_communicator));
+    stabilisation_work_ = Utilities::MPI::sum(stab_work, mpi_communicator);
     const bool all_ok = Utilities::MPI::min(ok ? 1 : 0, mpi_communicator) == 1;
     if (!all_ok)
       {
@@ -607,11 +676,18 @@ namespace evar
 
   template <int dim>
   TrilinosWrappers::MPI::Vector
-  SolidSystem<dim>::lumped_volume(const std::set<types::material_id> &body_ids) const
+  SolidSystem<dim>::lumped_volume(
+    const std::set<types::material_id> &body_ids) const
   {
     TrilinosWrappers::MPI::Vector sum;
-    sum.reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator, true);
-    FEValues<dim>                 fe_values(*mapping, fe, quadrature, update_values | update_JxW_values);
+    sum.reinit(locally_owned_dofs,
+               locally_relevant_dofs,
+               mpi_communicator,
+               true);
+    FEValues<dim>                        fe_values(*mapping,
+                            fe,
+                            quadrature,
+                            update_values | update_JxW_values);
     std::vector<types::global_dof_index> dofs(fe.dofs_per_cell);
     std::vector<double>                  local(fe.dofs_per_cell);
     for (const auto &cell : dof_handler.active_cell_iterators())
@@ -624,7 +700,8 @@ namespace evar
               const unsigned int c = fe.system_to_component_index(i).first;
               local[i]             = 0.;
               for (unsigned int q = 0; q < quadrature.size(); ++q)
-                local[i] += fe_values.shape_value_component(i, q, c) * fe_values.JxW(q);
+                local[i] +=
+                  fe_values.shape_value_component(i, q, c) * fe_values.JxW(q);
             }
           sum.add(dofs, local);
         }
@@ -638,7 +715,8 @@ namespace evar
 
   template <int dim>
   void
-  SolidSystem<dim>::fold_prestress(const std::set<types::material_id> &prestressed)
+  SolidSystem<dim>::fold_prestress(
+    const std::set<types::material_id> &prestressed)
   {
     FEValues<dim>  fe_values(*mapping, fe, quadrature, update_gradients);
     Vector<double> local_u(fe.dofs_per_cell);
@@ -650,16 +728,18 @@ namespace evar
           const auto states = quadrature_point_states.get_data(cell);
           // The F_u the body's kernel evaluates the law with (F-bar: the
           // barred one), so that the fold leaves the stress as it is.
-          Body<dim> &      b = bodies.at(cell->material_id());
+          Body<dim>       &b = bodies.at(cell->material_id());
           CellContext<dim> ctx;
           ctx.cell               = cell;
           ctx.local_displacement = &local_u;
-          const auto const_states = std::as_const(quadrature_point_states).get_data(cell);
-          ctx.states             = &const_states;
-          ctx.law                = b.law.get();
-          ctx.law_ad             = b.law_ad.get();
+          const auto const_states =
+            std::as_const(quadrature_point_states).get_data(cell);
+          ctx.states = &const_states;
+          ctx.law    = b.law.get();
+          ctx.law_ad = b.law_ad.get();
           std::vector<Tensor<2, dim>> F_kernel;
-          const bool                  from_kernel = b.kernel->incremental_deformation_gradients(ctx, F_kernel);
+          const bool                  from_kernel =
+            b.kernel->incremental_deformation_gradients(ctx, F_kernel);
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             {
               Tensor<2, dim> F_u;
@@ -685,8 +765,9 @@ namespace evar
           {
             // Assignments only, values from the ghosted vectors (see
             // change_reference_configuration()).
-            offset[node.dofs[d]] = prestress_displacement[node.dofs[d]] + solution[node.dofs[d]];
-            u[node.dofs[d]]      = 0.;
+            offset[node.dofs[d]] =
+              prestress_displacement[node.dofs[d]] + solution[node.dofs[d]];
+            u[node.dofs[d]] = 0.;
           }
     u.compress(VectorOperation::insert);
     offset.compress(VectorOperation::insert);
@@ -697,19 +778,21 @@ namespace evar
   template <int dim>
   void
   SolidSystem<dim>::change_reference_configuration(
-    const types::material_id                              body_id,
+    const types::material_id                             body_id,
     const std::function<Point<dim>(const Point<dim> &)> &new_reference)
   {
-    change_reference_configuration(body_id, [&](const Node<dim> &, const Point<dim> &X) {
-      return new_reference(X);
-    });
+    change_reference_configuration(body_id,
+                                   [&](const Node<dim> &, const Point<dim> &X) {
+                                     return new_reference(X);
+                                   });
   }
 
   template <int dim>
   void
   SolidSystem<dim>::change_reference_configuration(
-    const types::material_id                                                  body_id,
-    const std::function<Point<dim>(const Node<dim> &, const Point<dim> &)> &new_reference)
+    const types::material_id body_id,
+    const std::function<Point<dim>(const Node<dim> &, const Point<dim> &)>
+      &new_reference)
   {
     TrilinosWrappers::MPI::Vector u(locally_owned_dofs, mpi_communicator);
     TrilinosWrappers::MPI::Vector shift(locally_owned_dofs, mpi_communicator);
@@ -739,17 +822,20 @@ namespace evar
   template <int dim>
   void
   SolidSystem<dim>::displace_current_configuration(
-    const types::material_id                                                      body_id,
-    const std::function<Tensor<1, dim>(const Node<dim> &, const Point<dim> &)> &displacement)
+    const types::material_id body_id,
+    const std::function<Tensor<1, dim>(const Node<dim> &, const Point<dim> &)>
+      &displacement)
   {
     TrilinosWrappers::MPI::Vector u(locally_owned_dofs, mpi_communicator);
     u = solution;
     for (const auto &node : nodes)
       if (node.owned && node.body == body_id)
         {
-          const Tensor<1, dim> delta = displacement(node, current_position(node));
+          const Tensor<1, dim> delta =
+            displacement(node, current_position(node));
           for (unsigned int d = 0; d < dim; ++d)
-            u[node.dofs[d]] = solution[node.dofs[d]] + delta[d]; // assignment: see above
+            u[node.dofs[d]] =
+              solution[node.dofs[d]] + delta[d]; // assignment: see above
         }
     u.compress(VectorOperation::insert);
     solution = u;
@@ -759,7 +845,8 @@ namespace evar
   void
   SolidSystem<dim>::set_material_fields(
     const types::material_id body_id,
-    const std::function<void(const Point<dim> &, MaterialPointFields<dim> &)> &provider)
+    const std::function<void(const Point<dim> &, MaterialPointFields<dim> &)>
+      &provider)
   {
     FEValues<dim> fe_values(*mapping, fe, quadrature, update_quadrature_points);
     for (const auto &cell : dof_handler.active_cell_iterators())

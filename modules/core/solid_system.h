@@ -2,18 +2,22 @@
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/quadrature_point_data.h>
+
 #include <deal.II/distributed/tria.h>
+
 #include <deal.II/dofs/dof_handler.h>
+
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/mapping_q_eulerian.h>
+
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_sparsity_pattern.h>
 #include <deal.II/lac/trilinos_vector.h>
 
 #include <modules/core/boundary_load.h>
-#include <modules/core/coupling.h>
 #include <modules/core/cell_kernel.h>
+#include <modules/core/coupling.h>
 #include <modules/core/material_law.h>
 #include <modules/core/quadrature_point_state.h>
 
@@ -44,9 +48,10 @@ namespace evar
     std::string                       law_name;
     std::string                       kernel_name;
     std::unique_ptr<MaterialLaw<dim>> law;
-    /** The same law with the AD number type (optional; AD-tangent kernels need it). */
+    /** The same law with the AD number type (optional; AD-tangent kernels need
+     * it). */
     std::unique_ptr<MaterialLaw<dim, ADNumber>> law_ad;
-    std::unique_ptr<CellKernel<dim>>  kernel;
+    std::unique_ptr<CellKernel<dim>>            kernel;
   };
 
   /**
@@ -97,7 +102,7 @@ namespace evar
      */
     bool
     assemble(const std::vector<BoundaryLoad> &loads,
-             const std::vector<double> &      load_values,
+             const std::vector<double>       &load_values,
              const AffineConstraints<double> &constraints,
              const AffineConstraints<double> &zero_constraints,
              const bool                       assemble_matrix);
@@ -116,14 +121,15 @@ namespace evar
      */
     void
     change_reference_configuration(
-      const types::material_id                                  body,
-      const std::function<Point<dim>(const Point<dim> &)> &     new_reference);
+      const types::material_id                             body,
+      const std::function<Point<dim>(const Point<dim> &)> &new_reference);
 
     /** The same with a map that also sees the node (its dofs identify it). */
     void
     change_reference_configuration(
-      const types::material_id                                                  body,
-      const std::function<Point<dim>(const Node<dim> &, const Point<dim> &)> &new_reference);
+      const types::material_id body,
+      const std::function<Point<dim>(const Node<dim> &, const Point<dim> &)>
+        &new_reference);
 
     /**
      * Move the current configuration of @p body by displacement(node, x)
@@ -132,8 +138,9 @@ namespace evar
      */
     void
     displace_current_configuration(
-      const types::material_id                                                      body,
-      const std::function<Tensor<1, dim>(const Node<dim> &, const Point<dim> &)> &displacement);
+      const types::material_id body,
+      const std::function<Tensor<1, dim>(const Node<dim> &, const Point<dim> &)>
+        &displacement);
 
     /**
      * Rebuild the sparsity pattern, matrix and writable rhs/residual vectors
@@ -169,10 +176,11 @@ namespace evar
      */
     struct Snapshot
     {
-      TrilinosWrappers::MPI::Vector            solution, reference_shift, prestress_displacement;
-      std::vector<Tensor<2, dim>>              prestress_deformation_gradients;
-      std::map<types::material_id, std::any>   kernel_states;
-      std::vector<std::any>                    coupling_states;
+      TrilinosWrappers::MPI::Vector solution, reference_shift,
+        prestress_displacement;
+      std::vector<Tensor<2, dim>>            prestress_deformation_gradients;
+      std::map<types::material_id, std::any> kernel_states;
+      std::vector<std::any>                  coupling_states;
     };
 
     Snapshot
@@ -207,7 +215,8 @@ namespace evar
     void
     save_checkpoint(CheckpointOut &out) const;
 
-    /** Read what save_checkpoint() wrote (collective); active couplings are prepared again. */
+    /** Read what save_checkpoint() wrote (collective); active couplings are
+     * prepared again. */
     void
     load_checkpoint(CheckpointIn &in);
 
@@ -218,8 +227,9 @@ namespace evar
     /** Set the material fields at every quadrature point of @p body. */
     void
     set_material_fields(
-      const types::material_id body,
-      const std::function<void(const Point<dim> &X_ref, MaterialPointFields<dim> &)> &provider);
+      const types::material_id                               body,
+      const std::function<void(const Point<dim> &X_ref,
+                               MaterialPointFields<dim> &)> &provider);
 
     Point<dim>
     reference_position(const Node<dim> &node) const;
@@ -235,13 +245,17 @@ namespace evar
      */
     void
     relabel_boundary_faces(
-      const std::function<types::boundary_id(const typename DoFHandler<dim>::active_cell_iterator &,
-                                             const unsigned int,
-                                             const types::boundary_id)> &new_id);
+      const std::function<types::boundary_id(
+        const typename DoFHandler<dim>::active_cell_iterator &,
+        const unsigned int,
+        const types::boundary_id)> &new_id);
 
-    /** Centre of a face in the current configuration (mean of its vertices' x = X_ref + u). */
+    /** Centre of a face in the current configuration (mean of its vertices' x =
+     * X_ref + u). */
     Point<dim>
-    current_face_centre(const typename DoFHandler<dim>::active_cell_iterator &cell, const unsigned int face) const;
+    current_face_centre(
+      const typename DoFHandler<dim>::active_cell_iterator &cell,
+      const unsigned int                                    face) const;
 
     /** Largest |u| over all nodes of all ranks (mm). */
     double
@@ -262,14 +276,14 @@ namespace evar
     DoFHandler<dim>                           dof_handler;
     QGauss<dim>                               quadrature;
     QGauss<dim - 1>                           face_quadrature;
-    IndexSet                                  locally_owned_dofs, locally_relevant_dofs;
+    IndexSet locally_owned_dofs, locally_relevant_dofs;
     /** locally_relevant_dofs and every dof a coupling reads or writes. */
-    IndexSet                                  coupled_dofs;
+    IndexSet coupled_dofs;
 
     std::vector<Node<dim>> nodes; // locally relevant nodes
 
-    TrilinosWrappers::MPI::Vector  solution;        // u, ghosted
-    TrilinosWrappers::MPI::Vector  reference_shift; // X_ref - X_mesh, ghosted
+    TrilinosWrappers::MPI::Vector solution;        // u, ghosted
+    TrilinosWrappers::MPI::Vector reference_shift; // X_ref - X_mesh, ghosted
     /**
      * Displacement folded away by MULF (ghosted): Robin springs act on
      * u + this, so the tissue support carries its share of the prestress
@@ -277,8 +291,10 @@ namespace evar
      */
     TrilinosWrappers::MPI::Vector  prestress_displacement;
     TrilinosWrappers::SparseMatrix system_matrix;
-    TrilinosWrappers::MPI::Vector  system_rhs; // -R (constraints applied); writable at coupled_dofs
-    TrilinosWrappers::MPI::Vector  residual;   // R, constrained rows zero; writable at coupled_dofs
+    TrilinosWrappers::MPI::Vector
+      system_rhs; // -R (constraints applied); writable at coupled_dofs
+    TrilinosWrappers::MPI::Vector
+      residual; // R, constrained rows zero; writable at coupled_dofs
     /**
      * Dead external forces at single dofs (N; locally owned dofs, others are
      * ignored), added by assemble() at the rows that are not constrained:
@@ -318,20 +334,23 @@ namespace evar
     TrilinosWrappers::MPI::Vector
     lumped_volume(const std::set<types::material_id> &body_ids) const;
 
-    /** |f_s| (N) of the stabilisation at the last assembly, over all ranks (0 when off). */
+    /** |f_s| (N) of the stabilisation at the last assembly, over all ranks (0
+     * when off). */
     double
     stabilisation_force_norm() const
     {
       return stabilisation_force_norm_;
     }
 
-    /** f_s . (u - u_0) (N mm), the work of the stabilisation forces in the step at the last assembly. */
+    /** f_s . (u - u_0) (N mm), the work of the stabilisation forces in the step
+     * at the last assembly. */
     double
     stabilisation_work() const
     {
       return stabilisation_work_;
     }
-    /** Bodies in which an element inverted at the last assembly (same on every rank). */
+    /** Bodies in which an element inverted at the last assembly (same on every
+     * rank). */
     const std::set<types::material_id> &
     inverted_bodies() const
     {
@@ -351,7 +370,8 @@ namespace evar
       return internal_force_norm_;
     }
 
-    CellDataStorage<typename Triangulation<dim>::cell_iterator, QuadraturePointState<dim>>
+    CellDataStorage<typename Triangulation<dim>::cell_iterator,
+                    QuadraturePointState<dim>>
       quadrature_point_states;
 
     std::vector<std::unique_ptr<Coupling<dim>>> couplings;
@@ -360,11 +380,12 @@ namespace evar
     void
     build_node_table();
 
-    std::map<types::material_id, Body<dim>>       bodies;
-    double                                        internal_force_norm_ = 0.;
-    double                                        stabilisation_force_norm_ = 0.;
-    double                                        stabilisation_work_       = 0.;
-    std::set<types::material_id>                  inverted_bodies_;
-    std::unique_ptr<MappingQEulerian<dim, TrilinosWrappers::MPI::Vector>> mapping;
+    std::map<types::material_id, Body<dim>> bodies;
+    double                                  internal_force_norm_      = 0.;
+    double                                  stabilisation_force_norm_ = 0.;
+    double                                  stabilisation_work_       = 0.;
+    std::set<types::material_id>            inverted_bodies_;
+    std::unique_ptr<MappingQEulerian<dim, TrilinosWrappers::MPI::Vector>>
+      mapping;
   };
 } // namespace evar

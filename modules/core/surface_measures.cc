@@ -8,7 +8,9 @@
 namespace evar
 {
   Point<3>
-  current_vertex(const SolidSystem<3> &system, const DoFHandler<3>::active_cell_iterator &cell, const unsigned int v)
+  current_vertex(const SolidSystem<3>                      &system,
+                 const DoFHandler<3>::active_cell_iterator &cell,
+                 const unsigned int                         v)
   {
     Point<3> x = cell->vertex(v);
     for (unsigned int d = 0; d < 3; ++d)
@@ -20,8 +22,9 @@ namespace evar
   }
 
   std::array<Point<3>, 4>
-  current_face_vertices(const SolidSystem<3> &system, const DoFHandler<3>::active_cell_iterator &cell,
-                        const unsigned int f)
+  current_face_vertices(const SolidSystem<3>                      &system,
+                        const DoFHandler<3>::active_cell_iterator &cell,
+                        const unsigned int                         f)
   {
     const auto              face = cell->face(f);
     std::array<Point<3>, 4> x;
@@ -46,21 +49,25 @@ namespace evar
     for (const double xi : g)
       for (const double eta : g)
         {
-          const Tensor<1, 3> d_xi  = (1. - eta) * (x[1] - x[0]) + eta * (x[3] - x[2]);
-          const Tensor<1, 3> d_eta = (1. - xi) * (x[2] - x[0]) + xi * (x[3] - x[1]);
+          const Tensor<1, 3> d_xi =
+            (1. - eta) * (x[1] - x[0]) + eta * (x[3] - x[2]);
+          const Tensor<1, 3> d_eta =
+            (1. - xi) * (x[2] - x[0]) + xi * (x[3] - x[1]);
           area += 0.25 * cross_product_3d(d_xi, d_eta).norm();
         }
     return area;
   }
 
   double
-  current_surface_area(const SolidSystem<3> &system, const std::set<types::boundary_id> &ids)
+  current_surface_area(const SolidSystem<3>               &system,
+                       const std::set<types::boundary_id> &ids)
   {
     double area = 0.;
     for (const auto &cell : system.dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         for (const auto f : cell->face_indices())
-          if (cell->face(f)->at_boundary() && ids.count(cell->face(f)->boundary_id()))
+          if (cell->face(f)->at_boundary() &&
+              ids.count(cell->face(f)->boundary_id()))
             area += bilinear_area(current_face_vertices(system, cell, f));
     return Utilities::MPI::sum(area, system.mpi_communicator);
   }

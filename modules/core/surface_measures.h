@@ -2,6 +2,7 @@
 
 #include <deal.II/base/point.h>
 #include <deal.II/base/types.h>
+
 #include <deal.II/dofs/dof_handler.h>
 
 #include <array>
@@ -19,11 +20,13 @@ namespace evar
    * from the ghosted vectors (cell locally owned or ghost).
    */
   Point<3>
-  current_vertex(const SolidSystem<3> &system, const DoFHandler<3>::active_cell_iterator &cell, const unsigned int v);
+  current_vertex(const SolidSystem<3>                      &system,
+                 const DoFHandler<3>::active_cell_iterator &cell,
+                 const unsigned int                         v);
 
   /** The four current vertex positions of face @p f of @p cell, in deal.II's face vertex order. */
   std::array<Point<3>, 4>
-  current_face_vertices(const SolidSystem<3> &                     system,
+  current_face_vertices(const SolidSystem<3>                      &system,
                         const DoFHandler<3>::active_cell_iterator &cell,
                         const unsigned int                         f);
 
@@ -37,5 +40,6 @@ namespace evar
    * Q1), summed over the locally owned cells of all ranks. Collective.
    */
   double
-  current_surface_area(const SolidSystem<3> &system, const std::set<types::boundary_id> &ids);
+  current_surface_area(const SolidSystem<3>               &system,
+                       const std::set<types::boundary_id> &ids);
 } // namespace evar

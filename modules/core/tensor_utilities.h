@@ -30,7 +30,7 @@ namespace evar
   template <int dim, typename Number>
   SymmetricTensor<4, dim, Number>
   push_forward(const SymmetricTensor<4, dim, Number> &CC,
-               const Tensor<2, dim, Number> &         F)
+               const Tensor<2, dim, Number>          &F)
   {
     // Two-step contraction: first over the first index pair, then the second.
     Tensor<4, dim, Number> tmp;
@@ -64,9 +64,10 @@ namespace evar
   template <int dim, typename Number>
   SymmetricTensor<2, dim, Number>
   push_forward(const SymmetricTensor<2, dim, Number> &S,
-               const Tensor<2, dim, Number> &         F)
+               const Tensor<2, dim, Number>          &F)
   {
-    return symmetrize(Tensor<2, dim, Number>(F * Tensor<2, dim, Number>(S) * transpose(F)));
+    return symmetrize(
+      Tensor<2, dim, Number>(F * Tensor<2, dim, Number>(S) * transpose(F)));
   }
 
   /** von Mises equivalent of a symmetric stress, sqrt(3/2 dev:dev). */

@@ -20,9 +20,9 @@ namespace evar
   {
   public:
     void
-    initialize(const Mapping<dim> &      mapping,
+    initialize(const Mapping<dim>       &mapping,
                const FiniteElement<dim> &fe,
-               const Quadrature<dim> &   quadrature) override
+               const Quadrature<dim>    &quadrature) override
     {
       fe_values = std::make_unique<FEValues<dim>>(
         mapping, fe, quadrature, update_gradients | update_JxW_values);
@@ -35,15 +35,16 @@ namespace evar
 
     bool
     assemble(const CellContext<dim> &ctx,
-             FullMatrix<double> *    cell_matrix,
-             Vector<double> &        cell_residual) override
+             FullMatrix<double>     *cell_matrix,
+             Vector<double>         &cell_residual) override
     {
       fe_values->reinit(ctx.cell);
       const unsigned int n = fe_values->dofs_per_cell;
       for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
         {
-          const auto &   state = *(*ctx.states)[q];
-          Tensor<2, dim> F_u   = displacement_gradient(*fe_values, *ctx.local_displacement, q);
+          const auto    &state = *(*ctx.states)[q];
+          Tensor<2, dim> F_u =
+            displacement_gradient(*fe_values, *ctx.local_displacement, q);
           for (unsigned int d = 0; d < dim; ++d)
             F_u[d][d] += 1.;
           const Tensor<2, dim> &F_p = state.prestress_deformation_gradient;
@@ -56,13 +57,14 @@ namespace evar
           SymmetricTensor<2, dim>       S;
           SymmetricTensor<4, dim>       CC;
           ctx.law->stress_and_tangent(C, state.fields, S, CC);
-          const SymmetricTensor<2, dim> tau = push_forward(S, F);
+          const SymmetricTensor<2, dim> tau     = push_forward(S, F);
           const Tensor<2, dim>          F_u_inv = invert(F_u);
-          const double                  dV      = fe_values->JxW(q) / determinant(F_p);
+          const double dV = fe_values->JxW(q) / determinant(F_p);
 
           // Spatial gradients of the scalar shape functions of each dof.
           for (unsigned int i = 0; i < n; ++i)
-            grad_Nx[i] = fe_values->shape_grad_component(i, q, component[i]) * F_u_inv;
+            grad_Nx[i] =
+              fe_values->shape_grad_component(i, q, component[i]) * F_u_inv;
 
           for (unsigned int i = 0; i < n; ++i)
             {
@@ -78,15 +80,16 @@ namespace evar
           const SymmetricTensor<4, dim> c = push_forward(CC, F);
           for (unsigned int i = 0; i < n; ++i)
             {
-              const unsigned int    a   = component[i];
-              const Tensor<1, dim> &g_i = grad_Nx[i];
+              const unsigned int    a       = component[i];
+              const Tensor<1, dim> &g_i     = grad_Nx[i];
               const Tensor<1, dim>  tau_g_i = tau * g_i;
               for (unsigned int j = 0; j < n; ++j)
                 {
                   const unsigned int    b   = component[j];
                   const Tensor<1, dim> &g_j = grad_Nx[j];
                   double                k   = 0.;
-                  // Material part: g_i,k c_{akbl} g_j,l (minor symmetries of c).
+                  // Material part: g_i,k c_{akbl} g_j,l (minor symmetries of
+                  // c).
                   for (unsigned int kk = 0; kk < dim; ++kk)
                     for (unsigned int ll = 0; ll < dim; ++ll)
                       k += g_i[kk] * c[a][kk][b][ll] * g_j[ll];
@@ -101,17 +104,21 @@ namespace evar
     }
 
     void
-    point_results(const CellContext<dim> &ctx, std::vector<PointResult<dim>> &results) override
+    point_results(const CellContext<dim>        &ctx,
+                  std::vector<PointResult<dim>> &results) override
     {
       fe_values->reinit(ctx.cell);
       results.resize(fe_values->n_quadrature_points);
       for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
         {
-          const auto &   state = *(*ctx.states)[q];
-          Tensor<2, dim> F_u   = displacement_gradient(*fe_values, *ctx.local_displacement, q);
+          const auto    &state = *(*ctx.states)[q];
+          Tensor<2, dim> F_u =
+            displacement_gradient(*fe_values, *ctx.local_displacement, q);
           for (unsigned int d = 0; d < dim; ++d)
             F_u[d][d] += 1.;
-          results[q] = point_result(*ctx.law, F_u * state.prestress_deformation_gradient, state.fields);
+          results[q] = point_result(*ctx.law,
+                                    F_u * state.prestress_deformation_gradient,
+                                    state.fields);
         }
     }
 
@@ -121,7 +128,8 @@ namespace evar
     std::vector<unsigned int>      component;
   };
 
-  EVAR_REGISTER_CELL_KERNEL(DisplacementKernel,
-                            "displacement",
-                            "Standard displacement-based element (FE_Q of the chosen degree).")
+  EVAR_REGISTER_CELL_KERNEL(
+    DisplacementKernel,
+    "displacement",
+    "Standard displacement-based element (FE_Q of the chosen degree).")
 } // namespace evar

@@ -1,15 +1,18 @@
 // Enhanced assumed strain hexahedron at finite strain (Simo & Armero 1992)
 // for thin and bending-dominated bodies (stent; METHOD section 5).
 #include <deal.II/base/quadrature_lib.h>
+
 #include <deal.II/fe/fe_values.h>
+
 #include <deal.II/grid/cell_id.h>
+
 #include <deal.II/lac/lapack_full_matrix.h>
 
-#include <modules/core/checkpoint.h>
 #include <modules/core/cell_kernel.h>
+#include <modules/core/checkpoint.h>
+#include <modules/core/tensor_utilities.h>
 #include <modules/elements/enhanced_parameters.h>
 #include <modules/elements/static_condensation.h>
-#include <modules/core/tensor_utilities.h>
 
 #include <array>
 #include <map>
@@ -36,19 +39,20 @@ namespace evar
    *
    * Energy \f$\Pi_e(u,\alpha) = \int \Psi(F_e F_p)\,J_p^{-1}\,dV_X\f$;
    * with \f$P_e = \tau F_e^{-T}\f$ (= F S F_p^T):
-   * \f[ R_{u,i} = \int P_e : (e_a \otimes \mathrm{Grad} N_i)\,J_p^{-1}dV_X, \quad
-   *     R_{\alpha,ak} = \int P_e : \partial\tilde H/\partial\alpha_{ak}\,J_p^{-1}dV_X. \f]
-   * Condensation: each assemble() first solves R_alpha(u, alpha) = 0 at the
-   * given u by a local Newton iteration (tangent K_aa by Sacado forward AD
-   * over alpha), starting from the alpha stored for the cell; then one AD
-   * pass over (u, alpha) gives K_uu, K_ua, K_au, K_aa and the cell returns
-   * R = R_u(u, alpha(u)) and K = K_uu - K_ua K_aa^{-1} K_au, the exact
-   * tangent of the condensed residual (implicit function theorem).
-   * alpha is kept per cell (by CellId) across Newton iterations and load
-   * steps as the starting value of the local iteration, restored with the
-   * state of a cutback and carried by checkpoints (EnhancedParameterKernel,
-   * enhanced_parameters.h, shared with the solid-shell kernel; after a
-   * failed local iteration it is retried from zero). If the local iteration fails (no convergence in 25 steps, or det F_e
+   * \f[ R_{u,i} = \int P_e : (e_a \otimes \mathrm{Grad} N_i)\,J_p^{-1}dV_X,
+   * \quad R_{\alpha,ak} = \int P_e : \partial\tilde
+   * H/\partial\alpha_{ak}\,J_p^{-1}dV_X. \f] Condensation: each assemble()
+   * first solves R_alpha(u, alpha) = 0 at the given u by a local Newton
+   * iteration (tangent K_aa by Sacado forward AD over alpha), starting from the
+   * alpha stored for the cell; then one AD pass over (u, alpha) gives K_uu,
+   * K_ua, K_au, K_aa and the cell returns R = R_u(u, alpha(u)) and K = K_uu -
+   * K_ua K_aa^{-1} K_au, the exact tangent of the condensed residual (implicit
+   * function theorem). alpha is kept per cell (by CellId) across Newton
+   * iterations and load steps as the starting value of the local iteration,
+   * restored with the state of a cutback and carried by checkpoints
+   * (EnhancedParameterKernel, enhanced_parameters.h, shared with the
+   * solid-shell kernel; after a failed local iteration it is retried from
+   * zero). If the local iteration fails (no convergence in 25 steps, or det F_e
    * <= 0 at a point) assemble() returns false and the solver cuts the step
    * back as for an inverted element.
    *
@@ -57,9 +61,9 @@ namespace evar
    * instability of enhanced elements (Wriggers & Reese 1996). Like every
    * 8-node element that passes the patch test it locks on trapezoidal
    * elements in thin bending (MacNeal 1987): in the cantilever of
-   * tests/unit/eas_cantilever_bending.cc (trapezoidal case) at L/h = 50, element
-   * edges through the thickness tilted by 45 deg, it gives 3.6 % of the beam
-   * deflection (plain Q1 1.9 %); rectangular elements give 99.8 %. Thin
+   * tests/unit/eas_cantilever_bending.cc (trapezoidal case) at L/h = 50,
+   * element edges through the thickness tilted by 45 deg, it gives 3.6 % of the
+   * beam deflection (plain Q1 1.9 %); rectangular elements give 99.8 %. Thin
    * bodies on distorted meshes need the solid-shell (ANS) kernel. The MULF
    * fold (SolidSystem::fold_prestress) moves I + Grad u, not the enhanced
    * F_e, into F_p; the hold iterations of the prestress stage absorb the
@@ -68,25 +72,34 @@ namespace evar
   template <int dim>
   class EASKernel : public EnhancedParameterKernel<dim, dim * dim>
   {
-    using Base                            = EnhancedParameterKernel<dim, dim * dim>;
+    using Base = EnhancedParameterKernel<dim, dim * dim>;
     static constexpr unsigned int n_modes = dim * dim;
 
   public:
     void
-    initialize(const Mapping<dim> &      mapping,
+    initialize(const Mapping<dim>       &mapping,
                const FiniteElement<dim> &fe,
-               const Quadrature<dim> &   quadrature) override
+               const Quadrature<dim>    &quadrature) override
     {
-      AssertThrow(fe.degree == 1,
-                  ExcMessage("Element technology 'EAS' is defined for Q1 (Finite element "
-                             "degree = 1); use 'displacement' for higher degrees."));
-      AssertThrow(quadrature.size() == Utilities::fixed_power<dim>(2u),
-                  ExcMessage("Element technology 'EAS' needs the 2x2x2 Gauss rule of Q1."));
-      fe_values = std::make_unique<FEValues<dim>>(mapping, fe, quadrature,
-                                                  update_gradients | update_JxW_values |
-                                                    update_jacobians);
-      fe_center = std::make_unique<FEValues<dim>>(mapping, fe, QMidpoint<dim>(),
-                                                  update_jacobians | update_inverse_jacobians);
+      AssertThrow(
+        fe.degree == 1,
+        ExcMessage("Element technology 'EAS' is defined for Q1 (Finite element "
+                   "degree = 1); use 'displacement' for higher degrees."));
+      AssertThrow(
+        quadrature.size() == Utilities::fixed_power<dim>(2u),
+        ExcMessage(
+          "Element technology 'EAS' needs the 2x2x2 Gauss rule of Q1."));
+      fe_values =
+        std::make_unique<FEValues<dim>>(mapping,
+                                        fe,
+                                        quadrature,
+                                        update_gradients | update_JxW_values |
+                                          update_jacobians);
+      fe_center = std::make_unique<FEValues<dim>>(mapping,
+                                                  fe,
+                                                  QMidpoint<dim>(),
+                                                  update_jacobians |
+                                                    update_inverse_jacobians);
       component.resize(fe.dofs_per_cell);
       for (unsigned int i = 0; i < fe.dofs_per_cell; ++i)
         component[i] = fe.system_to_component_index(i).first;
@@ -97,15 +110,21 @@ namespace evar
     }
 
     bool
-    assemble(const CellContext<dim> &ctx, FullMatrix<double> *K, Vector<double> &R) override
+    assemble(const CellContext<dim> &ctx,
+             FullMatrix<double>     *K,
+             Vector<double>         &R) override
     {
-      AssertThrow(ctx.law_ad != nullptr, ExcMessage("EAS needs the AD instance of the body's law."));
-      const unsigned int n = component.size();
+      AssertThrow(ctx.law_ad != nullptr,
+                  ExcMessage("EAS needs the AD instance of the body's law."));
+      const unsigned int  n = component.size();
       std::vector<double> u(n);
       for (unsigned int i = 0; i < n; ++i)
         u[i] = (*ctx.local_displacement)[i];
       std::array<double, n_modes> alpha;
-      if (!Base::condense(ctx.cell->id(), local_residual(ctx, u), 1e-10 * ctx.cell->diameter(), alpha))
+      if (!Base::condense(ctx.cell->id(),
+                          local_residual(ctx, u),
+                          1e-10 * ctx.cell->diameter(),
+                          alpha))
         return false;
 
       if (K == nullptr)
@@ -120,10 +139,10 @@ namespace evar
           return true;
         }
 
-      const unsigned int                  m = n + n_modes;
+      const unsigned int m = n + n_modes;
       check_ad_size(m, "EAS kernel");
-      std::vector<ADNumber>               u_ad(n), r(n, ADNumber(0.));
-      std::array<ADNumber, n_modes>       a_ad, r_a;
+      std::vector<ADNumber>         u_ad(n), r(n, ADNumber(0.));
+      std::array<ADNumber, n_modes> a_ad, r_a;
       for (unsigned int i = 0; i < n; ++i)
         u_ad[i] = ADNumber(m, i, u[i]);
       for (unsigned int k = 0; k < n_modes; ++k)
@@ -138,30 +157,34 @@ namespace evar
 
     /** Cauchy stress sigma = tau / det F with the enhanced F = F_e F_p. */
     void
-    point_results(const CellContext<dim> &ctx, std::vector<PointResult<dim>> &results) override
+    point_results(const CellContext<dim>        &ctx,
+                  std::vector<PointResult<dim>> &results) override
     {
-      const unsigned int n = component.size();
+      const unsigned int  n = component.size();
       std::vector<double> u(n);
       for (unsigned int i = 0; i < n; ++i)
         u[i] = (*ctx.local_displacement)[i];
-      std::array<double, n_modes> alpha = Base::stored_parameters(ctx.cell->id());
-      if (!Base::solve_local(local_residual(ctx, u), 1e-10 * ctx.cell->diameter(), alpha))
+      std::array<double, n_modes> alpha =
+        Base::stored_parameters(ctx.cell->id());
+      if (!Base::solve_local(local_residual(ctx, u),
+                             1e-10 * ctx.cell->diameter(),
+                             alpha))
         alpha.fill(0.);
       fe_values->reinit(ctx.cell);
       fe_center->reinit(ctx.cell);
       results.resize(fe_values->n_quadrature_points);
       for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
         {
-          const auto &                  state = *(*ctx.states)[q];
-          results[q] = point_result(*ctx.law,
-                                    Tensor<2, dim>(enhanced_gradient<double>(u, alpha, q) *
-                                                   state.prestress_deformation_gradient),
-                                    state.fields);
+          const auto &state = *(*ctx.states)[q];
+          results[q] =
+            point_result(*ctx.law,
+                         Tensor<2, dim>(enhanced_gradient<double>(u, alpha, q) *
+                                        state.prestress_deformation_gradient),
+                         state.fields);
         }
     }
 
   private:
-
     /**
      * R_alpha of the cell at fixed u as a function of alpha (with the
      * derivatives by alpha), for EnhancedParameterKernel::solve_local; the
@@ -172,24 +195,28 @@ namespace evar
     local_residual(const CellContext<dim> &ctx, const std::vector<double> &u)
     {
       std::vector<ADNumber> u_ad(u.begin(), u.end());
-      return [this, &ctx, u_ad](const std::array<ADNumber, n_modes> &a, std::array<ADNumber, n_modes> &r_a) {
+      return [this, &ctx, u_ad](const std::array<ADNumber, n_modes> &a,
+                                std::array<ADNumber, n_modes>       &r_a) {
         std::vector<ADNumber> r(u_ad.size(), ADNumber(0.));
         return residual<ADNumber>(ctx, *ctx.law_ad, u_ad, a, r, r_a);
       };
     }
 
-    /** F_e = I + Grad u + H~(alpha) at quadrature point q (fe_values, fe_center reinit'ed). */
+    /** F_e = I + Grad u + H~(alpha) at quadrature point q (fe_values, fe_center
+     * reinit'ed). */
     template <typename Number>
     Tensor<2, dim, Number>
-    enhanced_gradient(const std::vector<Number> &u, const std::array<Number, n_modes> &alpha,
-                      const unsigned int q) const
+    enhanced_gradient(const std::vector<Number>         &u,
+                      const std::array<Number, n_modes> &alpha,
+                      const unsigned int                 q) const
     {
       Tensor<2, dim, Number> F;
       for (unsigned int d = 0; d < dim; ++d)
         F[d][d] = 1.;
       for (unsigned int i = 0; i < component.size(); ++i)
         {
-          const Tensor<1, dim> g = fe_values->shape_grad_component(i, q, component[i]);
+          const Tensor<1, dim> g =
+            fe_values->shape_grad_component(i, q, component[i]);
           for (unsigned int k = 0; k < dim; ++k)
             F[component[i]][k] += u[i] * g[k];
         }
@@ -207,8 +234,8 @@ namespace evar
     Tensor<1, dim>
     mode_gradient(const unsigned int q, const unsigned int k) const
     {
-      const double j0 = fe_center->jacobian(0).determinant();
-      const double j  = fe_values->jacobian(q).determinant();
+      const double   j0 = fe_center->jacobian(0).determinant();
+      const double   j  = fe_values->jacobian(q).determinant();
       Tensor<1, dim> m;
       for (unsigned int L = 0; L < dim; ++L)
         m[L] = j0 / j * xi[q][k] * fe_center->inverse_jacobian(0)[k][L];
@@ -217,12 +244,12 @@ namespace evar
 
     template <typename Number>
     bool
-    residual(const CellContext<dim> &                ctx,
-             const MaterialLaw<dim, Number> &        law,
-             const std::vector<Number> &             u,
-             const std::array<Number, n_modes> &     alpha,
-             std::vector<Number> &                   r,
-             std::array<Number, n_modes> &           r_a)
+    residual(const CellContext<dim>            &ctx,
+             const MaterialLaw<dim, Number>    &law,
+             const std::vector<Number>         &u,
+             const std::array<Number, n_modes> &alpha,
+             std::vector<Number>               &r,
+             std::array<Number, n_modes>       &r_a)
     {
       fe_values->reinit(ctx.cell);
       fe_center->reinit(ctx.cell);
@@ -231,7 +258,7 @@ namespace evar
       const unsigned int n = component.size();
       for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
         {
-          const auto &                 state = *(*ctx.states)[q];
+          const auto                  &state = *(*ctx.states)[q];
           const Tensor<2, dim, Number> F_e   = enhanced_gradient(u, alpha, q);
           if (!(determinant(F_e) > 0.))
             return false;
@@ -239,11 +266,15 @@ namespace evar
           for (unsigned int a = 0; a < dim; ++a)
             for (unsigned int b = 0; b < dim; ++b)
               F_p[a][b] = state.prestress_deformation_gradient[a][b];
-          const Tensor<2, dim, Number>          F   = F_e * F_p;
-          const SymmetricTensor<2, dim, Number> C   = symmetrize(transpose(F) * F);
-          const SymmetricTensor<2, dim, Number> S   = law.second_piola_kirchhoff(C, state.fields);
-          const Tensor<2, dim, Number>          P   = F * Tensor<2, dim, Number>(S) * transpose(F_p);
-          const double dV = fe_values->JxW(q) / determinant(state.prestress_deformation_gradient);
+          const Tensor<2, dim, Number>          F = F_e * F_p;
+          const SymmetricTensor<2, dim, Number> C =
+            symmetrize(transpose(F) * F);
+          const SymmetricTensor<2, dim, Number> S =
+            law.second_piola_kirchhoff(C, state.fields);
+          const Tensor<2, dim, Number> P =
+            F * Tensor<2, dim, Number>(S) * transpose(F_p);
+          const double dV = fe_values->JxW(q) /
+                            determinant(state.prestress_deformation_gradient);
           for (unsigned int i = 0; i < n; ++i)
             {
               const unsigned int   a = component[i];
@@ -268,13 +299,14 @@ namespace evar
       return true;
     }
 
-    std::unique_ptr<FEValues<dim>>                  fe_values, fe_center;
-    std::vector<unsigned int>                       component;
-    std::vector<Point<dim>>                         xi;
+    std::unique_ptr<FEValues<dim>> fe_values, fe_center;
+    std::vector<unsigned int>      component;
+    std::vector<Point<dim>>        xi;
   };
 
-  EVAR_REGISTER_CELL_KERNEL(EASKernel,
-                            "EAS",
-                            "Q1/E9 enhanced deformation gradient hexahedron (Simo-Armero 1992) for "
-                            "thin and bending-dominated bodies (stent).")
+  EVAR_REGISTER_CELL_KERNEL(
+    EASKernel,
+    "EAS",
+    "Q1/E9 enhanced deformation gradient hexahedron (Simo-Armero 1992) for "
+    "thin and bending-dominated bodies (stent).")
 } // namespace evar

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <deal.II/base/exceptions.h>
+
 #include <deal.II/grid/cell_id.h>
+
 #include <deal.II/lac/lapack_full_matrix.h>
 #include <deal.II/lac/vector.h>
 
@@ -84,7 +86,10 @@ namespace evar
      */
     template <typename LocalResidual>
     bool
-    condense(const CellId &cell, const LocalResidual &local_residual, const double tolerance, Parameters &alpha)
+    condense(const CellId        &cell,
+             const LocalResidual &local_residual,
+             const double         tolerance,
+             Parameters          &alpha)
     {
       Parameters &stored = stored_parameters(cell);
       alpha              = stored;
@@ -114,9 +119,11 @@ namespace evar
      */
     template <typename LocalResidual>
     bool
-    solve_local(const LocalResidual &local_residual, const double tolerance, Parameters &alpha) const
+    solve_local(const LocalResidual &local_residual,
+                const double         tolerance,
+                Parameters          &alpha) const
     {
-      bool         converged  = false;
+      bool         converged = false;
       Parameters   step{};
       unsigned int backtracks = 0;
       for (unsigned int it = 0; it < 25 + max_local_backtracks; ++it)
@@ -156,8 +163,10 @@ namespace evar
           double da = 0.;
           for (unsigned int k = 0; k < n_modes; ++k)
             {
-              AssertThrow(std::isfinite(rhs[k]),
-                          ExcMessage("The local solve for the enhanced parameters produced NaN."));
+              AssertThrow(
+                std::isfinite(rhs[k]),
+                ExcMessage(
+                  "The local solve for the enhanced parameters produced NaN."));
               alpha[k] += rhs[k];
               step[k] = rhs[k];
               da      = std::max(da, std::abs(rhs[k]));

@@ -2,16 +2,19 @@
 // other thin bodies meshed with one hexahedron through the thickness
 // (issue 7; METHOD section 5).
 #include <deal.II/base/quadrature_lib.h>
+
 #include <deal.II/fe/mapping.h>
+
 #include <deal.II/grid/cell_id.h>
+
 #include <deal.II/lac/lapack_full_matrix.h>
 
-#include <modules/core/checkpoint.h>
 #include <modules/core/cell_kernel.h>
-#include <modules/elements/enhanced_parameters.h>
-#include <modules/elements/static_condensation.h>
-#include <modules/elements/solid_shell_kernel.h>
+#include <modules/core/checkpoint.h>
 #include <modules/core/tensor_utilities.h>
+#include <modules/elements/enhanced_parameters.h>
+#include <modules/elements/solid_shell_kernel.h>
+#include <modules/elements/static_condensation.h>
 
 #include <algorithm>
 #include <array>
@@ -23,7 +26,8 @@ namespace evar
 {
   namespace
   {
-    /** Gradient of the trilinear shape function of vertex v with respect to xi in [-1,1]^3. */
+    /** Gradient of the trilinear shape function of vertex v with respect to xi
+     * in [-1,1]^3. */
     Tensor<1, 3>
     shape_grad(const unsigned int v, const Point<3> &xi)
     {
@@ -61,24 +65,28 @@ namespace evar
   }
 
   unsigned int
-  solid_shell_thickness_axis(const std::array<Point<3>, 8> &vertices, const double max_ratio)
+  solid_shell_thickness_axis(const std::array<Point<3>, 8> &vertices,
+                             const double                   max_ratio)
   {
     const std::array<double, 3> L = mean_edge_lengths(vertices);
     const unsigned int t = std::min_element(L.begin(), L.end()) - L.begin();
-    const double second = std::min(L[(t + 1) % 3], L[(t + 2) % 3]);
+    const double       second = std::min(L[(t + 1) % 3], L[(t + 2) % 3]);
     if (!(L[t] <= max_ratio * second))
       {
         Point<3> centre;
         for (const auto &p : vertices)
           centre += 0.125 * p;
         std::ostringstream msg;
-        msg << "Element technology 'solid-shell': the cell with centre (" << centre
-            << ") mm has no clear thickness direction: its mean edge lengths along the three cell "
-               "axes are "
-            << L[0] << ", " << L[1] << ", " << L[2] << " mm, and the shortest is not below "
-            << max_ratio << " x the second shortest. The solid-shell needs a thin cell (one "
-               "hexahedron through the thickness of a thin body); use 'EAS' or 'displacement' "
-               "for this body or mesh it with thin cells.";
+        msg
+          << "Element technology 'solid-shell': the cell with centre ("
+          << centre
+          << ") mm has no clear thickness direction: its mean edge lengths along the three cell "
+             "axes are "
+          << L[0] << ", " << L[1] << ", " << L[2]
+          << " mm, and the shortest is not below " << max_ratio
+          << " x the second shortest. The solid-shell needs a thin cell (one "
+             "hexahedron through the thickness of a thin body); use 'EAS' or 'displacement' "
+             "for this body or mesh it with thin cells.";
         AssertThrow(false, ExcMessage(msg.str()));
       }
     return t;
@@ -112,13 +120,13 @@ namespace evar
    * (so without the ANS substitution this is exactly the Green-Lagrange
    * strain of the displacement element). Enhanced (Simo & Rifai 1990,
    * with the centre basis as in Klinkel et al. 1999 and Vu-Quoc & Tan):
-   * \f$\tilde E = \frac{j_0}{j}\sum_m \alpha_m M^m_{kl}(r)\,\hat G_0^k\otimes\hat G_0^l\f$,
-   * j = det(dX/dr), j_0 and \f$\hat G_0^k\f$ (the contravariant basis of
-   * the unit-normalised centre covariant basis, so alpha is a dimensionless
-   * strain) at the cell centre. 5 modes: thickness E_33 ~ r_3 (Poisson
-   * thickness locking), and the membrane modes E_11 ~ r_1, E_22 ~ r_2,
-   * E_12 ~ r_1, E_12 ~ r_2 (in-plane bending). Every mode has zero mean over
-   * the cube under the 2x2x2 Gauss rule, so the enhanced strain is
+   * \f$\tilde E = \frac{j_0}{j}\sum_m \alpha_m M^m_{kl}(r)\,\hat
+   * G_0^k\otimes\hat G_0^l\f$, j = det(dX/dr), j_0 and \f$\hat G_0^k\f$ (the
+   * contravariant basis of the unit-normalised centre covariant basis, so alpha
+   * is a dimensionless strain) at the cell centre. 5 modes: thickness E_33 ~
+   * r_3 (Poisson thickness locking), and the membrane modes E_11 ~ r_1, E_22 ~
+   * r_2, E_12 ~ r_1, E_12 ~ r_2 (in-plane bending). Every mode has zero mean
+   * over the cube under the 2x2x2 Gauss rule, so the enhanced strain is
    * L2-orthogonal to constant stresses (patch test).
    *
    * Prestress: the total \f$C = F_p^T (I + 2(E^u + \tilde E)) F_p\f$. For
@@ -128,8 +136,8 @@ namespace evar
    * \f$\Pi_e = \int \Psi(C) J_p^{-1} dV_X\f$ and with
    * \f$\hat S = F_p S F_p^T\f$ the residuals are
    * \f$R_u = \int \hat S : \partial E^u/\partial u\, J_p^{-1} dV_X\f$,
-   * \f$R_\alpha = \int \hat S : \partial\tilde E/\partial\alpha\, J_p^{-1} dV_X\f$.
-   * The MULF fold (SolidSystem::fold_prestress) moves the compatible
+   * \f$R_\alpha = \int \hat S : \partial\tilde E/\partial\alpha\, J_p^{-1}
+   * dV_X\f$. The MULF fold (SolidSystem::fold_prestress) moves the compatible
    * I + Grad u, not the assumed strain, into F_p; the prestress hold
    * iterations absorb the difference (as for EAS).
    *
@@ -165,20 +173,26 @@ namespace evar
     {
       unsigned int k, l, p;
     };
-    static constexpr std::array<Mode, n_modes> modes = {{{2, 2, 2}, {0, 0, 0}, {1, 1, 1}, {0, 1, 0}, {0, 1, 1}}};
+    static constexpr std::array<Mode, n_modes> modes = {
+      {{2, 2, 2}, {0, 0, 0}, {1, 1, 1}, {0, 1, 0}, {0, 1, 1}}};
 
     /** The reference geometry of one cell. */
     struct Geometry
     {
       std::array<Point<3>, n_vertices> X;
-      std::array<unsigned int, 3>      axis;    // unit-cell axis of r_1, r_2, r_3 (r_3: thickness)
-      std::array<Point<3>, 8>          r;       // natural coordinates of the quadrature points
-      std::array<Tensor<2, 3>, 8>      J_inv;   // rows: contravariant G^k at the quadrature points
-      std::array<double, 8>            j;       // det(dX/dr)
-      std::array<std::array<Tensor<1, 3>, n_vertices>, 8> dN_q; // dN_v/dr_k at the quadrature points
-      Tensor<2, 3>                     J0_inv;  // rows: contravariant basis of the normalised centre basis
-      double                           j0 = 0.;
-      // Sampling points: 0, 1 (A, C: E_13), 2, 3 (D, B: E_23), 4..7 (corners: E_33).
+      std::array<unsigned int, 3>
+        axis; // unit-cell axis of r_1, r_2, r_3 (r_3: thickness)
+      std::array<Point<3>, 8> r; // natural coordinates of the quadrature points
+      std::array<Tensor<2, 3>, 8>
+        J_inv; // rows: contravariant G^k at the quadrature points
+      std::array<double, 8> j; // det(dX/dr)
+      std::array<std::array<Tensor<1, 3>, n_vertices>, 8>
+        dN_q; // dN_v/dr_k at the quadrature points
+      Tensor<2, 3>
+             J0_inv; // rows: contravariant basis of the normalised centre basis
+      double j0 = 0.;
+      // Sampling points: 0, 1 (A, C: E_13), 2, 3 (D, B: E_23), 4..7 (corners:
+      // E_33).
       std::array<std::array<Tensor<1, 3>, n_vertices>, 8> dN_s;
       std::array<std::array<Tensor<1, 3>, 3>, 8>          G_s;
       std::array<std::array<Tensor<1, 3>, 3>, 8>          G_q;
@@ -195,40 +209,52 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("Thickness axis ratio", "0.7", Patterns::Double(0., 1.),
-                        "A cell's thickness direction is the cell axis with the shortest mean edge "
-                        "length; the cell is accepted only if that length is at most this ratio times "
-                        "the second shortest (otherwise the run stops naming the cell: it is not a "
-                        "thin cell). Dimensionless. Range: (0, 1).");
-      prm.declare_entry("Membrane enhanced modes", "true", Patterns::Bool(),
-                        "Whether the four membrane EAS modes (E_11 ~ r_1, E_22 ~ r_2, E_12 ~ r_1, r_2: "
-                        "in-plane bending without shear locking) are used besides the thickness mode "
-                        "(E_33 ~ r_3, always). The enhanced Green-Lagrange strain is additive, C = I + "
-                        "2 (E_u + E~), so a large membrane mode can take det C at a Gauss point towards "
-                        "zero where the compatible field is far from inverting (a coarse graft cell "
-                        "folded in deployment): there the volumetric energy's curvature explodes and "
-                        "Newton stalls (see 'Tangent check'). false: thickness mode only.");
+      prm.declare_entry(
+        "Thickness axis ratio",
+        "0.7",
+        Patterns::Double(0., 1.),
+        "A cell's thickness direction is the cell axis with the shortest mean edge "
+        "length; the cell is accepted only if that length is at most this ratio times "
+        "the second shortest (otherwise the run stops naming the cell: it is not a "
+        "thin cell). Dimensionless. Range: (0, 1).");
+      prm.declare_entry(
+        "Membrane enhanced modes",
+        "true",
+        Patterns::Bool(),
+        "Whether the four membrane EAS modes (E_11 ~ r_1, E_22 ~ r_2, E_12 ~ r_1, r_2: "
+        "in-plane bending without shear locking) are used besides the thickness mode "
+        "(E_33 ~ r_3, always). The enhanced Green-Lagrange strain is additive, C = I + "
+        "2 (E_u + E~), so a large membrane mode can take det C at a Gauss point towards "
+        "zero where the compatible field is far from inverting (a coarse graft cell "
+        "folded in deployment): there the volumetric energy's curvature explodes and "
+        "Newton stalls (see 'Tangent check'). false: thickness mode only.");
     }
 
     void
     parse_parameters(ParameterHandler &prm) override
     {
       thickness_axis_ratio = prm.get_double("Thickness axis ratio");
-      n_active_modes       = prm.get_bool("Membrane enhanced modes") ? n_modes : 1;
+      n_active_modes = prm.get_bool("Membrane enhanced modes") ? n_modes : 1;
     }
 
     void
-    initialize(const Mapping<dim> &      mapping,
+    initialize(const Mapping<dim>       &mapping,
                const FiniteElement<dim> &fe,
-               const Quadrature<dim> &   quadrature) override
+               const Quadrature<dim>    &quadrature) override
     {
-      AssertThrow(fe.degree == 1,
-                  ExcMessage("Element technology 'solid-shell' is an 8-node hexahedron: it needs "
-                             "'Finite element degree = 1' (Q1); use 'displacement' for higher degrees."));
-      AssertThrow(fe.dofs_per_cell == n_dofs && fe.n_components() == 3,
-                  ExcMessage("Element technology 'solid-shell' needs the vector Q1 element."));
-      AssertThrow(quadrature.size() == 8,
-                  ExcMessage("Element technology 'solid-shell' needs the 2x2x2 Gauss rule of Q1."));
+      AssertThrow(
+        fe.degree == 1,
+        ExcMessage(
+          "Element technology 'solid-shell' is an 8-node hexahedron: it needs "
+          "'Finite element degree = 1' (Q1); use 'displacement' for higher degrees."));
+      AssertThrow(
+        fe.dofs_per_cell == n_dofs && fe.n_components() == 3,
+        ExcMessage(
+          "Element technology 'solid-shell' needs the vector Q1 element."));
+      AssertThrow(
+        quadrature.size() == 8,
+        ExcMessage(
+          "Element technology 'solid-shell' needs the 2x2x2 Gauss rule of Q1."));
       reference_mapping = &mapping;
       for (unsigned int i = 0; i < n_dofs; ++i)
         {
@@ -245,17 +271,22 @@ namespace evar
     }
 
     bool
-    assemble(const CellContext<dim> &ctx, FullMatrix<double> *K, Vector<double> &R) override
+    assemble(const CellContext<dim> &ctx,
+             FullMatrix<double>     *K,
+             Vector<double>         &R) override
     {
-      AssertThrow(ctx.law_ad != nullptr,
-                  ExcMessage("Element technology 'solid-shell' needs the AD instance of the body's law."));
+      AssertThrow(
+        ctx.law_ad != nullptr,
+        ExcMessage(
+          "Element technology 'solid-shell' needs the AD instance of the body's law."));
       Geometry geo;
       compute_geometry(ctx, geo);
       std::array<double, n_dofs> u;
       for (unsigned int i = 0; i < n_dofs; ++i)
         u[i] = (*ctx.local_displacement)[i];
       std::array<double, n_modes> alpha;
-      if (!Base::condense(ctx.cell->id(), local_residual(ctx, geo, u), 1e-12, alpha))
+      if (!Base::condense(
+            ctx.cell->id(), local_residual(ctx, geo, u), 1e-12, alpha))
         return false;
 
       if (K == nullptr)
@@ -269,15 +300,17 @@ namespace evar
           return true;
         }
 
-      constexpr unsigned int         m = n_dofs + n_modes;
-      static_assert(m <= max_ad_derivatives, "the solid-shell's AD derivatives exceed ADNumber's size");
-      std::array<ADNumber, n_dofs>   u_ad, r;
-      std::array<ADNumber, n_modes>  a_ad, r_a;
+      constexpr unsigned int m = n_dofs + n_modes;
+      static_assert(m <= max_ad_derivatives,
+                    "the solid-shell's AD derivatives exceed ADNumber's size");
+      std::array<ADNumber, n_dofs>  u_ad, r;
+      std::array<ADNumber, n_modes> a_ad, r_a;
       for (unsigned int i = 0; i < n_dofs; ++i)
         u_ad[i] = ADNumber(m, i, u[i]);
       for (unsigned int k = 0; k < n_modes; ++k)
         a_ad[k] = ADNumber(m, n_dofs + k, alpha[k]);
-      if (!residual<ADNumber>(ctx, *ctx.law_ad, geo, u_ad, a_ad, r, r_a, nullptr))
+      if (!residual<ADNumber>(
+            ctx, *ctx.law_ad, geo, u_ad, a_ad, r, r_a, nullptr))
         return false;
 
       // K = K_uu - K_ua K_aa^{-1} K_au.
@@ -286,14 +319,16 @@ namespace evar
     }
 
     void
-    point_results(const CellContext<dim> &ctx, std::vector<PointResult<dim>> &results) override
+    point_results(const CellContext<dim>        &ctx,
+                  std::vector<PointResult<dim>> &results) override
     {
       Geometry geo;
       compute_geometry(ctx, geo);
       std::array<double, n_dofs> u;
       for (unsigned int i = 0; i < n_dofs; ++i)
         u[i] = (*ctx.local_displacement)[i];
-      std::array<double, n_modes> alpha = Base::stored_parameters(ctx.cell->id());
+      std::array<double, n_modes> alpha =
+        Base::stored_parameters(ctx.cell->id());
       if (!Base::solve_local(local_residual(ctx, geo, u), 1e-12, alpha))
         alpha.fill(0.);
       std::array<double, n_dofs>   r;
@@ -306,12 +341,13 @@ namespace evar
           const auto &state = *(*ctx.states)[q];
           if (q >= kin.size()) // inverted point: zero stress, det F = 0
             {
-              results[q] = PointResult<dim>();
+              results[q]          = PointResult<dim>();
               results[q].jacobian = 0.;
               continue;
             }
-          const Tensor<2, 3> F_star = rotation(kin[q].F) * Tensor<2, 3>(sqrt_spd(kin[q].C));
-          results[q]                = point_result(*ctx.law, F_star, state.fields);
+          const Tensor<2, 3> F_star =
+            rotation(kin[q].F) * Tensor<2, 3>(sqrt_spd(kin[q].C));
+          results[q] = point_result(*ctx.law, F_star, state.fields);
         }
     }
 
@@ -322,7 +358,8 @@ namespace evar
       const auto            eig = eigenvectors(C);
       SymmetricTensor<2, 3> U;
       for (const auto &e : eig)
-        U += std::sqrt(std::max(e.first, 0.)) * symmetrize(outer_product(e.second, e.second));
+        U += std::sqrt(std::max(e.first, 0.)) *
+             symmetrize(outer_product(e.second, e.second));
       return U;
     }
 
@@ -346,7 +383,9 @@ namespace evar
 
     /** dN_v/dr_k (natural, thickness-last coordinates) at r. */
     void
-    natural_gradients(const Geometry &geo, const Point<3> &r, std::array<Tensor<1, 3>, n_vertices> &dN) const
+    natural_gradients(const Geometry                       &geo,
+                      const Point<3>                       &r,
+                      std::array<Tensor<1, 3>, n_vertices> &dN) const
     {
       const Point<3> xi = unit_point(geo, r);
       for (unsigned int v = 0; v < n_vertices; ++v)
@@ -358,9 +397,9 @@ namespace evar
     }
 
     void
-    covariant_basis(const Geometry &                             geo,
+    covariant_basis(const Geometry                             &geo,
                     const std::array<Tensor<1, 3>, n_vertices> &dN,
-                    std::array<Tensor<1, 3>, 3> &                G) const
+                    std::array<Tensor<1, 3>, 3>                &G) const
     {
       for (unsigned int k = 0; k < 3; ++k)
         {
@@ -386,8 +425,10 @@ namespace evar
       const auto vertices = reference_mapping->get_vertices(ctx.cell);
       for (unsigned int v = 0; v < n_vertices; ++v)
         geo.X[v] = vertices[v];
-      const unsigned int t = solid_shell_thickness_axis(geo.X, thickness_axis_ratio);
-      geo.axis             = {{(t + 1) % 3, (t + 2) % 3, t}}; // cyclic: det(dX/dr) = det(dX/dxi)
+      const unsigned int t =
+        solid_shell_thickness_axis(geo.X, thickness_axis_ratio);
+      geo.axis = {
+        {(t + 1) % 3, (t + 2) % 3, t}}; // cyclic: det(dX/dr) = det(dX/dxi)
       for (unsigned int q = 0; q < 8; ++q)
         {
           for (unsigned int k = 0; k < 3; ++k)
@@ -396,8 +437,10 @@ namespace evar
           covariant_basis(geo, geo.dN_q[q], geo.G_q[q]);
           const Tensor<2, 3> J = columns(geo.G_q[q]);
           geo.j[q]             = determinant(J);
-          AssertThrow(geo.j[q] > 0., ExcMessage("Element technology 'solid-shell': a reference cell is "
-                                                "inverted (det J <= 0); check the mesh."));
+          AssertThrow(geo.j[q] > 0.,
+                      ExcMessage(
+                        "Element technology 'solid-shell': a reference cell is "
+                        "inverted (det J <= 0); check the mesh."));
           geo.J_inv[q] = invert(J);
         }
       std::array<Tensor<1, 3>, n_vertices> dN0;
@@ -409,9 +452,14 @@ namespace evar
         G0[k] /= G0[k].norm();
       geo.J0_inv = invert(columns(G0));
 
-      const std::array<Point<3>, 8> samples = {{Point<3>(0, -1, 0), Point<3>(0, 1, 0), Point<3>(-1, 0, 0),
-                                                Point<3>(1, 0, 0), Point<3>(-1, -1, 0), Point<3>(1, -1, 0),
-                                                Point<3>(-1, 1, 0), Point<3>(1, 1, 0)}};
+      const std::array<Point<3>, 8> samples = {{Point<3>(0, -1, 0),
+                                                Point<3>(0, 1, 0),
+                                                Point<3>(-1, 0, 0),
+                                                Point<3>(1, 0, 0),
+                                                Point<3>(-1, -1, 0),
+                                                Point<3>(1, -1, 0),
+                                                Point<3>(-1, 1, 0),
+                                                Point<3>(1, 1, 0)}};
       for (unsigned int s = 0; s < 8; ++s)
         {
           natural_gradients(geo, samples[s], geo.dN_s[s]);
@@ -423,9 +471,9 @@ namespace evar
     template <typename Number>
     void
     current_basis(const std::array<Tensor<1, 3, Number>, n_vertices> &U,
-                  const std::array<Tensor<1, 3>, n_vertices> &         dN,
-                  const std::array<Tensor<1, 3>, 3> &                  G,
-                  std::array<Tensor<1, 3, Number>, 3> &                g) const
+                  const std::array<Tensor<1, 3>, n_vertices>         &dN,
+                  const std::array<Tensor<1, 3>, 3>                  &G,
+                  std::array<Tensor<1, 3, Number>, 3>                &g) const
     {
       for (unsigned int k = 0; k < 3; ++k)
         {
@@ -444,15 +492,15 @@ namespace evar
      */
     template <typename Number>
     bool
-    residual(const CellContext<dim> &             ctx,
-             const MaterialLaw<dim, Number> &     law,
-             const Geometry &                     geo,
-             const std::array<Number, n_dofs> &   u,
-             const std::array<Number, n_modes> &  alpha,
-             std::array<Number, n_dofs> &         r,
-             std::array<Number, n_modes> &        r_a,
-             std::vector<PointKinematics> *       kinematics,
-             const bool                           need_r_u = true) const
+    residual(const CellContext<dim>            &ctx,
+             const MaterialLaw<dim, Number>    &law,
+             const Geometry                    &geo,
+             const std::array<Number, n_dofs>  &u,
+             const std::array<Number, n_modes> &alpha,
+             std::array<Number, n_dofs>        &r,
+             std::array<Number, n_modes>       &r_a,
+             std::vector<PointKinematics>      *kinematics,
+             const bool                         need_r_u = true) const
     {
       for (auto &x : r)
         x = 0.;
@@ -462,25 +510,27 @@ namespace evar
       for (unsigned int i = 0; i < n_dofs; ++i)
         U[vertex[i]][component[i]] = u[i];
 
-      // Covariant strains and their derivatives dE/du_{v,a} at the sampling points.
-      std::array<Number, 8>                                     E_s;
+      // Covariant strains and their derivatives dE/du_{v,a} at the sampling
+      // points.
+      std::array<Number, 8>                                       E_s;
       std::array<std::array<Tensor<1, 3, Number>, n_vertices>, 8> dE_s;
       for (unsigned int s = 0; s < 8; ++s)
         {
           std::array<Tensor<1, 3, Number>, 3> g;
           current_basis(U, geo.dN_s[s], geo.G_s[s], g);
           const unsigned int k = s < 2 ? 0 : (s < 4 ? 1 : 2); // E_k3
-          E_s[s]               = 0.5 * (g[k] * g[2] - geo.G_s[s][k] * geo.G_s[s][2]);
+          E_s[s] = 0.5 * (g[k] * g[2] - geo.G_s[s][k] * geo.G_s[s][2]);
           for (unsigned int v = 0; v < n_vertices; ++v)
             for (unsigned int a = 0; a < 3; ++a)
-              dE_s[s][v][a] = 0.5 * (geo.dN_s[s][v][k] * g[2][a] + geo.dN_s[s][v][2] * g[k][a]);
+              dE_s[s][v][a] = 0.5 * (geo.dN_s[s][v][k] * g[2][a] +
+                                     geo.dN_s[s][v][2] * g[k][a]);
         }
 
       for (unsigned int q = 0; q < 8; ++q)
         {
-          const auto &       state = *(*ctx.states)[q];
-          const Point<3> &   rq    = geo.r[q];
-          const Tensor<2, 3> &Ji   = geo.J_inv[q];
+          const auto                         &state = *(*ctx.states)[q];
+          const Point<3>                     &rq    = geo.r[q];
+          const Tensor<2, 3>                 &Ji    = geo.J_inv[q];
           std::array<Tensor<1, 3, Number>, 3> g;
           current_basis(U, geo.dN_q[q], geo.G_q[q], g);
 
@@ -510,7 +560,8 @@ namespace evar
               E_cov[k][l] = 0.5 * (g[k] * g[l] - geo.G_q[q][k] * geo.G_q[q][l]);
           E_cov[0][2] = c[0] * E_s[0] + c[1] * E_s[1];
           E_cov[1][2] = c[2] * E_s[2] + c[3] * E_s[3];
-          E_cov[2][2] = c[4] * E_s[4] + c[5] * E_s[5] + c[6] * E_s[6] + c[7] * E_s[7];
+          E_cov[2][2] =
+            c[4] * E_s[4] + c[5] * E_s[5] + c[6] * E_s[6] + c[7] * E_s[7];
           E_cov[2][0] = E_cov[0][2];
           E_cov[2][1] = E_cov[1][2];
 
@@ -525,29 +576,35 @@ namespace evar
                 E_enh[modes[m].l][modes[m].k] += e;
             }
 
-          // Cartesian E = J^{-T} E_cov J^{-1} + J0^{-T} E_enh J0^{-1}; C = F_p^T (I + 2E) F_p.
-          const Tensor<2, 3>          Jit = transpose(Ji);
-          const Tensor<2, 3>          J0i = geo.J0_inv, J0it = transpose(geo.J0_inv);
-          const Tensor<2, 3, Number>  E   = Jit * E_cov * Ji + J0it * E_enh * J0i;
-          Tensor<2, 3, Number>        F_p;
+          // Cartesian E = J^{-T} E_cov J^{-1} + J0^{-T} E_enh J0^{-1}; C =
+          // F_p^T (I + 2E) F_p.
+          const Tensor<2, 3> Jit = transpose(Ji);
+          const Tensor<2, 3> J0i = geo.J0_inv, J0it = transpose(geo.J0_inv);
+          const Tensor<2, 3, Number> E = Jit * E_cov * Ji + J0it * E_enh * J0i;
+          Tensor<2, 3, Number>       F_p;
           for (unsigned int a = 0; a < 3; ++a)
             for (unsigned int b = 0; b < 3; ++b)
               F_p[a][b] = state.prestress_deformation_gradient[a][b];
           Tensor<2, 3, Number> C_u = 2. * E;
           for (unsigned int a = 0; a < 3; ++a)
             C_u[a][a] += 1.;
-          const SymmetricTensor<2, 3, Number> C = symmetrize(transpose(F_p) * C_u * F_p);
+          const SymmetricTensor<2, 3, Number> C =
+            symmetrize(transpose(F_p) * C_u * F_p);
           if (!(determinant(C) > 0.))
             return false;
           if constexpr (std::is_same_v<Number, double>)
             if (kinematics != nullptr)
               kinematics->push_back({C, F_u * F_p});
 
-          const SymmetricTensor<2, 3, Number> S     = law.second_piola_kirchhoff(C, state.fields);
-          const Tensor<2, 3, Number>          S_hat = F_p * Tensor<2, 3, Number>(S) * transpose(F_p);
-          const Tensor<2, 3, Number>          S_cov = Ji * S_hat * Jit;   // S^{kl}
-          const Tensor<2, 3, Number>          S_0   = J0i * S_hat * J0it; // against the centre basis
-          const double dV = weight_q[q] * geo.j[q] / determinant(state.prestress_deformation_gradient);
+          const SymmetricTensor<2, 3, Number> S =
+            law.second_piola_kirchhoff(C, state.fields);
+          const Tensor<2, 3, Number> S_hat =
+            F_p * Tensor<2, 3, Number>(S) * transpose(F_p);
+          const Tensor<2, 3, Number> S_cov = Ji * S_hat * Jit; // S^{kl}
+          const Tensor<2, 3, Number> S_0 =
+            J0i * S_hat * J0it; // against the centre basis
+          const double dV = weight_q[q] * geo.j[q] /
+                            determinant(state.prestress_deformation_gradient);
 
           for (unsigned int i = 0; i < (need_r_u ? n_dofs : 0); ++i)
             {
@@ -556,15 +613,18 @@ namespace evar
               for (unsigned int k = 0; k < 2; ++k)
                 for (unsigned int l = 0; l < 2; ++l)
                   ri += S_cov[k][l] * geo.dN_q[q][v][k] * g[l][a];
-              ri += 2. * S_cov[0][2] * (c[0] * dE_s[0][v][a] + c[1] * dE_s[1][v][a]);
-              ri += 2. * S_cov[1][2] * (c[2] * dE_s[2][v][a] + c[3] * dE_s[3][v][a]);
+              ri += 2. * S_cov[0][2] *
+                    (c[0] * dE_s[0][v][a] + c[1] * dE_s[1][v][a]);
+              ri += 2. * S_cov[1][2] *
+                    (c[2] * dE_s[2][v][a] + c[3] * dE_s[3][v][a]);
               ri += S_cov[2][2] * (c[4] * dE_s[4][v][a] + c[5] * dE_s[5][v][a] +
                                    c[6] * dE_s[6][v][a] + c[7] * dE_s[7][v][a]);
               r[i] += ri * dV;
             }
           for (unsigned int m = 0; m < n_active_modes; ++m)
             {
-              const double f = (modes[m].k == modes[m].l ? 1. : 2.) * scale * rq[modes[m].p] * dV;
+              const double f = (modes[m].k == modes[m].l ? 1. : 2.) * scale *
+                               rq[modes[m].p] * dV;
               r_a[m] += f * S_0[modes[m].k][modes[m].l];
             }
         }
@@ -580,28 +640,34 @@ namespace evar
      * derivatives by alpha), for EnhancedParameterKernel::solve_local.
      */
     auto
-    local_residual(const CellContext<dim> &ctx, const Geometry &geo, const std::array<double, n_dofs> &u) const
+    local_residual(const CellContext<dim>           &ctx,
+                   const Geometry                   &geo,
+                   const std::array<double, n_dofs> &u) const
     {
       std::array<ADNumber, n_dofs> u_ad;
       for (unsigned int i = 0; i < n_dofs; ++i)
         u_ad[i] = u[i];
-      return [this, &ctx, &geo, u_ad](const std::array<ADNumber, n_modes> &a, std::array<ADNumber, n_modes> &r_a) {
+      return [this, &ctx, &geo, u_ad](const std::array<ADNumber, n_modes> &a,
+                                      std::array<ADNumber, n_modes> &r_a) {
         std::array<ADNumber, n_dofs> r;
-        return residual<ADNumber>(ctx, *ctx.law_ad, geo, u_ad, a, r, r_a, nullptr, false);
+        return residual<ADNumber>(
+          ctx, *ctx.law_ad, geo, u_ad, a, r, r_a, nullptr, false);
       };
     }
 
-    const Mapping<dim> *                          reference_mapping = nullptr;
-    std::array<unsigned int, n_dofs>              component, vertex;
-    std::array<Point<3>, 8>                       xi_q;
-    std::array<double, 8>                         weight_q;
-    double                                        thickness_axis_ratio = 0.7;
-    /** The modes used: the first n_active_modes of 'modes' (the thickness mode first); the others stay 0. */
-    unsigned int                                  n_active_modes = n_modes;
+    const Mapping<dim>              *reference_mapping = nullptr;
+    std::array<unsigned int, n_dofs> component, vertex;
+    std::array<Point<3>, 8>          xi_q;
+    std::array<double, 8>            weight_q;
+    double                           thickness_axis_ratio = 0.7;
+    /** The modes used: the first n_active_modes of 'modes' (the thickness mode
+     * first); the others stay 0. */
+    unsigned int n_active_modes = n_modes;
   };
 
-  EVAR_REGISTER_CELL_KERNEL(SolidShellKernel,
-                            "solid-shell",
-                            "8-node hexahedral solid-shell (ANS transverse shear and thickness strain, "
-                            "5 EAS modes), one element through the thickness of thin bodies (graft).")
+  EVAR_REGISTER_CELL_KERNEL(
+    SolidShellKernel,
+    "solid-shell",
+    "8-node hexahedral solid-shell (ANS transverse shear and thickness strain, "
+    "5 EAS modes), one element through the thickness of thin bodies (graft).")
 } // namespace evar

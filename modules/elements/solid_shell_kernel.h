@@ -18,9 +18,11 @@ namespace evar
    * message names the cell centre.
    */
   unsigned int
-  solid_shell_thickness_axis(const std::array<Point<3>, 8> &vertices, const double max_ratio = 0.7);
+  solid_shell_thickness_axis(const std::array<Point<3>, 8> &vertices,
+                             const double                   max_ratio = 0.7);
 
-  /** The ratio shortest / second-shortest mean edge length of the axes (no throw). */
+  /** The ratio shortest / second-shortest mean edge length of the axes (no
+   * throw). */
   double
   solid_shell_thickness_ratio(const std::array<Point<3>, 8> &vertices);
 } // namespace evar

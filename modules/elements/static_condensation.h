@@ -19,15 +19,15 @@ namespace evar
    */
   template <typename ResidualU, typename ResidualA>
   void
-  add_condensed(const ResidualU &   r,
-                const ResidualA &   r_a,
+  add_condensed(const ResidualU    &r,
+                const ResidualA    &r_a,
                 const unsigned int  n_dofs,
                 const unsigned int  n_modes,
-                Vector<double> &    R,
+                Vector<double>     &R,
                 FullMatrix<double> &K)
   {
-    FullMatrix<double> K_aa(n_modes, n_modes), K_au(n_modes, n_dofs), K_aa_inv(n_modes, n_modes),
-      K_aa_inv_K_au(n_modes, n_dofs);
+    FullMatrix<double> K_aa(n_modes, n_modes), K_au(n_modes, n_dofs),
+      K_aa_inv(n_modes, n_modes), K_aa_inv_K_au(n_modes, n_dofs);
     for (unsigned int k = 0; k < n_modes; ++k)
       {
         for (unsigned int l = 0; l < n_modes; ++l)

@@ -27,8 +27,9 @@ namespace evar
     Centreline() = default;
 
     /** Points in order; at least two, consecutive points distinct. */
-    explicit Centreline(const std::vector<Point<3>> &points,
-                        const Tensor<1, 3> &          first_normal_hint = Tensor<1, 3>({0., 1., 0.}));
+    explicit Centreline(
+      const std::vector<Point<3>> &points,
+      const Tensor<1, 3> &first_normal_hint = Tensor<1, 3>({0., 1., 0.}));
 
     unsigned int
     size() const
@@ -107,7 +108,9 @@ namespace evar
      * position); throws if the range leaves the curve.
      */
     Centreline
-    sub_curve(const double s_begin, const double length, const unsigned int n_points) const;
+    sub_curve(const double       s_begin,
+              const double       length,
+              const unsigned int n_points) const;
 
     /** Write "x,y,z,s" lines with a header (mm). */
     void

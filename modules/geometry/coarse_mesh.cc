@@ -15,7 +15,9 @@ namespace evar
     }
 
     double
-    normalised_det(const Tensor<1, 3> &a, const Tensor<1, 3> &b, const Tensor<1, 3> &c)
+    normalised_det(const Tensor<1, 3> &a,
+                   const Tensor<1, 3> &b,
+                   const Tensor<1, 3> &c)
     {
       const double la = a.norm(), lb = b.norm(), lc = c.norm();
       if (la == 0. || lb == 0. || lc == 0.)
@@ -28,9 +30,12 @@ namespace evar
     centre_derivatives(const std::array<Point<3>, 8> &v)
     {
       std::array<Tensor<1, 3>, 3> d;
-      d[0] = 0.25 * ((v[1] - v[0]) + (v[3] - v[2]) + (v[5] - v[4]) + (v[7] - v[6]));
-      d[1] = 0.25 * ((v[2] - v[0]) + (v[3] - v[1]) + (v[6] - v[4]) + (v[7] - v[5]));
-      d[2] = 0.25 * ((v[4] - v[0]) + (v[5] - v[1]) + (v[6] - v[2]) + (v[7] - v[3]));
+      d[0] =
+        0.25 * ((v[1] - v[0]) + (v[3] - v[2]) + (v[5] - v[4]) + (v[7] - v[6]));
+      d[1] =
+        0.25 * ((v[2] - v[0]) + (v[3] - v[1]) + (v[6] - v[4]) + (v[7] - v[5]));
+      d[2] =
+        0.25 * ((v[4] - v[0]) + (v[5] - v[1]) + (v[6] - v[2]) + (v[7] - v[3]));
       return d;
     }
   } // namespace
@@ -66,12 +71,13 @@ namespace evar
   }
 
   unsigned int
-  CoarseMesh::add_hex(const std::array<unsigned int, 8> &v, const types::material_id body)
+  CoarseMesh::add_hex(const std::array<unsigned int, 8> &v,
+                      const types::material_id           body)
   {
     std::array<Point<3>, 8> x;
     for (unsigned int i = 0; i < 8; ++i)
       x[i] = vertices[v[i]];
-    const auto   d   = centre_derivatives(x);
+    const auto   d = centre_derivatives(x);
     CellData<3>  cell;
     const double det = det3(d[0], d[1], d[2]);
     for (unsigned int i = 0; i < 8; ++i)
@@ -83,7 +89,7 @@ namespace evar
 
   void
   CoarseMesh::add_boundary_face(const std::array<unsigned int, 4> &v,
-                                const types::boundary_id            id)
+                                const types::boundary_id           id)
   {
     CellData<2> face;
     for (unsigned int i = 0; i < 4; ++i)
@@ -96,7 +102,9 @@ namespace evar
   CoarseMesh::append(const CoarseMesh &other)
   {
     const unsigned int offset = vertices.size();
-    vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
+    vertices.insert(vertices.end(),
+                    other.vertices.begin(),
+                    other.vertices.end());
     for (CellData<3> c : other.cells)
       {
         for (auto &v : c.vertices)
@@ -126,8 +134,10 @@ namespace evar
   fill_triangulation(const CoarseMesh &mesh, Triangulation<3> &tria)
   {
     AssertThrow(tria.n_cells() == 0,
-                ExcMessage("fill_triangulation() needs an empty triangulation."));
-    AssertThrow(!mesh.cells.empty(), ExcMessage("fill_triangulation(): the mesh has no cells."));
+                ExcMessage(
+                  "fill_triangulation() needs an empty triangulation."));
+    AssertThrow(!mesh.cells.empty(),
+                ExcMessage("fill_triangulation(): the mesh has no cells."));
     SubCellData subcell;
     subcell.boundary_quads = mesh.boundary_faces;
     tria.create_triangulation(mesh.vertices, mesh.cells, subcell);
@@ -136,10 +146,11 @@ namespace evar
   CoarseMesh
   coarse_mesh_from_triangulation(const Triangulation<3> &tria)
   {
-    CoarseMesh                       mesh;
-    std::vector<unsigned int>        new_index(tria.n_vertices(), numbers::invalid_unsigned_int);
-    const std::vector<Point<3>> &    vertices = tria.get_vertices();
-    const auto                       index    = [&](const unsigned int v) {
+    CoarseMesh                   mesh;
+    std::vector<unsigned int>    new_index(tria.n_vertices(),
+                                        numbers::invalid_unsigned_int);
+    const std::vector<Point<3>> &vertices = tria.get_vertices();
+    const auto                   index    = [&](const unsigned int v) {
       if (new_index[v] == numbers::invalid_unsigned_int)
         new_index[v] = mesh.add_vertex(vertices[v]);
       return new_index[v];
@@ -147,9 +158,11 @@ namespace evar
     for (const auto &cell : tria.cell_iterators_on_level(0))
       {
         CellData<3> c;
-        AssertThrow(cell->n_vertices() == 8,
-                    ExcMessage("evar meshes are hexahedral; the input mesh has a cell with " +
-                               std::to_string(cell->n_vertices()) + " vertices."));
+        AssertThrow(
+          cell->n_vertices() == 8,
+          ExcMessage(
+            "evar meshes are hexahedral; the input mesh has a cell with " +
+            std::to_string(cell->n_vertices()) + " vertices."));
         for (unsigned int v = 0; v < 8; ++v)
           c.vertices[v] = index(cell->vertex_index(v));
         c.material_id = cell->material_id();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/point.h>
+
 #include <deal.II/grid/tria.h>
 #include <deal.II/grid/tria_description.h>
 
@@ -27,9 +28,10 @@ namespace evar
    */
   struct CoarseMesh
   {
-    std::vector<Point<3>>   vertices;
+    std::vector<Point<3>>    vertices;
     std::vector<CellData<3>> cells;
-    /** Boundary faces: four vertex indices each and the boundary id in boundary_id. */
+    /** Boundary faces: four vertex indices each and the boundary id in
+     * boundary_id. */
     std::vector<CellData<2>> boundary_faces;
 
     /** Add a vertex, return its index. */
@@ -43,13 +45,17 @@ namespace evar
      * cell index.
      */
     unsigned int
-    add_hex(const std::array<unsigned int, 8> &v, const types::material_id body);
+    add_hex(const std::array<unsigned int, 8> &v,
+            const types::material_id           body);
 
-    /** Add a boundary quad (any vertex order around the face is accepted by deal.II). */
+    /** Add a boundary quad (any vertex order around the face is accepted by
+     * deal.II). */
     void
-    add_boundary_face(const std::array<unsigned int, 4> &v, const types::boundary_id id);
+    add_boundary_face(const std::array<unsigned int, 4> &v,
+                      const types::boundary_id           id);
 
-    /** Append another mesh; its vertices are renumbered, no vertex is shared. */
+    /** Append another mesh; its vertices are renumbered, no vertex is shared.
+     */
     void
     append(const CoarseMesh &other);
 

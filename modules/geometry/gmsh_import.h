@@ -39,11 +39,11 @@ namespace evar
    * gave it.
    */
   CoarseMesh
-  read_gmsh_mesh(const std::string &                                mesh_file,
-                 const std::map<unsigned int, types::material_id> * body_map,
-                 const std::map<unsigned int, types::boundary_id> * boundary_map,
-                 const std::string &                                context,
-                 const std::string &                                parameter);
+  read_gmsh_mesh(const std::string                                &mesh_file,
+                 const std::map<unsigned int, types::material_id> *body_map,
+                 const std::map<unsigned int, types::boundary_id> *boundary_map,
+                 const std::string                                &context,
+                 const std::string                                &parameter);
 
   class GmshImport
   {
@@ -57,17 +57,19 @@ namespace evar
      * relative to @p base_directory (e.g. the directory of the parameter file).
      */
     void
-    parse_parameters(ParameterHandler &prm, const std::string &base_directory = "");
+    parse_parameters(ParameterHandler  &prm,
+                     const std::string &base_directory = "");
 
     /** Read the files; the same on every rank. */
     VesselGeometry
     build() const;
 
-    std::string                                   mesh_file, centreline_file, hounsfield_file;
-    double                                        background_hounsfield = 40.;
-    std::map<unsigned int, types::material_id>    body_map;
-    std::map<unsigned int, types::boundary_id>    boundary_map;
-    /** Landing zones as arc-length ranges on the centreline (invalid if not given). */
-    CentrelineRegions                             regions;
+    std::string mesh_file, centreline_file, hounsfield_file;
+    double      background_hounsfield = 40.;
+    std::map<unsigned int, types::material_id> body_map;
+    std::map<unsigned int, types::boundary_id> boundary_map;
+    /** Landing zones as arc-length ranges on the centreline (invalid if not
+     * given). */
+    CentrelineRegions regions;
   };
 } // namespace evar

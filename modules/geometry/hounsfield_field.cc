@@ -10,16 +10,17 @@
 namespace evar
 {
   SpotHounsfieldField::SpotHounsfieldField(const std::vector<Point<3>> &centres,
-                                           const double                 support_radius,
-                                           const double                 background,
-                                           const double                 peak)
+                                           const double support_radius,
+                                           const double background,
+                                           const double peak)
     : Function<3>(1)
     , centres(centres)
     , support_radius(support_radius)
     , background(background)
     , peak(peak)
   {
-    AssertThrow(support_radius > 0., ExcMessage("Calcification spot radius must be positive."));
+    AssertThrow(support_radius > 0.,
+                ExcMessage("Calcification spot radius must be positive."));
   }
 
   double
@@ -81,9 +82,10 @@ namespace evar
   {
     std::array<int, 3> c;
     for (unsigned int d = 0; d < 3; ++d)
-      c[d] = std::clamp(static_cast<int>(std::floor((p[d] - lower[d]) / h)), 0,
+      c[d] = std::clamp(static_cast<int>(std::floor((p[d] - lower[d]) / h)),
+                        0,
                         static_cast<int>(n_buckets[d]) - 1);
-    double       best = std::numeric_limits<double>::max();
+    double       best   = std::numeric_limits<double>::max();
     unsigned int best_i = 0;
     // Grow the search shell until a sample is found and the shell is farther
     // than the best distance.
@@ -94,7 +96,9 @@ namespace evar
           for (int j = c[1] - r; j <= c[1] + r; ++j)
             for (int k = c[2] - r; k <= c[2] + r; ++k)
               {
-                if (std::max({std::abs(i - c[0]), std::abs(j - c[1]), std::abs(k - c[2])}) != r)
+                if (std::max({std::abs(i - c[0]),
+                              std::abs(j - c[1]),
+                              std::abs(k - c[2])}) != r)
                   continue;
                 if (i < 0 || j < 0 || k < 0 || i >= int(n_buckets[0]) ||
                     j >= int(n_buckets[1]) || k >= int(n_buckets[2]))
@@ -110,7 +114,9 @@ namespace evar
                       }
                   }
               }
-        if ((best < std::numeric_limits<double>::max() && std::sqrt(best) < r * h) || !any_bucket)
+        if ((best < std::numeric_limits<double>::max() &&
+             std::sqrt(best) < r * h) ||
+            !any_bucket)
           break;
       }
     return values[best_i];

@@ -68,12 +68,12 @@ namespace evar
     }
 
   private:
-    std::vector<Point<3>>               points;
-    std::vector<double>                 values;
-    Point<3>                            lower;
-    double                              h = 1.;
-    std::array<unsigned int, 3>         n_buckets{{1, 1, 1}};
-    std::vector<std::vector<unsigned>>  buckets;
+    std::vector<Point<3>>              points;
+    std::vector<double>                values;
+    Point<3>                           lower;
+    double                             h = 1.;
+    std::array<unsigned int, 3>        n_buckets{{1, 1, 1}};
+    std::vector<std::vector<unsigned>> buckets;
 
     unsigned int
     bucket_index(const std::array<int, 3> &b) const;

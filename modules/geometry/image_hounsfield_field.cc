@@ -62,26 +62,27 @@ namespace evar
         // Formats a user may well have: say what to do with them.
         const bool xml = line.find("<?xml") != std::string::npos ||
                          line.find("<VTKFile") != std::string::npos;
-        const bool nrrd = line.rfind("NRRD", 0) == 0;
+        const bool  nrrd = line.rfind("NRRD", 0) == 0;
         std::string magic(4, '\0');
         in.clear();
         in.seekg(344);
         in.read(&magic[0], 4);
-        const bool nifti = in && (magic.rfind("n+1", 0) == 0 ||
-                                  magic.rfind("ni1", 0) == 0 ||
-                                  magic.rfind("n+2", 0) == 0);
+        const bool nifti =
+          in && (magic.rfind("n+1", 0) == 0 || magic.rfind("ni1", 0) == 0 ||
+                 magic.rfind("n+2", 0) == 0);
         fail(std::string("not a legacy VTK file (the first line must start "
                          "with '# vtk DataFile')") +
-             (xml ? ": it is VTK XML (.vti), which is not read (see "
-                    "doc/patient.md: its Direction would be lost). Resample the "
-                    "volume to an axis-aligned grid and save it as legacy .vtk "
-                    "STRUCTURED_POINTS." :
+             (xml ?
+                ": it is VTK XML (.vti), which is not read (see "
+                "doc/patient.md: its Direction would be lost). Resample the "
+                "volume to an axis-aligned grid and save it as legacy .vtk "
+                "STRUCTURED_POINTS." :
               nrrd || nifti ?
-                    std::string(": it is ") + (nrrd ? "NRRD" : "NIfTI") +
-                      ". Convert it to legacy .vtk STRUCTURED_POINTS, "
-                      "axis aligned (doc/patient.md: 3D Slicer's Resample "
-                      "Scalar Volume, then Save as .vtk)." :
-                    std::string(".")));
+                std::string(": it is ") + (nrrd ? "NRRD" : "NIfTI") +
+                  ". Convert it to legacy .vtk STRUCTURED_POINTS, "
+                  "axis aligned (doc/patient.md: 3D Slicer's Resample "
+                  "Scalar Volume, then Save as .vtk)." :
+                std::string(".")));
       }
     std::getline(in, line); // title
     std::string format;

@@ -38,7 +38,9 @@ namespace evar
   {
     std::ifstream in(file);
     AssertThrow(!file.empty() && in,
-                ExcMessage(context + ": the file '" + file + "' named by parameter '" + parameter +
-                           "' does not exist or cannot be read. Check the path."));
+                ExcMessage(
+                  context + ": the file '" + file + "' named by parameter '" +
+                  parameter +
+                  "' does not exist or cannot be read. Check the path."));
   }
 } // namespace evar

@@ -22,7 +22,8 @@ namespace evar
    * parameter file's directory).
    */
   std::string
-  resolve_input_file(const std::string &file, const std::string &base_directory);
+  resolve_input_file(const std::string &file,
+                     const std::string &base_directory);
 
   /**
    * Throws, naming @p context, @p file and the @p parameter that gave it, if

@@ -82,33 +82,37 @@ namespace evar
     // 81 entries of 12 B, quadrature-point state, the cell), times the dofs'
     // growth p^3; per coarse cell 0.5 kB on every rank (p::d keeps the
     // coarse mesh everywhere).
-    unsigned int degree = 1; // a parameter of the Simulation, not of every user of MeshGenerator
+    unsigned int degree =
+      1; // a parameter of the Simulation, not of every user of MeshGenerator
     try
       {
         degree = prm.get_integer("Finite element degree");
       }
     catch (...)
       {}
-    const double cells                = coarse_cells * std::pow(8., global_refinements);
-    const auto [here, all]            = ranks_here_and_all();
-    const double       bytes_per_rank = 512. * coarse_cells + 2048. * std::pow(degree, 3) * cells / all;
-    const double       bytes_here     = here * bytes_per_rank;
+    const double cells     = coarse_cells * std::pow(8., global_refinements);
+    const auto [here, all] = ranks_here_and_all();
+    const double bytes_per_rank =
+      512. * coarse_cells + 2048. * std::pow(degree, 3) * cells / all;
+    const double       bytes_here = here * bytes_per_rank;
     std::string        source;
     const double       available = machine_memory_bytes(source);
     std::ostringstream n;
     n << std::setprecision(3) << cells;
-    AssertThrow(bytes_here <= available,
-                ExcMessage(
-                  "Mesh: " + origin + " give about " + n.str() + " cells" +
-                  (global_refinements > 0 ?
-                     " after 'Global refinements' = " + std::to_string(global_refinements) :
-                     std::string()) +
-                  ", which need at least " + gigabytes(bytes_here) + " of memory on this machine (" +
-                  std::to_string(here) + " of " + std::to_string(all) +
-                  " MPI ranks here; estimate: 2 kB per cell and degree^3, 0.5 kB per coarse cell and "
-                  "rank), more than its " +
-                  gigabytes(available) + " (" + source +
-                  "). Refused before building the mesh: use fewer or larger elements."));
+    AssertThrow(
+      bytes_here <= available,
+      ExcMessage(
+        "Mesh: " + origin + " give about " + n.str() + " cells" +
+        (global_refinements > 0 ? " after 'Global refinements' = " +
+                                    std::to_string(global_refinements) :
+                                  std::string()) +
+        ", which need at least " + gigabytes(bytes_here) +
+        " of memory on this machine (" + std::to_string(here) + " of " +
+        std::to_string(all) +
+        " MPI ranks here; estimate: 2 kB per cell and degree^3, 0.5 kB per coarse cell and "
+        "rank), more than its " +
+        gigabytes(available) + " (" + source +
+        "). Refused before building the mesh: use fewer or larger elements."));
   }
 
   double
@@ -129,9 +133,10 @@ namespace evar
                               "Distal landing zone length",
                               "Outlet length"})
           length += prm.get_double(e);
-        cells += n_along(length, prm.get_double("Axial element size")) *
-                 prm.get_integer("Circumferential elements") *
-                 (prm.get_integer("Wall layers") + prm.get_integer("ILT layers"));
+        cells +=
+          n_along(length, prm.get_double("Axial element size")) *
+          prm.get_integer("Circumferential elements") *
+          (prm.get_integer("Wall layers") + prm.get_integer("ILT layers"));
         prm.leave_subsection();
         origin =
           "Synthetic AAA 'Axial element size', 'Circumferential elements', 'Wall layers', 'ILT layers'";
@@ -139,24 +144,30 @@ namespace evar
     else if (vessel == "tube")
       {
         prm.enter_subsection("Tube vessel");
-        cells += n_along(prm.get_double("Length"), prm.get_double("Axial element size")) *
-                 prm.get_integer("Circumferential elements") * prm.get_integer("Wall layers");
+        cells += n_along(prm.get_double("Length"),
+                         prm.get_double("Axial element size")) *
+                 prm.get_integer("Circumferential elements") *
+                 prm.get_integer("Wall layers");
         prm.leave_subsection();
-        origin = "Tube vessel 'Length', 'Axial element size', 'Circumferential elements', 'Wall layers'";
+        origin =
+          "Tube vessel 'Length', 'Axial element size', 'Circumferential elements', 'Wall layers'";
       }
     if (sg)
       {
         prm.enter_subsection("Stent-graft");
         const double wire = prm.get_integer("Wire cross-section elements");
-        cells += n_along(prm.get_double("Length"), prm.get_double("Graft axial element size")) *
+        cells += n_along(prm.get_double("Length"),
+                         prm.get_double("Graft axial element size")) *
                    prm.get_integer("Graft circumferential elements") +
-                 double(prm.get_integer("Number of limbs")) * prm.get_integer("Periods per limb") *
+                 double(prm.get_integer("Number of limbs")) *
+                   prm.get_integer("Periods per limb") *
                    prm.get_integer("Wire segments per period") * wire * wire;
         prm.leave_subsection();
-        origin += std::string(origin.empty() ? "" : " and ") +
-                  "Stent-graft 'Length', 'Graft axial element size', 'Graft circumferential elements', "
-                  "'Number of limbs', 'Periods per limb', 'Wire segments per period', 'Wire cross-section "
-                  "elements'";
+        origin +=
+          std::string(origin.empty() ? "" : " and ") +
+          "Stent-graft 'Length', 'Graft axial element size', 'Graft circumferential elements', "
+          "'Number of limbs', 'Periods per limb', 'Wire segments per period', 'Wire cross-section "
+          "elements'";
       }
     return cells;
   }
@@ -165,29 +176,66 @@ namespace evar
   MeshGenerator::declare_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Mesh");
-    prm.declare_entry("Type", "quarter cylinder", Patterns::Selection("quarter cylinder|block|cook membrane|gmsh|EVAR model"),
-                      "Which mesh to build: 'quarter cylinder' (ids 0 inner, 1 outer, 2 x=0, "
-                      "3 y=0, 4 z=0, 5 z=length), 'block' (ids 0..5 on x=0,x=lx,y=0,y=ly,z=0,z=lz), "
-                      "'cook membrane' (Cook's tapered panel, corners (0,0), (48,44), (48,60), "
-                      "(0,44) mm, thickness lz, 'Block cells' nx x ny x nz; ids 0 clamped edge "
-                      "x=0, 1 loaded edge x=48, 2/3 lower/upper edge, 4/5 z faces) "
-                      "'gmsh' (read 'File name') or 'EVAR model' (synthetic AAA and stent-graft, "
-                      "subsections Geometry, Synthetic AAA, Gmsh vessel, Stent-graft).");
-    prm.declare_entry("Inner radius", "1.0", Patterns::Double(0.), "Quarter cylinder inner radius. Units: mm. Range: > 0.");
-    prm.declare_entry("Outer radius", "2.0", Patterns::Double(0.), "Quarter cylinder outer radius. Units: mm. Range: > inner radius.");
-    prm.declare_entry("Length", "1.0", Patterns::Double(0.), "Quarter cylinder length along z. Units: mm. Range: > 0.");
-    prm.declare_entry("Radial cells", "4", Patterns::Integer(1), "Quarter cylinder cells through the wall. Range: >= 1.");
-    prm.declare_entry("Circumferential cells", "8", Patterns::Integer(1), "Quarter cylinder cells over the quarter circumference. Range: >= 1.");
-    prm.declare_entry("Axial cells", "1", Patterns::Integer(1), "Quarter cylinder cells along z. Range: >= 1.");
-    prm.declare_entry("Block size", "1, 1, 1", Patterns::List(Patterns::Double(0.), 3, 3),
+    prm.declare_entry(
+      "Type",
+      "quarter cylinder",
+      Patterns::Selection(
+        "quarter cylinder|block|cook membrane|gmsh|EVAR model"),
+      "Which mesh to build: 'quarter cylinder' (ids 0 inner, 1 outer, 2 x=0, "
+      "3 y=0, 4 z=0, 5 z=length), 'block' (ids 0..5 on x=0,x=lx,y=0,y=ly,z=0,z=lz), "
+      "'cook membrane' (Cook's tapered panel, corners (0,0), (48,44), (48,60), "
+      "(0,44) mm, thickness lz, 'Block cells' nx x ny x nz; ids 0 clamped edge "
+      "x=0, 1 loaded edge x=48, 2/3 lower/upper edge, 4/5 z faces) "
+      "'gmsh' (read 'File name') or 'EVAR model' (synthetic AAA and stent-graft, "
+      "subsections Geometry, Synthetic AAA, Gmsh vessel, Stent-graft).");
+    prm.declare_entry("Inner radius",
+                      "1.0",
+                      Patterns::Double(0.),
+                      "Quarter cylinder inner radius. Units: mm. Range: > 0.");
+    prm.declare_entry(
+      "Outer radius",
+      "2.0",
+      Patterns::Double(0.),
+      "Quarter cylinder outer radius. Units: mm. Range: > inner radius.");
+    prm.declare_entry(
+      "Length",
+      "1.0",
+      Patterns::Double(0.),
+      "Quarter cylinder length along z. Units: mm. Range: > 0.");
+    prm.declare_entry("Radial cells",
+                      "4",
+                      Patterns::Integer(1),
+                      "Quarter cylinder cells through the wall. Range: >= 1.");
+    prm.declare_entry(
+      "Circumferential cells",
+      "8",
+      Patterns::Integer(1),
+      "Quarter cylinder cells over the quarter circumference. Range: >= 1.");
+    prm.declare_entry("Axial cells",
+                      "1",
+                      Patterns::Integer(1),
+                      "Quarter cylinder cells along z. Range: >= 1.");
+    prm.declare_entry("Block size",
+                      "1, 1, 1",
+                      Patterns::List(Patterns::Double(0.), 3, 3),
                       "Block edge lengths lx, ly, lz. Units: mm. Range: > 0.");
-    prm.declare_entry("Block cells", "2, 2, 2", Patterns::List(Patterns::Integer(1), 3, 3),
+    prm.declare_entry("Block cells",
+                      "2, 2, 2",
+                      Patterns::List(Patterns::Integer(1), 3, 3),
                       "Block subdivisions nx, ny, nz. Range: >= 1.");
-    prm.declare_entry("File name", "", Patterns::Anything(),
-                      "Gmsh .msh file (Type = gmsh); relative to the current directory.");
-    prm.declare_entry("Material id", "0", Patterns::Integer(0, 254),
-                      "Body (material) id of every cell of a generated mesh. Range: 0..254.");
-    prm.declare_entry("Global refinements", "0", Patterns::Integer(0, 8),
+    prm.declare_entry(
+      "File name",
+      "",
+      Patterns::Anything(),
+      "Gmsh .msh file (Type = gmsh); relative to the current directory.");
+    prm.declare_entry(
+      "Material id",
+      "0",
+      Patterns::Integer(0, 254),
+      "Body (material) id of every cell of a generated mesh. Range: 0..254.");
+    prm.declare_entry("Global refinements",
+                      "0",
+                      Patterns::Integer(0, 8),
                       "Uniform refinements of the coarse mesh. Range: 0..8.");
     prm.leave_subsection();
     ModelGeometryBuilder::declare_parameters(prm);
@@ -204,43 +252,55 @@ namespace evar
     n_radial          = prm.get_integer("Radial cells");
     n_circumferential = prm.get_integer("Circumferential cells");
     n_axial           = prm.get_integer("Axial cells");
-    const auto size   = Utilities::string_to_double(Utilities::split_string_list(prm.get("Block size")));
-    const auto cells  = Utilities::string_to_int(Utilities::split_string_list(prm.get("Block cells")));
+    const auto size   = Utilities::string_to_double(
+      Utilities::split_string_list(prm.get("Block size")));
+    const auto cells = Utilities::string_to_int(
+      Utilities::split_string_list(prm.get("Block cells")));
     lx = size[0], ly = size[1], lz = size[2];
     nx = cells[0], ny = cells[1], nz = cells[2];
     file_name          = prm.get("File name");
     material_id        = prm.get_integer("Material id");
     global_refinements = prm.get_integer("Global refinements");
     prm.leave_subsection();
-    // Lengths beyond 100 m are a unit error (mm) and overflow the geometry; zero ones give no cells.
+    // Lengths beyond 100 m are a unit error (mm) and overflow the geometry;
+    // zero ones give no cells.
     const auto check_length = [](const double value, const std::string &name) {
-      AssertThrow(value > 0. && value <= 1e5,
-                  ExcMessage("Mesh: '" + name + "' = " + std::to_string(value) +
-                             " mm must be positive and at most 1e5 mm (100 m; lengths are in mm)."));
+      AssertThrow(
+        value > 0. && value <= 1e5,
+        ExcMessage(
+          "Mesh: '" + name + "' = " + std::to_string(value) +
+          " mm must be positive and at most 1e5 mm (100 m; lengths are in mm)."));
     };
     if (type == "quarter cylinder")
-      for (const auto &[value, name] : {std::make_pair(inner_radius, "Inner radius"),
-                                        std::make_pair(outer_radius, "Outer radius"),
-                                        std::make_pair(length, "Length")})
+      for (const auto &[value, name] :
+           {std::make_pair(inner_radius, "Inner radius"),
+            std::make_pair(outer_radius, "Outer radius"),
+            std::make_pair(length, "Length")})
         check_length(value, name);
     if (type == "block" || type == "cook membrane")
       for (unsigned int d = 0; d < 3; ++d)
         if (type == "block" || d == 2)
           check_length(size[d], "Block size");
     if (type == "quarter cylinder")
-      AssertThrow(inner_radius >= 1e-3 * outer_radius,
-                  ExcMessage("Mesh: 'Inner radius' (" + std::to_string(inner_radius) +
-                             " mm) must be at least 1e-3 'Outer radius' (" + std::to_string(outer_radius) +
-                             " mm): a thinner hole degenerates the inner surface (id 0)."));
+      AssertThrow(
+        inner_radius >= 1e-3 * outer_radius,
+        ExcMessage(
+          "Mesh: 'Inner radius' (" + std::to_string(inner_radius) +
+          " mm) must be at least 1e-3 'Outer radius' (" +
+          std::to_string(outer_radius) +
+          " mm): a thinner hole degenerates the inner surface (id 0)."));
     if (type == "quarter cylinder")
       AssertThrow(outer_radius > inner_radius && inner_radius > 0.,
-                  ExcMessage("Mesh: 'Outer radius' (" + std::to_string(outer_radius) +
-                             " mm) must exceed 'Inner radius' (" + std::to_string(inner_radius) +
+                  ExcMessage("Mesh: 'Outer radius' (" +
+                             std::to_string(outer_radius) +
+                             " mm) must exceed 'Inner radius' (" +
+                             std::to_string(inner_radius) +
                              " mm), and both be positive."));
     if (type == "quarter cylinder")
-      check_memory(prm,
-                   double(n_radial) * n_circumferential * n_axial,
-                   "the parameters 'Radial cells', 'Circumferential cells', 'Axial cells'");
+      check_memory(
+        prm,
+        double(n_radial) * n_circumferential * n_axial,
+        "the parameters 'Radial cells', 'Circumferential cells', 'Axial cells'");
     if (type == "block" || type == "cook membrane")
       check_memory(prm, double(nx) * ny * nz, "the parameter 'Block cells'");
     if (type == "EVAR model")
@@ -255,16 +315,19 @@ namespace evar
       }
     if (type == "gmsh")
       {
-        AssertThrow(!file_name.empty(), ExcMessage("Mesh: Type = gmsh needs 'File name'."));
+        AssertThrow(!file_name.empty(),
+                    ExcMessage("Mesh: Type = gmsh needs 'File name'."));
         // The one Gmsh path (modules/geometry/gmsh_import.h); tags kept as ids.
-        gmsh_mesh = std::make_shared<const CoarseMesh>(
-          read_gmsh_mesh(file_name, nullptr, nullptr, "Mesh", "Mesh/File name"));
-        check_memory(prm, gmsh_mesh->cells.size(), "the cells of '" + file_name + "'");
+        gmsh_mesh = std::make_shared<const CoarseMesh>(read_gmsh_mesh(
+          file_name, nullptr, nullptr, "Mesh", "Mesh/File name"));
+        check_memory(prm,
+                     gmsh_mesh->cells.size(),
+                     "the cells of '" + file_name + "'");
       }
   }
 
   void
-  MeshGenerator::quarter_cylinder(Triangulation<3> &       tria,
+  MeshGenerator::quarter_cylinder(Triangulation<3>        &tria,
                                   const double             a,
                                   const double             b,
                                   const double             L,
@@ -294,10 +357,14 @@ namespace evar
         for (unsigned int i = 0; i < nr; ++i)
           {
             CellData<3> cell;
-            cell.vertices    = {index(i, j, k),     index(i + 1, j, k),
-                                index(i, j + 1, k), index(i + 1, j + 1, k),
-                                index(i, j, k + 1), index(i + 1, j, k + 1),
-                                index(i, j + 1, k + 1), index(i + 1, j + 1, k + 1)};
+            cell.vertices    = {index(i, j, k),
+                                index(i + 1, j, k),
+                                index(i, j + 1, k),
+                                index(i + 1, j + 1, k),
+                                index(i, j, k + 1),
+                                index(i + 1, j, k + 1),
+                                index(i, j + 1, k + 1),
+                                index(i + 1, j + 1, k + 1)};
             cell.material_id = material_id;
             cells.push_back(cell);
           }
@@ -308,8 +375,8 @@ namespace evar
       for (const auto f : cell->face_indices())
         if (cell->face(f)->at_boundary())
           {
-            const Point<3> c = cell->face(f)->center();
-            const double   r = std::hypot(c[0], c[1]);
+            const Point<3>     c = cell->face(f)->center();
+            const double       r = std::hypot(c[0], c[1]);
             types::boundary_id id;
             if (std::abs(c[2]) < tol)
               id = 4;
@@ -329,12 +396,18 @@ namespace evar
   MeshGenerator::create(Triangulation<3> &tria) const
   {
     if (type == "quarter cylinder")
-      quarter_cylinder(tria, inner_radius, outer_radius, length, n_radial, n_circumferential,
-                       n_axial, material_id);
+      quarter_cylinder(tria,
+                       inner_radius,
+                       outer_radius,
+                       length,
+                       n_radial,
+                       n_circumferential,
+                       n_axial,
+                       material_id);
     else if (type == "block")
       {
-        GridGenerator::subdivided_hyper_rectangle(tria, {nx, ny, nz}, Point<3>(),
-                                                  Point<3>(lx, ly, lz), true);
+        GridGenerator::subdivided_hyper_rectangle(
+          tria, {nx, ny, nz}, Point<3>(), Point<3>(lx, ly, lz), true);
         for (const auto &cell : tria.active_cell_iterators())
           cell->set_material_id(material_id);
       }
@@ -342,12 +415,14 @@ namespace evar
       geometry->create_triangulation(tria);
     else if (type == "cook membrane")
       {
-        GridGenerator::subdivided_hyper_rectangle(tria, {nx, ny, nz}, Point<3>(),
-                                                  Point<3>(1., 1., lz), true);
+        GridGenerator::subdivided_hyper_rectangle(
+          tria, {nx, ny, nz}, Point<3>(), Point<3>(1., 1., lz), true);
         GridTools::transform(
           [](const Point<3> &p) {
             const double xi = p[0], eta = p[1];
-            return Point<3>(48. * xi, 44. * eta * (1. - xi) + xi * (44. + 16. * eta), p[2]);
+            return Point<3>(48. * xi,
+                            44. * eta * (1. - xi) + xi * (44. + 16. * eta),
+                            p[2]);
           },
           tria);
         for (const auto &cell : tria.active_cell_iterators())

@@ -1,12 +1,12 @@
 #pragma once
 
 #include <deal.II/base/parameter_handler.h>
+
 #include <deal.II/grid/tria.h>
 
 #include <modules/geometry/model_geometry.h>
 
 #include <memory>
-
 #include <string>
 
 namespace evar
@@ -44,13 +44,13 @@ namespace evar
 
     /** A quarter cylinder as described above. */
     static void
-    quarter_cylinder(Triangulation<3> &tria,
-                     const double      inner_radius,
-                     const double      outer_radius,
-                     const double      length,
-                     const unsigned int n_radial,
-                     const unsigned int n_circumferential,
-                     const unsigned int n_axial,
+    quarter_cylinder(Triangulation<3>        &tria,
+                     const double             inner_radius,
+                     const double             outer_radius,
+                     const double             length,
+                     const unsigned int       n_radial,
+                     const unsigned int       n_circumferential,
+                     const unsigned int       n_axial,
                      const types::material_id material_id = 0);
 
     /** The EVAR model geometry (Type = EVAR model), else null. */
@@ -67,7 +67,9 @@ namespace evar
      * exceed this machine's, before anything is allocated.
      */
     void
-    check_memory(ParameterHandler &prm, const double coarse_cells, const std::string &origin) const;
+    check_memory(ParameterHandler  &prm,
+                 const double       coarse_cells,
+                 const std::string &origin) const;
 
     /** Hexes of the EVAR model the parameters ask for (0: a Gmsh vessel only).
      */
@@ -77,13 +79,13 @@ namespace evar
     std::shared_ptr<const ModelGeometry> geometry;
     /** The mesh read at parse time (Type = gmsh), else null. */
     std::shared_ptr<const CoarseMesh> gmsh_mesh;
-    std::string  type;
+    std::string                       type;
     double       inner_radius = 1., outer_radius = 2., length = 1.;
     unsigned int n_radial = 4, n_circumferential = 8, n_axial = 1;
     double       lx = 1., ly = 1., lz = 1.;
     unsigned int nx = 2, ny = 2, nz = 2;
     std::string  file_name;
-    unsigned int material_id = 0;
+    unsigned int material_id        = 0;
     unsigned int global_refinements = 0;
   };
 } // namespace evar

@@ -1,13 +1,15 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
+
 #include <deal.II/dofs/dof_handler.h>
+
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 
-#include <modules/geometry/coarse_mesh.h>
 #include <modules/core/geometry_ids.h>
+#include <modules/geometry/coarse_mesh.h>
 #include <modules/geometry/mesh_statistics.h>
 
 #include <cmath>
@@ -26,9 +28,11 @@ namespace evar
       return tria.get_communicator();
     }
 
-    /** Closest-point distance from p to the bilinear quad with lexicographic vertices q. */
+    /** Closest-point distance from p to the bilinear quad with lexicographic
+     * vertices q. */
     double
-    distance_to_bilinear_face(const Point<3> &p, const std::array<Point<3>, 4> &q)
+    distance_to_bilinear_face(const Point<3>                &p,
+                              const std::array<Point<3>, 4> &q)
     {
       double u = 0.5, v = 0.5;
       for (unsigned int it = 0; it < 20; ++it)
@@ -38,28 +42,29 @@ namespace evar
           const Tensor<1, 3> xu = (1 - v) * (q[1] - q[0]) + v * (q[3] - q[2]);
           const Tensor<1, 3> xv = (1 - u) * (q[2] - q[0]) + u * (q[3] - q[1]);
           const Tensor<1, 3> r  = x - p;
-          const double a = xu * xu, b = xu * xv, c = xv * xv;
-          const double f = -(r * xu), g = -(r * xv);
-          const double det = a * c - b * b;
+          const double       a = xu * xu, b = xu * xv, c = xv * xv;
+          const double       f = -(r * xu), g = -(r * xv);
+          const double       det = a * c - b * b;
           if (det <= 0.)
             break;
           const double du = (c * f - b * g) / det, dv = (a * g - b * f) / det;
-          const double un = std::clamp(u + du, 0., 1.), vn = std::clamp(v + dv, 0., 1.);
+          const double un   = std::clamp(u + du, 0., 1.),
+                       vn   = std::clamp(v + dv, 0., 1.);
           const double step = std::abs(un - u) + std::abs(vn - v);
-          u = un;
-          v = vn;
+          u                 = un;
+          v                 = vn;
           if (step < 1e-15)
             break;
         }
-      const Point<3> x =
-        (1 - u) * (1 - v) * q[0] + u * (1 - v) * q[1] + (1 - u) * v * q[2] + u * v * q[3];
+      const Point<3> x = (1 - u) * (1 - v) * q[0] + u * (1 - v) * q[1] +
+                         (1 - u) * v * q[2] + u * v * q[3];
       return p.distance(x);
     }
 
     struct FaceIndex
     {
-      double                                                  h;
-      std::vector<std::array<Point<3>, 4>>                    faces;
+      double                                                   h;
+      std::vector<std::array<Point<3>, 4>>                     faces;
       std::unordered_map<long long, std::vector<unsigned int>> buckets;
 
       static long long
@@ -104,9 +109,9 @@ namespace evar
       double
       distance(const Point<3> &p, const double radius = 0.) const
       {
-        const auto c = cell_of(p);
+        const auto      c = cell_of(p);
         const long long r = static_cast<long long>(std::ceil(radius / h));
-        double     d  = std::numeric_limits<double>::infinity();
+        double          d = std::numeric_limits<double>::infinity();
         for (long long i = c[0] - r; i <= c[0] + r; ++i)
           for (long long j = c[1] - r; j <= c[1] + r; ++j)
             for (long long k = c[2] - r; k <= c[2] + r; ++k)
@@ -123,7 +128,9 @@ namespace evar
     /** Faces of the coarse level (present on every rank) selected by @p select(cell, face_no). */
     template <typename Select>
     FaceIndex
-    coarse_face_index(const Triangulation<3> &tria, const double h, const Select &select)
+    coarse_face_index(const Triangulation<3> &tria,
+                      const double            h,
+                      const Select           &select)
     {
       FaceIndex index;
       index.h = h;
@@ -146,7 +153,8 @@ namespace evar
     for (const auto &[n, v] : rows)
       if (n == name)
         return v;
-    AssertThrow(false, ExcMessage("mesh statistics have no quantity '" + name + "'."));
+    AssertThrow(false,
+                ExcMessage("mesh statistics have no quantity '" + name + "'."));
     return 0.;
   }
 
@@ -174,7 +182,9 @@ namespace evar
   {
     MeshStatistics stats;
     const MPI_Comm comm = communicator(tria);
-    const auto     add  = [&](const std::string &n, const double v) { stats.rows.emplace_back(n, v); };
+    const auto     add  = [&](const std::string &n, const double v) {
+      stats.rows.emplace_back(n, v);
+    };
 
     DoFHandler<3> dof_handler(tria);
     const FE_Q<3> fe(1);
@@ -182,16 +192,19 @@ namespace evar
     const IndexSet &owned = dof_handler.locally_owned_dofs();
     // Owned Q1 vertex: local index in owned.
     const auto owned_index = [&](const types::global_dof_index i) -> long {
-      return owned.is_element(i) ? static_cast<long>(owned.index_within_set(i)) : -1L;
+      return owned.is_element(i) ?
+               static_cast<long>(owned.index_within_set(i)) :
+               -1L;
     };
     const unsigned int n_owned = owned.n_elements();
 
     // Per-body vertex sets and surface vertex sets (owned vertices only).
     std::map<types::material_id, std::vector<bool>> body_vertices;
-    for (const auto b : {BodyIds::wall, BodyIds::ilt, BodyIds::stent, BodyIds::graft})
+    for (const auto b :
+         {BodyIds::wall, BodyIds::ilt, BodyIds::stent, BodyIds::graft})
       body_vertices[b].assign(n_owned, false);
-    std::vector<bool> lumen(n_owned), wall_inner(n_owned), abluminal(n_owned), graft_lum(n_owned),
-      graft_out(n_owned), stent_ext(n_owned);
+    std::vector<bool> lumen(n_owned), wall_inner(n_owned), abluminal(n_owned),
+      graft_lum(n_owned), graft_out(n_owned), stent_ext(n_owned);
     std::vector<Point<3>> position(n_owned);
 
     for (const auto &cell : dof_handler.active_cell_iterators())
@@ -210,7 +223,7 @@ namespace evar
           }
         for (const unsigned int f : cell->face_indices())
           {
-            const auto face = cell->face(f);
+            const auto         face = cell->face(f);
             std::vector<bool> *set = nullptr, *set2 = nullptr;
             if (face->at_boundary())
               {
@@ -230,7 +243,8 @@ namespace evar
                 else if (id == BoundaryIds::stent_exterior)
                   set = &stent_ext;
               }
-            else if (body == BodyIds::wall && cell->neighbor(f)->material_id() == BodyIds::ilt)
+            else if (body == BodyIds::wall &&
+                     cell->neighbor(f)->material_id() == BodyIds::ilt)
               set = &wall_inner;
             if (set == nullptr)
               continue;
@@ -248,25 +262,30 @@ namespace evar
 
     for (const auto &[body, flags] : body_vertices)
       {
-        const double n = Utilities::MPI::sum<double>(std::count(flags.begin(), flags.end(), true), comm);
+        const double n = Utilities::MPI::sum<double>(
+          std::count(flags.begin(), flags.end(), true), comm);
         add("dofs_" + body_name(body), 3. * n);
       }
 
     // Vessel cross-sections.
     if (in.vessel_centreline != nullptr)
       {
-        const Centreline & cl = *in.vessel_centreline;
-        const unsigned int m  = cl.size();
+        const Centreline  &cl  = *in.vessel_centreline;
+        const unsigned int m   = cl.size();
         const double       inf = std::numeric_limits<double>::infinity();
-        // [set][4 extents: umin, umax, vmin, vmax] per section; minima stored negated.
-        std::vector<double> ext(3 * 4 * m, -inf);
-        std::vector<double> centroid(4 * m, 0.);
-        const std::vector<const std::vector<bool> *> sets = {&lumen, &wall_inner, &abluminal};
+        // [set][4 extents: umin, umax, vmin, vmax] per section; minima stored
+        // negated.
+        std::vector<double>                          ext(3 * 4 * m, -inf);
+        std::vector<double>                          centroid(4 * m, 0.);
+        const std::vector<const std::vector<bool> *> sets = {&lumen,
+                                                             &wall_inner,
+                                                             &abluminal};
         for (unsigned int i = 0; i < n_owned; ++i)
           {
             if (!(lumen[i] || wall_inner[i] || abluminal[i]))
               continue;
-            const unsigned int j = cl.closest_section(position[i], in.section_search_radius);
+            const unsigned int j =
+              cl.closest_section(position[i], in.section_search_radius);
             if (j == numbers::invalid_unsigned_int)
               continue;
             const Tensor<1, 3> d = position[i] - cl.get_points()[j];
@@ -289,29 +308,35 @@ namespace evar
           }
         Utilities::MPI::max(ext, comm, ext);
         Utilities::MPI::sum(centroid, comm, centroid);
-        const auto extent = [&](unsigned int s, unsigned int j, unsigned int dir) {
-          const double *e = &ext[(s * m + j) * 4];
-          return dir == 0 ? e[1] + e[0] : e[3] + e[2];
-        };
+        const auto extent =
+          [&](unsigned int s, unsigned int j, unsigned int dir) {
+            const double *e = &ext[(s * m + j) * 4];
+            return dir == 0 ? e[1] + e[0] : e[3] + e[2];
+          };
         const auto valid = [&](unsigned int s, unsigned int j) {
-          return std::isfinite(ext[(s * m + j) * 4]) && std::isfinite(ext[(s * m + j) * 4 + 2]);
+          return std::isfinite(ext[(s * m + j) * 4]) &&
+                 std::isfinite(ext[(s * m + j) * 4 + 2]);
         };
-        const auto mean_lumen_diameter = [&](const CentrelineRegions::Range &r) {
-          double sum = 0.;
-          unsigned int n = 0;
-          for (unsigned int j = 0; j < m; ++j)
-            if (r.contains(cl.arc_length(j)) && valid(0, j))
-              {
-                sum += 0.5 * (extent(0, j, 0) + extent(0, j, 1));
-                ++n;
-              }
-          return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
-        };
+        const auto mean_lumen_diameter =
+          [&](const CentrelineRegions::Range &r) {
+            double       sum = 0.;
+            unsigned int n   = 0;
+            for (unsigned int j = 0; j < m; ++j)
+              if (r.contains(cl.arc_length(j)) && valid(0, j))
+                {
+                  sum += 0.5 * (extent(0, j, 0) + extent(0, j, 1));
+                  ++n;
+                }
+            return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+          };
         if (in.regions.proximal_landing.valid())
-          add("lumen_diameter_neck_mm", mean_lumen_diameter(in.regions.proximal_landing));
+          add("lumen_diameter_neck_mm",
+              mean_lumen_diameter(in.regions.proximal_landing));
         if (in.regions.distal_landing.valid())
-          add("lumen_diameter_iliac_mm", mean_lumen_diameter(in.regions.distal_landing));
-        if (in.regions.proximal_landing.valid() && in.regions.distal_landing.valid())
+          add("lumen_diameter_iliac_mm",
+              mean_lumen_diameter(in.regions.distal_landing));
+        if (in.regions.proximal_landing.valid() &&
+            in.regions.distal_landing.valid())
           {
             // Narrowest lumen of the sac: sections with ILT (lumen and wall
             // inner extents differ), where the SG must not touch.
@@ -321,10 +346,14 @@ namespace evar
                 {
                   double gap = 0.;
                   for (unsigned int k = 0; k < 4; ++k)
-                    gap = std::max(gap, ext[(1 * m + j) * 4 + k] - ext[(0 * m + j) * 4 + k]);
+                    gap = std::max(gap,
+                                   ext[(1 * m + j) * 4 + k] -
+                                     ext[(0 * m + j) * 4 + k]);
                   if (gap > 1e-6)
-                    d_min = std::isnan(d_min) ? std::min(extent(0, j, 0), extent(0, j, 1)) :
-                                                std::min({d_min, extent(0, j, 0), extent(0, j, 1)});
+                    d_min =
+                      std::isnan(d_min) ?
+                        std::min(extent(0, j, 0), extent(0, j, 1)) :
+                        std::min({d_min, extent(0, j, 0), extent(0, j, 1)});
                 }
             add("lumen_diameter_sac_min_mm", d_min);
           }
@@ -335,12 +364,14 @@ namespace evar
               d_out = std::max({d_out, extent(2, j, 0), extent(2, j, 1)});
             if (valid(0, j) && valid(1, j))
               for (unsigned int k = 0; k < 4; ++k)
-                ilt_max = std::max(ilt_max, ext[(1 * m + j) * 4 + k] - ext[(0 * m + j) * 4 + k]);
+                ilt_max =
+                  std::max(ilt_max,
+                           ext[(1 * m + j) * 4 + k] - ext[(0 * m + j) * 4 + k]);
           }
         // Wall thickness: distance of every abluminal node from the wall's
         // luminal surface (wall faces on the lumen or on the ILT).
-        const FaceIndex wall_inner_faces =
-          coarse_face_index(tria, 1., [](const auto &cell, const unsigned int f) {
+        const FaceIndex wall_inner_faces = coarse_face_index(
+          tria, 1., [](const auto &cell, const unsigned int f) {
             if (cell->material_id() != BodyIds::wall)
               return false;
             if (cell->face(f)->at_boundary())
@@ -385,12 +416,18 @@ namespace evar
         const auto angle = [](const Tensor<1, 3> &a, const Tensor<1, 3> &b) {
           if (a.norm() == 0. || b.norm() == 0.)
             return std::numeric_limits<double>::quiet_NaN();
-          return 180. / M_PI * std::acos(std::clamp(a * b / (a.norm() * b.norm()), -1., 1.));
+          return 180. / M_PI *
+                 std::acos(std::clamp(a * b / (a.norm() * b.norm()), -1., 1.));
         };
         if (in.regions.neck_straight.valid() && in.regions.sac_straight.valid())
-          add("neck_angle_deg", angle(axis(in.regions.neck_straight), axis(in.regions.sac_straight)));
-        if (in.regions.sac_straight.valid() && in.regions.iliac_straight.valid())
-          add("iliac_angle_deg", angle(axis(in.regions.sac_straight), axis(in.regions.iliac_straight)));
+          add("neck_angle_deg",
+              angle(axis(in.regions.neck_straight),
+                    axis(in.regions.sac_straight)));
+        if (in.regions.sac_straight.valid() &&
+            in.regions.iliac_straight.valid())
+          add("iliac_angle_deg",
+              angle(axis(in.regions.sac_straight),
+                    axis(in.regions.iliac_straight)));
       }
 
     // Calcified volume fraction.
@@ -398,18 +435,22 @@ namespace evar
       {
         const QGauss<3>    quadrature(6);
         const MappingQ1<3> mapping;
-        FEValues<3>        fe_values(mapping, fe, quadrature,
+        FEValues<3>        fe_values(mapping,
+                              fe,
+                              quadrature,
                               update_quadrature_points | update_JxW_values);
-        double          v_total = 0., v_calc = 0.;
+        double             v_total = 0., v_calc = 0.;
         for (const auto &cell : dof_handler.active_cell_iterators())
           if (cell->is_locally_owned() &&
-              (cell->material_id() == BodyIds::wall || cell->material_id() == BodyIds::ilt))
+              (cell->material_id() == BodyIds::wall ||
+               cell->material_id() == BodyIds::ilt))
             {
               fe_values.reinit(cell);
               for (unsigned int q = 0; q < quadrature.size(); ++q)
                 {
                   v_total += fe_values.JxW(q);
-                  if (in.hounsfield->value(fe_values.quadrature_point(q)) >= in.calc_threshold)
+                  if (in.hounsfield->value(fe_values.quadrature_point(q)) >=
+                      in.calc_threshold)
                     v_calc += fe_values.JxW(q);
                 }
             }
@@ -422,13 +463,15 @@ namespace evar
     if (in.sg_axis != nullptr)
       {
         const Point<3>     o  = in.sg_axis->get_points()[0];
-        const Tensor<1, 3> ez = in.sg_axis->tangent(0), ex = in.sg_axis->normal(0),
+        const Tensor<1, 3> ez = in.sg_axis->tangent(0),
+                           ex = in.sg_axis->normal(0),
                            ey = in.sg_axis->binormal(0);
-        const auto radial = [&](const Point<3> &p) {
+        const auto radial     = [&](const Point<3> &p) {
           const Tensor<1, 3> d = p - o;
           return (d - (d * ez) * ez).norm();
         };
-        double sum_l = 0., n_l = 0., sum_o = 0., n_o = 0., zmin = 1e300, zmax = -1e300;
+        double sum_l = 0., n_l = 0., sum_o = 0., n_o = 0., zmin = 1e300,
+               zmax = -1e300;
         for (unsigned int i = 0; i < n_owned; ++i)
           {
             if (graft_lum[i])
@@ -444,8 +487,8 @@ namespace evar
             if (body_vertices[BodyIds::graft][i])
               {
                 const double z = (position[i] - o) * ez;
-                zmin = std::min(zmin, z);
-                zmax = std::max(zmax, z);
+                zmin           = std::min(zmin, z);
+                zmax           = std::max(zmax, z);
               }
           }
         sum_l = Utilities::MPI::sum(sum_l, comm);
@@ -461,9 +504,12 @@ namespace evar
         // Stent: axial occupancy, crest envelope, volume and face areas.
         const double       bin = 0.05;
         const double       z0  = zmin - 1.;
-        const unsigned int n_z = zmax > zmin ? static_cast<unsigned int>((zmax - zmin + 2.) / bin) + 1 : 1;
+        const unsigned int n_z =
+          zmax > zmin ?
+            static_cast<unsigned int>((zmax - zmin + 2.) / bin) + 1 :
+            1;
         std::vector<double> occupied(n_z, 0.);
-        double volume = 0., a_ext = 0., a_int = 0., a_lat = 0.;
+        double              volume = 0., a_ext = 0., a_int = 0., a_lat = 0.;
         for (const auto &cell : tria.active_cell_iterators())
           if (cell->is_locally_owned() && cell->material_id() == BodyIds::stent)
             {
@@ -471,10 +517,11 @@ namespace evar
               for (const unsigned int v : cell->vertex_indices())
                 {
                   const double z = (cell->vertex(v) - o) * ez;
-                  lo = std::min(lo, z);
-                  hi = std::max(hi, z);
+                  lo             = std::min(lo, z);
+                  hi             = std::max(hi, z);
                 }
-              const int b0 = std::max(0, int((lo - z0) / bin)), b1 = std::min(int(n_z) - 1, int((hi - z0) / bin));
+              const int b0 = std::max(0, int((lo - z0) / bin)),
+                        b1 = std::min(int(n_z) - 1, int((hi - z0) / bin));
               for (int b = b0; b <= b1; ++b)
                 occupied[b] = 1.;
               volume += cell->measure();
@@ -505,13 +552,14 @@ namespace evar
               limbs.emplace_back(z0 + b * bin, z0 + (e + 1) * bin);
             }
         add("stent_limbs", limbs.size());
-        // Crest count: envelope of the wire's edge towards +axis over the angle.
-        const unsigned int n_phi = 3600;
+        // Crest count: envelope of the wire's edge towards +axis over the
+        // angle.
+        const unsigned int  n_phi = 3600;
         std::vector<double> envelope(limbs.size() * n_phi, -1e300);
         for (const auto &cell : tria.active_cell_iterators())
           if (cell->is_locally_owned() && cell->material_id() == BodyIds::stent)
             {
-              double zc = -1e300, phi_ref = 0.;
+              double                zc = -1e300, phi_ref = 0.;
               std::array<double, 8> phi;
               for (const unsigned int v : cell->vertex_indices())
                 {
@@ -525,9 +573,9 @@ namespace evar
                   while (phi[v] - phi_ref < -M_PI)
                     phi[v] += 2 * M_PI;
                 }
-              const double plo = *std::min_element(phi.begin(), phi.end());
+              const double plo    = *std::min_element(phi.begin(), phi.end());
               const double phi_hi = *std::max_element(phi.begin(), phi.end());
-              unsigned int limb = 0;
+              unsigned int limb   = 0;
               for (unsigned int l = 0; l < limbs.size(); ++l)
                 if (zc >= limbs[l].first && zc <= limbs[l].second + bin)
                   limb = l;
@@ -536,7 +584,8 @@ namespace evar
               for (int b = b0; b <= b1; ++b)
                 {
                   const unsigned int bb = ((b % int(n_phi)) + n_phi) % n_phi;
-                  envelope[limb * n_phi + bb] = std::max(envelope[limb * n_phi + bb], zc);
+                  envelope[limb * n_phi + bb] =
+                    std::max(envelope[limb * n_phi + bb], zc);
                 }
             }
         Utilities::MPI::max(envelope, comm, envelope);
@@ -554,23 +603,27 @@ namespace evar
               e.pop_back();
             unsigned int crests = 0;
             for (unsigned int i = 0; i < e.size(); ++i)
-              if (e[i] > e[(i + e.size() - 1) % e.size()] && e[i] > e[(i + 1) % e.size()])
+              if (e[i] > e[(i + e.size() - 1) % e.size()] &&
+                  e[i] > e[(i + 1) % e.size()])
                 ++crests;
             p_min = std::min<double>(p_min, crests);
             p_max = std::max<double>(p_max, crests);
           }
         add("stent_periods_per_limb", p_min);
         add("stent_periods_per_limb_max", p_max);
-        const double w_r = (a_ext + a_int) > 0. ? volume / (0.5 * (a_ext + a_int)) : 0.;
+        const double w_r =
+          (a_ext + a_int) > 0. ? volume / (0.5 * (a_ext + a_int)) : 0.;
         add("stent_wire_mm", w_r);
         const double wire_length = w_r > 0. ? a_lat / (2. * w_r) : 0.;
-        add("stent_wire_width_mm", wire_length > 0. ? 0.5 * (a_ext + a_int) / wire_length : 0.);
+        add("stent_wire_width_mm",
+            wire_length > 0. ? 0.5 * (a_ext + a_int) / wire_length : 0.);
       }
 
     // Scaled Jacobian.
     {
       std::map<types::material_id, double> jmin;
-      for (const auto b : {BodyIds::wall, BodyIds::ilt, BodyIds::stent, BodyIds::graft})
+      for (const auto b :
+           {BodyIds::wall, BodyIds::ilt, BodyIds::stent, BodyIds::graft})
         jmin[b] = 1.;
       double all = 1.;
       for (const auto &cell : tria.active_cell_iterators())
@@ -582,34 +635,38 @@ namespace evar
             const double j = scaled_jacobian(v);
             all            = std::min(all, j);
             if (jmin.count(cell->material_id()))
-              jmin[cell->material_id()] = std::min(jmin[cell->material_id()], j);
+              jmin[cell->material_id()] =
+                std::min(jmin[cell->material_id()], j);
           }
       add("min_scaled_jacobian", Utilities::MPI::min(all, comm));
       for (const auto &[b, j] : jmin)
-        add("min_scaled_jacobian_" + body_name(b), Utilities::MPI::min(j, comm));
+        add("min_scaled_jacobian_" + body_name(b),
+            Utilities::MPI::min(j, comm));
     }
 
-    // Tie gap: stent exterior nodes against the graft luminal faces of the coarse mesh.
-      {
-        const FaceIndex index =
-          coarse_face_index(tria, 1., [](const auto &cell, const unsigned int f) {
-            return cell->material_id() == BodyIds::graft && cell->face(f)->at_boundary() &&
-                   cell->face(f)->boundary_id() == BoundaryIds::graft_luminal;
-          });
-        double gap = 0.;
-        double n_ext = 0.;
-        if (!index.faces.empty())
-          for (unsigned int i = 0; i < n_owned; ++i)
-            if (stent_ext[i])
-              {
-                gap = std::max(gap, index.distance(position[i]));
-                n_ext += 1.;
-              }
-        n_ext = Utilities::MPI::sum(n_ext, comm);
-        gap   = Utilities::MPI::max(gap, comm);
-        if (n_ext > 0)
-          add("tie_gap_max_mm", gap);
-      }
+    // Tie gap: stent exterior nodes against the graft luminal faces of the
+    // coarse mesh.
+    {
+      const FaceIndex index =
+        coarse_face_index(tria, 1., [](const auto &cell, const unsigned int f) {
+          return cell->material_id() == BodyIds::graft &&
+                 cell->face(f)->at_boundary() &&
+                 cell->face(f)->boundary_id() == BoundaryIds::graft_luminal;
+        });
+      double gap   = 0.;
+      double n_ext = 0.;
+      if (!index.faces.empty())
+        for (unsigned int i = 0; i < n_owned; ++i)
+          if (stent_ext[i])
+            {
+              gap = std::max(gap, index.distance(position[i]));
+              n_ext += 1.;
+            }
+      n_ext = Utilities::MPI::sum(n_ext, comm);
+      gap   = Utilities::MPI::max(gap, comm);
+      if (n_ext > 0)
+        add("tie_gap_max_mm", gap);
+    }
     return stats;
   }
 } // namespace evar

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/function.h>
+
 #include <deal.II/grid/tria.h>
 
 #include <modules/geometry/centreline.h>
@@ -18,20 +19,26 @@ namespace evar
    */
   struct MeshMeasurementInput
   {
-    /** Vessel centreline: its points are the cross-sections at which the vessel is measured. */
+    /** Vessel centreline: its points are the cross-sections at which the vessel
+     * is measured. */
     const Centreline *vessel_centreline = nullptr;
-    /** Regions along the vessel centreline; invalid ranges switch their rows off. */
+    /** Regions along the vessel centreline; invalid ranges switch their rows
+     * off. */
     CentrelineRegions regions;
-    /** A vessel node belongs to the cross-section nearest to it among those within this distance (mm). */
+    /** A vessel node belongs to the cross-section nearest to it among those
+     * within this distance (mm). */
     double section_search_radius = 40.;
-    /** Hounsfield field (E21) and the value that bounds calcified tissue (HU). */
-    const Function<3> *hounsfield       = nullptr;
-    double             calc_threshold   = 130.;
-    /** The SG axis C_I (straight): graft diameter/length and the stent limbs are measured about it. */
+    /** Hounsfield field (E21) and the value that bounds calcified tissue (HU).
+     */
+    const Function<3> *hounsfield     = nullptr;
+    double             calc_threshold = 130.;
+    /** The SG axis C_I (straight): graft diameter/length and the stent limbs
+     * are measured about it. */
     const Centreline *sg_axis = nullptr;
   };
 
-  /** Named measured quantities (mm, deg, counts), in the order they were measured. */
+  /** Named measured quantities (mm, deg, counts), in the order they were
+   * measured. */
   struct MeshStatistics
   {
     std::vector<std::pair<std::string, double>> rows;
@@ -64,18 +71,19 @@ namespace evar
    *   abluminal node sets.
    *   lumen_diameter_neck_mm / _iliac_mm: mean extent over the sections in the
    *   proximal / distal landing zone; lumen_diameter_sac_min_mm: smallest
-   *   lumen extent of the sections with ILT (the sac); outer_diameter_max_mm: max extent;
-   *   wall_thickness_mm (mean, and _min, _max): distance of each abluminal
-   *   node from the wall's luminal bilinear faces (closest point; faces from
-   *   the coarse level, see tie_gap_max_mm);
-   *   ilt_thickness_max_mm: largest gap between lumen and wall-inner extremes
-   *   in the four frame directions; neck_angle_deg / iliac_angle_deg: angle
-   *   between the lines through the lumen node centroids of the first and last
-   *   section of the straight neck, sac and iliac segments.
+   *   lumen extent of the sections with ILT (the sac); outer_diameter_max_mm:
+   * max extent; wall_thickness_mm (mean, and _min, _max): distance of each
+   * abluminal node from the wall's luminal bilinear faces (closest point; faces
+   * from the coarse level, see tie_gap_max_mm); ilt_thickness_max_mm: largest
+   * gap between lumen and wall-inner extremes in the four frame directions;
+   * neck_angle_deg / iliac_angle_deg: angle between the lines through the lumen
+   * node centroids of the first and last section of the straight neck, sac and
+   * iliac segments.
    * - calc_volume_fraction: volume of wall+ILT where h >= threshold over the
    *   wall+ILT volume (Gauss 6^3 points per cell).
    * - graft_diameter_mm: mean of twice the distance of graft luminal nodes from
-   *   the SG axis; graft_outer_diameter_mm likewise; graft_length_mm: axial extent.
+   *   the SG axis; graft_outer_diameter_mm likewise; graft_length_mm: axial
+   * extent.
    * - stent_limbs: axially separated stent pieces; stent_periods_per_limb
    *   (_max): crests of the wire's proximal edge around the axis, min (max)
    *   over limbs; stent_wire_mm: stent volume / mean of exterior and interior

@@ -26,10 +26,13 @@ namespace evar
   Centreline
   ModelGeometry::target_control_curve() const
   {
-    AssertThrow(has_vessel && has_stent_graft && vessel.regions.proximal_landing.valid(),
-                ExcMessage("C_T needs a vessel with a known proximal landing zone and an SG."));
+    AssertThrow(
+      has_vessel && has_stent_graft && vessel.regions.proximal_landing.valid(),
+      ExcMessage(
+        "C_T needs a vessel with a known proximal landing zone and an SG."));
     const Centreline &c_i = stent_graft.control_curve;
-    return vessel.centreline.sub_curve(vessel.regions.proximal_landing.begin, c_i.length(),
+    return vessel.centreline.sub_curve(vessel.regions.proximal_landing.begin,
+                                       c_i.length(),
                                        c_i.size());
   }
 
@@ -43,8 +46,9 @@ namespace evar
         in.regions           = vessel.regions;
         in.hounsfield        = vessel.hounsfield.get();
         in.calc_threshold    = calc_threshold;
-        // Every vessel node lies within about this distance of its cross-section centre.
-        double r = 0., ds = 0.;
+        // Every vessel node lies within about this distance of its
+        // cross-section centre.
+        double      r = 0., ds = 0.;
         const auto &c = vessel.centreline.get_points();
         for (unsigned int j = 1; j < c.size(); ++j)
           ds = std::max(ds, c[j].distance(c[j - 1]));
@@ -67,12 +71,18 @@ namespace evar
   {
     prm.enter_subsection("Geometry");
     {
-      prm.declare_entry("Vessel source", "synthetic", Patterns::Selection("synthetic|tube|gmsh|surfaces|none"),
-                        "Where the vessel comes from: the synthetic AAA generator (subsection "
-                        "'Synthetic AAA'), a straight tube (subsection 'Tube vessel'), a Gmsh "
-                        "import, lumen and outer-wall surfaces with a centreline and a CT "
-                        "volume (subsection 'Surface vessel'), or no vessel.");
-      prm.declare_entry("Stent-graft", "true", Patterns::Bool(), "Whether to build the SG bodies.");
+      prm.declare_entry(
+        "Vessel source",
+        "synthetic",
+        Patterns::Selection("synthetic|tube|gmsh|surfaces|none"),
+        "Where the vessel comes from: the synthetic AAA generator (subsection "
+        "'Synthetic AAA'), a straight tube (subsection 'Tube vessel'), a Gmsh "
+        "import, lumen and outer-wall surfaces with a centreline and a CT "
+        "volume (subsection 'Surface vessel'), or no vessel.");
+      prm.declare_entry("Stent-graft",
+                        "true",
+                        Patterns::Bool(),
+                        "Whether to build the SG bodies.");
     }
     prm.leave_subsection();
     SyntheticAAA::declare_parameters(prm);
@@ -83,7 +93,8 @@ namespace evar
   }
 
   void
-  ModelGeometryBuilder::parse_parameters(ParameterHandler &prm, const std::string &base)
+  ModelGeometryBuilder::parse_parameters(ParameterHandler  &prm,
+                                         const std::string &base)
   {
     prm.enter_subsection("Geometry");
     vessel_source    = prm.get("Vessel source");
@@ -108,31 +119,37 @@ namespace evar
     if (with_stent_graft)
       stent_graft.parse_parameters(prm);
     if (vessel_source == "tube" && with_stent_graft)
-      AssertThrow(stent_graft.length() <= tube.length_available_for_stent_graft(),
-                  ExcMessage("Stent-graft: parameter 'Length' (" + std::to_string(stent_graft.length()) +
-                             " mm) is longer than the tube vessel from the origin to its outlet (" +
-                             std::to_string(tube.length_available_for_stent_graft()) +
-                             " mm = Tube vessel 'Length' - 'Inlet length')."));
+      AssertThrow(
+        stent_graft.length() <= tube.length_available_for_stent_graft(),
+        ExcMessage(
+          "Stent-graft: parameter 'Length' (" +
+          std::to_string(stent_graft.length()) +
+          " mm) is longer than the tube vessel from the origin to its outlet (" +
+          std::to_string(tube.length_available_for_stent_graft()) +
+          " mm = Tube vessel 'Length' - 'Inlet length')."));
     if (vessel_source == "synthetic" && with_stent_graft)
       {
         std::ostringstream msg;
-        msg << "Stent-graft: parameter 'Length' (" << stent_graft.length()
-            << " mm) is longer than the synthetic vessel from the proximal landing position ("
-            << synthetic.length_available_for_stent_graft()
-            << " mm = Synthetic AAA 'Proximal landing zone length' + 'Sac length' + 'Distal "
-               "landing zone length' + 'Outlet length').";
-        AssertThrow(stent_graft.length() <= synthetic.length_available_for_stent_graft(),
+        msg
+          << "Stent-graft: parameter 'Length' (" << stent_graft.length()
+          << " mm) is longer than the synthetic vessel from the proximal landing position ("
+          << synthetic.length_available_for_stent_graft()
+          << " mm = Synthetic AAA 'Proximal landing zone length' + 'Sac length' + 'Distal "
+             "landing zone length' + 'Outlet length').";
+        AssertThrow(stent_graft.length() <=
+                      synthetic.length_available_for_stent_graft(),
                     ExcMessage(msg.str()));
         std::ostringstream msg2;
         const double       d_min   = synthetic.min_sac_lumen_diameter();
         const double       d_outer = stent_graft.outer_diameter();
-        msg2 << "Synthetic AAA: the sac lumen (where there is ILT) narrows to " << d_min
-             << " mm ('Sac lumen diameter', 'ILT onset', 'ILT end thickness'), not wider than "
-                "the SG's outer diameter (Stent-graft 'Nominal diameter' + 2 'Modelled graft "
-                "thickness' = "
-             << d_outer << " mm): the SG would touch the sac.";
-        AssertThrow(d_min > d_outer,
-                    ExcMessage(msg2.str()));
+        msg2
+          << "Synthetic AAA: the sac lumen (where there is ILT) narrows to "
+          << d_min
+          << " mm ('Sac lumen diameter', 'ILT onset', 'ILT end thickness'), not wider than "
+             "the SG's outer diameter (Stent-graft 'Nominal diameter' + 2 'Modelled graft "
+             "thickness' = "
+          << d_outer << " mm): the SG would touch the sac.";
+        AssertThrow(d_min > d_outer, ExcMessage(msg2.str()));
       }
   }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/parameter_handler.h>
+
 #include <deal.II/grid/tria.h>
 
 #include <modules/geometry/gmsh_import.h>
@@ -22,14 +23,16 @@ namespace evar
     bool               has_vessel = false, has_stent_graft = false;
     VesselGeometry     vessel;
     StentGraftGeometry stent_graft;
-    /** Hounsfield threshold of calcified tissue (HU) used by the measurements. */
+    /** Hounsfield threshold of calcified tissue (HU) used by the measurements.
+     */
     double calc_threshold = 130.;
 
     /** The bodies appended into one coarse mesh (vessel first). */
     CoarseMesh
     coarse_mesh() const;
 
-    /** Fill an empty serial or parallel::distributed triangulation with all bodies. */
+    /** Fill an empty serial or parallel::distributed triangulation with all
+     * bodies. */
     void
     create_triangulation(Triangulation<3> &tria) const;
 
@@ -63,18 +66,19 @@ namespace evar
     declare_parameters(ParameterHandler &prm);
 
     void
-    parse_parameters(ParameterHandler &prm, const std::string &base_directory = "");
+    parse_parameters(ParameterHandler  &prm,
+                     const std::string &base_directory = "");
 
     ModelGeometry
     build() const;
 
-    std::string    vessel_source = "synthetic";
-    bool           with_stent_graft = true;
+    std::string        vessel_source    = "synthetic";
+    bool               with_stent_graft = true;
     SyntheticAAA       synthetic;
     StraightTubeVessel tube;
     GmshImport         gmsh;
     SurfaceVessel      surfaces;
-    StentGraftMesh stent_graft;
-    double         calc_threshold = 130.;
+    StentGraftMesh     stent_graft;
+    double             calc_threshold = 130.;
   };
 } // namespace evar

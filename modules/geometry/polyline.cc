@@ -12,7 +12,9 @@ namespace evar
   curve_tangents(const std::vector<Point<3>> &x, const std::string &name)
   {
     const unsigned int n = x.size();
-    AssertThrow(n >= 2, ExcMessage(name + " needs at least two points, got " + std::to_string(n) + "."));
+    AssertThrow(n >= 2,
+                ExcMessage(name + " needs at least two points, got " +
+                           std::to_string(n) + "."));
     std::vector<Tensor<1, 3>> t(n);
     for (unsigned int j = 0; j < n; ++j)
       {
@@ -20,13 +22,15 @@ namespace evar
         const unsigned int b = (j == n - 1 ? n - 1 : j + 1);
         const Tensor<1, 3> d = x[b] - x[a];
         const double       l = d.norm();
-        AssertThrow(l > 0.,
-                    ExcMessage(name + ": the tangent (E6) at point " + std::to_string(j) +
-                               " is undefined: its neighbours " + std::to_string(a) + " and " +
-                               std::to_string(b) +
-                               " coincide, the curve folds back on itself there (for an "
-                               "interpolated control curve (E10): the initial and target curves "
-                               "run against each other)."));
+        AssertThrow(
+          l > 0.,
+          ExcMessage(
+            name + ": the tangent (E6) at point " + std::to_string(j) +
+            " is undefined: its neighbours " + std::to_string(a) + " and " +
+            std::to_string(b) +
+            " coincide, the curve folds back on itself there (for an "
+            "interpolated control curve (E10): the initial and target curves "
+            "run against each other)."));
         t[j] = d / l;
       }
     return t;
@@ -38,7 +42,8 @@ namespace evar
   initial_frame(const Tensor<1, 3> &tangent, const Tensor<1, 3> &normal_hint)
   {
     CurveFrame f;
-    AssertThrow(tangent.norm() > 0., ExcMessage("initial_frame(): zero tangent."));
+    AssertThrow(tangent.norm() > 0.,
+                ExcMessage("initial_frame(): zero tangent."));
     f.tangent           = tangent / tangent.norm();
     Tensor<1, 3> n      = normal_hint - (normal_hint * f.tangent) * f.tangent;
     const double h_norm = normal_hint.norm();
@@ -82,7 +87,8 @@ namespace evar
       if (s < 1e-14)
         return v;
       const Tensor<1, 3> a = k / s;
-      return Tensor<1, 3>(v * c + cross_product_3d(a, v) * s + a * (a * v) * (1. - c));
+      return Tensor<1, 3>(v * c + cross_product_3d(a, v) * s +
+                          a * (a * v) * (1. - c));
     };
     Tensor<1, 3> n = rotate(previous.normal);
     n -= (n * f.tangent) * f.tangent;
@@ -95,7 +101,8 @@ namespace evar
 
 
   std::vector<CurveFrame>
-  rotation_minimising_frames(const std::vector<Tensor<1, 3>> &t, const CurveFrame &first)
+  rotation_minimising_frames(const std::vector<Tensor<1, 3>> &t,
+                             const CurveFrame                &first)
   {
     AssertThrow(!t.empty() && (first.tangent - t[0]).norm() < 1e-10,
                 ExcMessage("rotation_minimising_frames(): the first frame's "
@@ -114,16 +121,21 @@ namespace evar
     , x(std::move(points))
   {
     const unsigned int n = x.size();
-    AssertThrow(n >= 2, ExcMessage(name + " needs at least two points, got " + std::to_string(n) + "."));
+    AssertThrow(n >= 2,
+                ExcMessage(name + " needs at least two points, got " +
+                           std::to_string(n) + "."));
     s.resize(n);
     s[0] = 0.;
     for (unsigned int j = 1; j < n; ++j)
       s[j] = s[j - 1] + x[j].distance(x[j - 1]);
     for (unsigned int j = 1; j < n; ++j)
-      AssertThrow(x[j].distance(x[j - 1]) > 1e-12 * s.back(),
-                  ExcMessage(name + ": points " + std::to_string(j - 1) + " and " + std::to_string(j) +
-                             " are identical (closer than 1e-12 of the curve length); the tangent "
-                             "(E6) is undefined there. Remove duplicate points."));
+      AssertThrow(
+        x[j].distance(x[j - 1]) > 1e-12 * s.back(),
+        ExcMessage(
+          name + ": points " + std::to_string(j - 1) + " and " +
+          std::to_string(j) +
+          " are identical (closer than 1e-12 of the curve length); the tangent "
+          "(E6) is undefined there. Remove duplicate points."));
     t = curve_tangents(x, name);
   }
 
@@ -146,19 +158,25 @@ namespace evar
 
 
   std::vector<Point<3>>
-  Polyline::equidistant_points(const double start, const double sub_length, const unsigned int n_points) const
+  Polyline::equidistant_points(const double       start,
+                               const double       sub_length,
+                               const unsigned int n_points) const
   {
     AssertThrow(n_points >= 2,
-                ExcMessage(name + ": a piece needs at least two points; " + std::to_string(n_points) +
-                           " requested."));
-    AssertThrow(sub_length > 0., ExcMessage(name + ": the length of a piece must be positive (mm)."));
+                ExcMessage(name + ": a piece needs at least two points; " +
+                           std::to_string(n_points) + " requested."));
+    AssertThrow(sub_length > 0.,
+                ExcMessage(name +
+                           ": the length of a piece must be positive (mm)."));
     const double L   = length();
     const double tol = std::max(1e-9, 1e-12 * L);
-    AssertThrow(start >= -tol && start + sub_length <= L + tol,
-                ExcMessage(name + ": the piece [" + std::to_string(start) + ", " +
-                           std::to_string(start + sub_length) + "] mm does not fit into the curve of " +
-                           "length " + std::to_string(L) +
-                           " mm (for C_T: check the landing position and the SG length)."));
+    AssertThrow(
+      start >= -tol && start + sub_length <= L + tol,
+      ExcMessage(
+        name + ": the piece [" + std::to_string(start) + ", " +
+        std::to_string(start + sub_length) +
+        "] mm does not fit into the curve of " + "length " + std::to_string(L) +
+        " mm (for C_T: check the landing position and the SG length)."));
     std::vector<Point<3>> p(n_points);
     for (unsigned int k = 0; k < n_points; ++k)
       p[k] = point_at(std::min(L, start + sub_length * k / (n_points - 1.)));
@@ -174,10 +192,10 @@ namespace evar
     double     best = std::numeric_limits<double>::max();
     for (unsigned int k = 0; k + 1 < x.size(); ++k)
       {
-        const Tensor<1, 3> d  = x[k + 1] - x[k];
-        const double       a  = std::clamp(((X - x[k]) * d) / d.norm_square(), 0., 1.);
-        const Point<3>     P  = x[k] + a * d;
-        const double       r2 = (X - P).norm_square();
+        const Tensor<1, 3> d = x[k + 1] - x[k];
+        const double a = std::clamp(((X - x[k]) * d) / d.norm_square(), 0., 1.);
+        const Point<3> P  = x[k] + a * d;
+        const double   r2 = (X - P).norm_square();
         if (r2 < best)
           {
             best       = r2;
@@ -186,8 +204,9 @@ namespace evar
             p.fraction = a;
           }
       }
-    p.distance   = std::sqrt(best);
-    p.arc_length = s[p.segment] + p.fraction * (s[p.segment + 1] - s[p.segment]);
+    p.distance = std::sqrt(best);
+    p.arc_length =
+      s[p.segment] + p.fraction * (s[p.segment + 1] - s[p.segment]);
     return p;
   }
 
@@ -196,6 +215,7 @@ namespace evar
   std::vector<CurveFrame>
   Polyline::frames(const Tensor<1, 3> &first_normal_hint) const
   {
-    return rotation_minimising_frames(t, initial_frame(t[0], first_normal_hint));
+    return rotation_minimising_frames(t,
+                                      initial_frame(t[0], first_normal_hint));
   }
 } // namespace evar

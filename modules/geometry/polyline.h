@@ -30,7 +30,8 @@ namespace evar
    * message starts with @p name.
    */
   std::vector<Tensor<1, 3>>
-  curve_tangents(const std::vector<Point<3>> &points, const std::string &name = "Polyline");
+  curve_tangents(const std::vector<Point<3>> &points,
+                 const std::string           &name = "Polyline");
 
   /**
    * A freely chosen orthonormal frame with tangent @p tangent (the frame at
@@ -62,7 +63,8 @@ namespace evar
    * transport_frame() from their predecessor.
    */
   std::vector<CurveFrame>
-  rotation_minimising_frames(const std::vector<Tensor<1, 3>> &tangents, const CurveFrame &first);
+  rotation_minimising_frames(const std::vector<Tensor<1, 3>> &tangents,
+                             const CurveFrame                &first);
 
   /**
    * A polyline of points x^j (mm, j = 0..n-1) with its arc lengths
@@ -82,7 +84,8 @@ namespace evar
      * 1e-12 of the total length and the tangents (E6) must exist. Error
      * messages start with @p name and give the point indices.
      */
-    explicit Polyline(std::vector<Point<3>> points, const std::string &name = "Polyline");
+    explicit Polyline(std::vector<Point<3>> points,
+                      const std::string    &name = "Polyline");
 
     unsigned int
     n_points() const
@@ -149,16 +152,19 @@ namespace evar
      * 1e-9 max(1, length()) mm.
      */
     std::vector<Point<3>>
-    equidistant_points(const double start, const double sub_length, const unsigned int n_points) const;
+    equidistant_points(const double       start,
+                       const double       sub_length,
+                       const unsigned int n_points) const;
 
     /** The nearest point on the polyline to a point X, see project(). */
     struct Projection
     {
-      Point<3>     point;          ///< the nearest point P on the polyline
-      unsigned int segment  = 0;   ///< P lies on the segment [segment, segment + 1]
-      double       fraction = 0.;  ///< P = x^k + fraction (x^{k+1} - x^k), in [0, 1]
-      double       distance = 0.;  ///< |X - P|, mm
-      double       arc_length = 0.; ///< arc length of P, mm
+      Point<3>     point; ///< the nearest point P on the polyline
+      unsigned int segment =
+        0;                    ///< P lies on the segment [segment, segment + 1]
+      double fraction   = 0.; ///< P = x^k + fraction (x^{k+1} - x^k), in [0, 1]
+      double distance   = 0.; ///< |X - P|, mm
+      double arc_length = 0.; ///< arc length of P, mm
     };
 
     /**

@@ -21,11 +21,14 @@ namespace evar
    */
   struct StentGraftGeometry
   {
-    /** Stent (BodyIds::stent) and graft (BodyIds::graft) cells; the two bodies share no vertex. */
+    /** Stent (BodyIds::stent) and graft (BodyIds::graft) cells; the two bodies
+     * share no vertex. */
     CoarseMesh mesh;
-    /** C_I: "Control curve points" equidistant points from (0,0,0) to (0,0,-L). */
+    /** C_I: "Control curve points" equidistant points from (0,0,0) to (0,0,-L).
+     */
     Centreline control_curve;
-    /** Axial extent of every limb, k = 0 most proximal (the graft outer id graft_outer_limb(k)). */
+    /** Axial extent of every limb, k = 0 most proximal (the graft outer id
+     * graft_outer_limb(k)). */
     std::vector<LimbExtent> limbs;
     /** Nominal diameter D = stent diameter = graft luminal diameter (mm). */
     double nominal_diameter = 0.;
@@ -69,7 +72,8 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm);
 
-    /** Read and validate the subsection "Stent-graft" (throws naming the bad parameter). */
+    /** Read and validate the subsection "Stent-graft" (throws naming the bad
+     * parameter). */
     void
     parse_parameters(ParameterHandler &prm);
 
@@ -95,7 +99,8 @@ namespace evar
       return diameter + 2. * graft_thickness;
     }
 
-    /** n_C of the control curves ('Control curve points' or the resolution rule). */
+    /** n_C of the control curves ('Control curve points' or the resolution
+     * rule). */
     unsigned int
     control_curve_points() const
     {
@@ -121,12 +126,13 @@ namespace evar
     limb_extents() const;
 
   private:
-    double       diameter = 25., graft_length = 102.5, graft_thickness = 0.1,
-                 graft_axial_size = 0.5;
+    double diameter = 25., graft_length = 102.5, graft_thickness = 0.1,
+           graft_axial_size = 0.5;
     unsigned int graft_circ = 84;
-    unsigned int n_limbs = 5, periods = 10, segments = 22, wire_elements = 2, n_control = 0;
-    double       limb_height = 16., wire_width = 0.33, wire_thickness = 0.33, end_offset = 0.5,
-                 crest_refinement = 1.;
+    unsigned int n_limbs = 5, periods = 10, segments = 22, wire_elements = 2,
+                 n_control = 0;
+    double limb_height = 16., wire_width = 0.33, wire_thickness = 0.33,
+           end_offset = 0.5, crest_refinement = 1.;
 
     void
     validate() const;

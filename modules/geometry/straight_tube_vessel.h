@@ -39,7 +39,8 @@ namespace evar
       return diameter;
     }
 
-    /** Centreline length from the SG's proximal end (the origin) to the outlet (mm). */
+    /** Centreline length from the SG's proximal end (the origin) to the outlet
+     * (mm). */
     double
     length_available_for_stent_graft() const
     {
@@ -47,7 +48,8 @@ namespace evar
     }
 
   private:
-    double       diameter = 22.5, thickness = 1.5, length = 60., inlet_length = 10., axial_size = 2.5;
+    double diameter = 22.5, thickness = 1.5, length = 60., inlet_length = 10.,
+           axial_size          = 2.5;
     double       hu_background = 40.;
     unsigned int n_circ = 32, wall_layers = 2;
   };

@@ -66,11 +66,13 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm);
 
-    /** Read and validate the subsection "Synthetic AAA" (throws naming the bad parameter). */
+    /** Read and validate the subsection "Synthetic AAA" (throws naming the bad
+     * parameter). */
     void
     parse_parameters(ParameterHandler &prm);
 
-    /** Build mesh, centreline (one point per ring), Hounsfield field and regions. */
+    /** Build mesh, centreline (one point per ring), Hounsfield field and
+     * regions. */
     VesselGeometry
     build() const;
 
@@ -94,10 +96,12 @@ namespace evar
     double
     centreline_length() const
     {
-      return inlet_length + proximal_landing + sac_length + distal_landing + outlet_length;
+      return inlet_length + proximal_landing + sac_length + distal_landing +
+             outlet_length;
     }
 
-    /** Arc length available for the SG from the proximal landing position (mm). */
+    /** Arc length available for the SG from the proximal landing position (mm).
+     */
     double
     length_available_for_stent_graft() const
     {
@@ -133,20 +137,24 @@ namespace evar
     centreline_point(const double s) const;
 
   private:
-    double inlet_length = 10, proximal_landing = 20, sac_length = 62.5, distal_landing = 20,
-           outlet_length = 10;
-    double neck_angle = 60, neck_bend_length = 30, iliac_angle = 15, iliac_bend_length = 10,
-           transition_proximal = 30, transition_distal = 20;
-    double lumen_diameter = 22.5, outer_diameter = 48, wall_thickness = 1.5, ilt_max = 12,
-           sac_lumen_diam = 30, ilt_end_thickness = 0.2, ilt_onset = 0.5;
+    double inlet_length = 10, proximal_landing = 20, sac_length = 62.5,
+           distal_landing = 20, outlet_length = 10;
+    double neck_angle = 60, neck_bend_length = 30, iliac_angle = 15,
+           iliac_bend_length = 10, transition_proximal = 30,
+           transition_distal = 20;
+    double lumen_diameter = 22.5, outer_diameter = 48, wall_thickness = 1.5,
+           ilt_max = 12, sac_lumen_diam = 30, ilt_end_thickness = 0.2,
+           ilt_onset  = 0.5;
     unsigned int seed = 1, n_spots = 5;
-    double       calc_fraction = 0.05, hu_background = 40, hu_peak = 1000, hu_threshold = 130;
+    double       calc_fraction = 0.05, hu_background = 40, hu_peak = 1000,
+           hu_threshold     = 130;
     double       axial_size = 1.0;
     unsigned int n_circ = 36, wall_layers = 2, ilt_layers = 3;
 
     double
     blend(const double s) const;
-    /** Arc lengths (mm) of the rings: 'Axial element size' rounded to an integer number. */
+    /** Arc lengths (mm) of the rings: 'Axial element size' rounded to an
+     * integer number. */
     std::vector<double>
     ring_arc_lengths() const;
     void

@@ -420,7 +420,8 @@ namespace evar
       double d2 = 0.;
       for (unsigned int d = 0; d < 3; ++d)
         {
-          const double e = std::max({node.lower[d] - p[d], 0., p[d] - node.upper[d]});
+          const double e =
+            std::max({node.lower[d] - p[d], 0., p[d] - node.upper[d]});
           d2 += e * e;
         }
       return d2;
@@ -437,16 +438,16 @@ namespace evar
         if (node.count == 0)
           {
             // Nearer child last, so it is searched first.
-            const bool left_nearer =
-              box_distance2(nodes[node.left]) < box_distance2(nodes[node.right]);
+            const bool left_nearer = box_distance2(nodes[node.left]) <
+                                     box_distance2(nodes[node.right]);
             stack.push_back(left_nearer ? node.right : node.left);
             stack.push_back(left_nearer ? node.left : node.right);
             continue;
           }
         for (unsigned int i = node.first; i < node.first + node.count; ++i)
           {
-            const auto    &t = surf.triangles[order[i]];
-            const Point<3> q = closest_on_triangle(p,
+            const auto    &t  = surf.triangles[order[i]];
+            const Point<3> q  = closest_on_triangle(p,
                                                    surf.vertices[t[0]],
                                                    surf.vertices[t[1]],
                                                    surf.vertices[t[2]]);

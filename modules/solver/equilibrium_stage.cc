@@ -11,8 +11,9 @@ namespace evar
   class EquilibriumStage : public Stage
   {};
 
-  EVAR_REGISTER_STAGE(EquilibriumStage,
-                      "equilibrium",
-                      "Quasi-static load stepping: loads and prescribed displacements at each step's "
-                      "pseudo-time, Newton to equilibrium.")
+  EVAR_REGISTER_STAGE(
+    EquilibriumStage,
+    "equilibrium",
+    "Quasi-static load stepping: loads and prescribed displacements at each step's "
+    "pseudo-time, Newton to equilibrium.")
 } // namespace evar

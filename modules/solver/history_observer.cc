@@ -32,13 +32,15 @@ namespace evar
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) != 0)
         return;
       AtomicFile h(get_output_directory() + "/history.csv", AtomicFile::append);
-      h << r.stage << ',' << r.step << ',' << std::setprecision(12) << r.time << ',' << r.newton_iterations << ','
-        << r.residual << ',' << r.wall_time << ',' << r.cutbacks << ',' << r.max_displacement << '\n';
+      h << r.stage << ',' << r.step << ',' << std::setprecision(12) << r.time
+        << ',' << r.newton_iterations << ',' << r.residual << ',' << r.wall_time
+        << ',' << r.cutbacks << ',' << r.max_displacement << '\n';
     }
   };
 
-  EVAR_REGISTER_STEP_OBSERVER(HistoryObserver,
-                              "history",
-                              "history.csv: stage, step, time, Newton iterations, residual, wall time, cutbacks "
-                              "and largest displacement of every converged step.")
+  EVAR_REGISTER_STEP_OBSERVER(
+    HistoryObserver,
+    "history",
+    "history.csv: stage, step, time, Newton iterations, residual, wall time, cutbacks "
+    "and largest displacement of every converged step.")
 } // namespace evar

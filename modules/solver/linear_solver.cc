@@ -1,11 +1,9 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
+
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_solver.h>
-
-#include <modules/solver/linear_solver.h>
-#include <modules/core/solid_system.h>
 
 #include <Amesos.h>
 #include <Amesos_BaseSolver.h>
@@ -13,6 +11,8 @@
 #include <Epetra_LinearProblem.h>
 #include <Epetra_Map.h>
 #include <Teuchos_ParameterList.hpp>
+#include <modules/core/solid_system.h>
+#include <modules/solver/linear_solver.h>
 
 namespace evar
 {
@@ -20,26 +20,49 @@ namespace evar
   LinearSolver::declare_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Linear solver");
-    prm.declare_entry("Type", "AMG-GMRES", Patterns::Selection("AMG-GMRES|direct"),
-                      "'AMG-GMRES': GMRES with Trilinos ML algebraic multigrid and the rigid-body "
-                      "modes as near null space (scalable). 'direct': MUMPS (Amesos), parallel "
-                      "direct factorisation (robust, memory grows fast with the mesh).");
-    prm.declare_entry("Relative tolerance", "1e-10", Patterns::Double(0., 1.),
-                      "GMRES stops when |r| <= tol |rhs|. Dimensionless. Range: (0, 1). Tight "
-                      "enough that Newton keeps its quadratic rate down to the nonlinear tolerance.");
-    prm.declare_entry("Maximum iterations", "1000", Patterns::Integer(1),
-                      "GMRES iteration limit; reaching it fails the Newton step (cutback). Range: >= 1.");
-    prm.declare_entry("GMRES restart", "200", Patterns::Integer(1), "Krylov vectors kept before restart. Range: >= 1.");
-    prm.declare_entry("AMG aggregation threshold", "1e-4", Patterns::Double(0., 1.),
+    prm.declare_entry(
+      "Type",
+      "AMG-GMRES",
+      Patterns::Selection("AMG-GMRES|direct"),
+      "'AMG-GMRES': GMRES with Trilinos ML algebraic multigrid and the rigid-body "
+      "modes as near null space (scalable). 'direct': MUMPS (Amesos), parallel "
+      "direct factorisation (robust, memory grows fast with the mesh).");
+    prm.declare_entry(
+      "Relative tolerance",
+      "1e-10",
+      Patterns::Double(0., 1.),
+      "GMRES stops when |r| <= tol |rhs|. Dimensionless. Range: (0, 1). Tight "
+      "enough that Newton keeps its quadratic rate down to the nonlinear tolerance.");
+    prm.declare_entry(
+      "Maximum iterations",
+      "1000",
+      Patterns::Integer(1),
+      "GMRES iteration limit; reaching it fails the Newton step (cutback). Range: >= 1.");
+    prm.declare_entry("GMRES restart",
+                      "200",
+                      Patterns::Integer(1),
+                      "Krylov vectors kept before restart. Range: >= 1.");
+    prm.declare_entry("AMG aggregation threshold",
+                      "1e-4",
+                      Patterns::Double(0., 1.),
                       "ML aggregation drop tolerance. Range: [0, 1).");
-    prm.declare_entry("AMG smoother sweeps", "2", Patterns::Integer(1), "Chebyshev smoother sweeps. Range: >= 1.");
-    prm.declare_entry("Use rigid body modes", "true", Patterns::Bool(),
-                      "Pass the six rigid-body modes to ML as near null space (else the three "
-                      "translations only).");
-    prm.declare_entry("Direct solver work space margin", "100", Patterns::Integer(0, 10000),
-                      "MUMPS ICNTL(14): percent of work space added to MUMPS' own estimate (its "
-                      "default 20 runs out, INFOG(1) = -9, on the contact matrices of the EVAR cases). "
-                      "Type = direct only. Range: 0..10000.");
+    prm.declare_entry("AMG smoother sweeps",
+                      "2",
+                      Patterns::Integer(1),
+                      "Chebyshev smoother sweeps. Range: >= 1.");
+    prm.declare_entry(
+      "Use rigid body modes",
+      "true",
+      Patterns::Bool(),
+      "Pass the six rigid-body modes to ML as near null space (else the three "
+      "translations only).");
+    prm.declare_entry(
+      "Direct solver work space margin",
+      "100",
+      Patterns::Integer(0, 10000),
+      "MUMPS ICNTL(14): percent of work space added to MUMPS' own estimate (its "
+      "default 20 runs out, INFOG(1) = -9, on the contact matrices of the EVAR cases). "
+      "Type = direct only. Range: 0..10000.");
     prm.leave_subsection();
   }
 
@@ -59,15 +82,17 @@ namespace evar
   }
 
   std::unique_ptr<Epetra_MultiVector>
-  rigid_body_modes(const SolidSystem<3> &system, const TrilinosWrappers::SparseMatrix &matrix)
+  rigid_body_modes(const SolidSystem<3>                 &system,
+                   const TrilinosWrappers::SparseMatrix &matrix)
   {
-    const Epetra_Map &map   = matrix.trilinos_matrix().RowMap();
-    auto              modes = std::make_unique<Epetra_MultiVector>(map, 6, true);
+    const Epetra_Map &map = matrix.trilinos_matrix().RowMap();
+    auto modes            = std::make_unique<Epetra_MultiVector>(map, 6, true);
 
     // Centre of the bounding box of all current positions (rank independent).
     Point<3> lo, hi;
     for (unsigned int d = 0; d < 3; ++d)
-      lo[d] = std::numeric_limits<double>::max(), hi[d] = -std::numeric_limits<double>::max();
+      lo[d] = std::numeric_limits<double>::max(),
+      hi[d] = -std::numeric_limits<double>::max();
     for (const auto &n : system.nodes)
       if (n.owned)
         {
@@ -77,8 +102,9 @@ namespace evar
         }
     Point<3> centre;
     for (unsigned int d = 0; d < 3; ++d)
-      centre[d] = 0.5 * (dealii::Utilities::MPI::min(lo[d], system.mpi_communicator) +
-                         dealii::Utilities::MPI::max(hi[d], system.mpi_communicator));
+      centre[d] =
+        0.5 * (dealii::Utilities::MPI::min(lo[d], system.mpi_communicator) +
+               dealii::Utilities::MPI::max(hi[d], system.mpi_communicator));
 
     for (const auto &n : system.nodes)
       if (n.owned)
@@ -86,14 +112,19 @@ namespace evar
           const Tensor<1, 3> r = system.current_position(n) - centre;
           for (unsigned int d = 0; d < 3; ++d)
             {
-              const int lid = map.LID(static_cast<TrilinosWrappers::types::int_type>(n.dofs[d]));
+              const int lid = map.LID(
+                static_cast<TrilinosWrappers::types::int_type>(n.dofs[d]));
               Assert(lid >= 0, ExcInternalError());
               (*modes)[d][lid] = 1.;
             }
-          const int lx = map.LID(static_cast<TrilinosWrappers::types::int_type>(n.dofs[0]));
-          const int ly = map.LID(static_cast<TrilinosWrappers::types::int_type>(n.dofs[1]));
-          const int lz = map.LID(static_cast<TrilinosWrappers::types::int_type>(n.dofs[2]));
-          // Rotation about x: (0, -z, y); about y: (z, 0, -x); about z: (-y, x, 0).
+          const int lx =
+            map.LID(static_cast<TrilinosWrappers::types::int_type>(n.dofs[0]));
+          const int ly =
+            map.LID(static_cast<TrilinosWrappers::types::int_type>(n.dofs[1]));
+          const int lz =
+            map.LID(static_cast<TrilinosWrappers::types::int_type>(n.dofs[2]));
+          // Rotation about x: (0, -z, y); about y: (z, 0, -x); about z: (-y, x,
+          // 0).
           (*modes)[3][ly] = -r[2], (*modes)[3][lz] = r[1];
           (*modes)[4][lx] = r[2], (*modes)[4][lz] = -r[0];
           (*modes)[5][lx] = -r[1], (*modes)[5][ly] = r[0];
@@ -102,10 +133,10 @@ namespace evar
   }
 
   LinearSolveInfo
-  LinearSolver::solve(const SolidSystem<3> &                system,
+  LinearSolver::solve(const SolidSystem<3>                 &system,
                       const TrilinosWrappers::SparseMatrix &matrix,
-                      TrilinosWrappers::MPI::Vector &       du,
-                      const TrilinosWrappers::MPI::Vector & rhs)
+                      TrilinosWrappers::MPI::Vector        &du,
+                      const TrilinosWrappers::MPI::Vector  &rhs)
   {
     LinearSolveInfo info;
     Timer           timer;
@@ -116,18 +147,29 @@ namespace evar
         // estimate, raised from 20 % to 'Direct solver work space margin':
         // penalty contact and tying make the matrix ill-conditioned, and the
         // delayed pivots outgrow the default estimate (INFOG(1) = -9).
-        Epetra_LinearProblem problem(const_cast<Epetra_CrsMatrix *>(&matrix.trilinos_matrix()),
-                                     &du.trilinos_vector(),
-                                     const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
+        Epetra_LinearProblem problem(
+          const_cast<Epetra_CrsMatrix *>(&matrix.trilinos_matrix()),
+          &du.trilinos_vector(),
+          const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
         Amesos                             factory;
-        std::unique_ptr<Amesos_BaseSolver> solver(factory.Create("Amesos_Mumps", problem));
-        AssertThrow(solver != nullptr, ExcMessage("Linear solver/Type = direct: Trilinos has no Amesos_Mumps."));
-        static_cast<Amesos_Mumps *>(solver.get())->SetICNTL(14, work_space_margin);
-        AssertThrow(solver->SymbolicFactorization() == 0 && solver->NumericFactorization() == 0,
-                    ExcMessage("Linear solver/Type = direct: the MUMPS factorization failed."));
+        std::unique_ptr<Amesos_BaseSolver> solver(
+          factory.Create("Amesos_Mumps", problem));
+        AssertThrow(
+          solver != nullptr,
+          ExcMessage(
+            "Linear solver/Type = direct: Trilinos has no Amesos_Mumps."));
+        static_cast<Amesos_Mumps *>(solver.get())
+          ->SetICNTL(14, work_space_margin);
+        AssertThrow(
+          solver->SymbolicFactorization() == 0 &&
+            solver->NumericFactorization() == 0,
+          ExcMessage(
+            "Linear solver/Type = direct: the MUMPS factorization failed."));
         info.setup_seconds = timer.wall_time();
         timer.restart();
-        AssertThrow(solver->Solve() == 0, ExcMessage("Linear solver/Type = direct: the MUMPS solve failed."));
+        AssertThrow(solver->Solve() == 0,
+                    ExcMessage(
+                      "Linear solver/Type = direct: the MUMPS solve failed."));
         info.solve_seconds = timer.wall_time();
         info.iterations    = 1;
         return info;
@@ -138,13 +180,14 @@ namespace evar
     amg_data.higher_order_elements = system.fe.degree > 1;
     amg_data.smoother_sweeps       = smoother_sweeps;
     amg_data.aggregation_threshold = aggregation_threshold;
-    amg_data.constant_modes        = std::vector<std::vector<bool>>(); // set below
+    amg_data.constant_modes = std::vector<std::vector<bool>>(); // set below
 
     Teuchos::ParameterList              ml_list;
     std::unique_ptr<Epetra_MultiVector> unused;
     amg_data.set_parameters(ml_list, unused, matrix);
-    std::unique_ptr<Epetra_MultiVector> modes = rigid_body_modes(system, matrix);
-    const int                           n_modes = use_rigid_body_modes ? 6 : 3;
+    std::unique_ptr<Epetra_MultiVector> modes =
+      rigid_body_modes(system, matrix);
+    const int n_modes = use_rigid_body_modes ? 6 : 3;
     ml_list.set("null space: type", "pre-computed");
     ml_list.set("null space: dimension", n_modes);
     ml_list.set("null space: vectors", modes->Values());
@@ -155,9 +198,14 @@ namespace evar
     info.setup_seconds = timer.wall_time();
     timer.restart();
 
-    SolverControl control(max_iterations, relative_tolerance * rhs.l2_norm(), false, false);
+    SolverControl                              control(max_iterations,
+                          relative_tolerance * rhs.l2_norm(),
+                          false,
+                          false);
     SolverGMRES<TrilinosWrappers::MPI::Vector> gmres(
-      control, SolverGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(restart, true));
+      control,
+      SolverGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(restart,
+                                                                 true));
     gmres.solve(matrix, du, rhs, amg);
     info.iterations    = control.last_step();
     info.solve_seconds = timer.wall_time();

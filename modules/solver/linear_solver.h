@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/parameter_handler.h>
+
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
@@ -20,7 +21,7 @@ namespace evar
   /** What one linear solve did. */
   struct LinearSolveInfo
   {
-    unsigned int iterations = 0;
+    unsigned int iterations    = 0;
     double       setup_seconds = 0., solve_seconds = 0.;
   };
 
@@ -43,17 +44,17 @@ namespace evar
 
     /** Solve K du = rhs; throws SolverControl::NoConvergence on failure. */
     LinearSolveInfo
-    solve(const SolidSystem<3> &                system,
+    solve(const SolidSystem<3>                 &system,
           const TrilinosWrappers::SparseMatrix &matrix,
-          TrilinosWrappers::MPI::Vector &       du,
-          const TrilinosWrappers::MPI::Vector & rhs);
+          TrilinosWrappers::MPI::Vector        &du,
+          const TrilinosWrappers::MPI::Vector  &rhs);
 
     std::string type = "AMG-GMRES";
 
   private:
-    double       relative_tolerance = 1e-10;
-    unsigned int max_iterations     = 1000;
-    unsigned int restart            = 200;
+    double       relative_tolerance    = 1e-10;
+    unsigned int max_iterations        = 1000;
+    unsigned int restart               = 200;
     double       aggregation_threshold = 1e-4;
     unsigned int smoother_sweeps       = 2;
     bool         use_rigid_body_modes  = true;
@@ -66,5 +67,6 @@ namespace evar
    * laid out on the row map of @p matrix.
    */
   std::unique_ptr<Epetra_MultiVector>
-  rigid_body_modes(const SolidSystem<3> &system, const TrilinosWrappers::SparseMatrix &matrix);
+  rigid_body_modes(const SolidSystem<3>                 &system,
+                   const TrilinosWrappers::SparseMatrix &matrix);
 } // namespace evar

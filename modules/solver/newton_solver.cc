@@ -1,4 +1,5 @@
 #include <deal.II/base/mpi.h>
+
 #include <deal.II/lac/solver_control.h>
 
 #include <modules/solver/newton_solver.h>
@@ -14,49 +15,73 @@ namespace evar
   NewtonParameters::declare_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Nonlinear solver");
-    prm.declare_entry("Maximum iterations", "20", Patterns::Integer(1),
-                      "Newton iterations per step before the step counts as failed and is cut "
-                      "back. Range: >= 1.");
-    prm.declare_entry("Relative residual tolerance", "1e-9", Patterns::Double(0., 1.),
-                      "Convergence: |R| <= tol |R|_ref, |R|_ref the largest of: the residual norms "
-                      "of the step's iterations and of the earlier steps of the same stage, and the "
-                      "force level of the current state (the norm of the element force vectors "
-                      "before assembly), so that a step starting near equilibrium under load (a "
-                      "stage after MULF) is not driven into round-off. Dimensionless. Range: (0, 1).");
-    prm.declare_entry("Relative increment tolerance", "1e-9", Patterns::Double(0., 1.),
-                      "Convergence also needs |du| <= tol |du|_ref, |du|_ref the largest "
-                      "increment of the step or of any earlier step of the same stage. With the "
-                      "increment converged, a residual below 1000 x the residual tolerance that no "
-                      "longer halves counts as converged (round-off floor of near-incompressible "
-                      "bodies). Dimensionless. Range: (0, 1).");
-    prm.declare_entry("Absolute residual tolerance", "1e-12", Patterns::Double(0.),
-                      "A residual norm below this counts as converged regardless of the relative "
-                      "tests (unloaded steps). Units: N. Range: >= 0.");
-    prm.declare_entry("Maximum cutbacks", "5", Patterns::Integer(0, 30),
-                      "How often a failed step is halved before the run stops. Range: 0..30.");
-    prm.declare_entry("Maximum step halvings", "0", Patterns::Integer(0, 30),
-                      "Step-length control within a Newton iteration: an iterate that inverts an "
-                      "element, gives NaN or (with a 'Residual growth limit') a residual above that "
-                      "many times the previous one is replaced by the previous iterate plus half the "
-                      "increment, this many times at most before the step fails (and is cut back). "
-                      "0: off, the full Newton step always (a failing iterate fails the step). The "
-                      "EVAR cases use 5. Range: 0..30.");
-    prm.declare_entry("Residual growth limit", "0", Patterns::Double(0.),
-                      "See 'Maximum step halvings'; 0: no residual test (the first iterate's residual is "
-                      "often far above the load residual it starts from, by design of Newton). Not "
-                      "applied to an increment that closes a gap of prescribed dofs (a morphing or "
-                      "Dirichlet target moved). A stage may set its own. Dimensionless. Range: 0 or >= 1.");
-    prm.declare_entry("Tangent check", "false", Patterns::Bool(),
-                      "Diagnosis of a Newton iteration that stalls: after every linear solve, the "
-                      "residual is evaluated at u + a du for a = 1e-2, 1e-4, 1e-6 and compared with "
-                      "its linearisation (1 - a) R(u) on the free dofs. The defect "
-                      "|R(u + a du) - (1 - a) R(u)| / a falls linearly with a for a consistent tangent "
-                      "of a differentiable residual; a defect that stays at a fraction of |R| as a "
-                      "falls means a wrong tangent or a kink or jump of the residual (a contact or "
-                      "friction switch) at the dof printed with it. Then the curvature R''(du, du) / 2 "
-                      "by finite differences, split into each coupling and the cells and loads: where a "
-                      "stalling iteration's nonlinearity sits. 3 + 3 (couplings + 1) residual assemblies "
-                      "per iteration; printed with 'Verbose'. A stage may switch it on for itself.");
+    prm.declare_entry(
+      "Maximum iterations",
+      "20",
+      Patterns::Integer(1),
+      "Newton iterations per step before the step counts as failed and is cut "
+      "back. Range: >= 1.");
+    prm.declare_entry(
+      "Relative residual tolerance",
+      "1e-9",
+      Patterns::Double(0., 1.),
+      "Convergence: |R| <= tol |R|_ref, |R|_ref the largest of: the residual norms "
+      "of the step's iterations and of the earlier steps of the same stage, and the "
+      "force level of the current state (the norm of the element force vectors "
+      "before assembly), so that a step starting near equilibrium under load (a "
+      "stage after MULF) is not driven into round-off. Dimensionless. Range: (0, 1).");
+    prm.declare_entry(
+      "Relative increment tolerance",
+      "1e-9",
+      Patterns::Double(0., 1.),
+      "Convergence also needs |du| <= tol |du|_ref, |du|_ref the largest "
+      "increment of the step or of any earlier step of the same stage. With the "
+      "increment converged, a residual below 1000 x the residual tolerance that no "
+      "longer halves counts as converged (round-off floor of near-incompressible "
+      "bodies). Dimensionless. Range: (0, 1).");
+    prm.declare_entry(
+      "Absolute residual tolerance",
+      "1e-12",
+      Patterns::Double(0.),
+      "A residual norm below this counts as converged regardless of the relative "
+      "tests (unloaded steps). Units: N. Range: >= 0.");
+    prm.declare_entry(
+      "Maximum cutbacks",
+      "5",
+      Patterns::Integer(0, 30),
+      "How often a failed step is halved before the run stops. Range: 0..30.");
+    prm.declare_entry(
+      "Maximum step halvings",
+      "0",
+      Patterns::Integer(0, 30),
+      "Step-length control within a Newton iteration: an iterate that inverts an "
+      "element, gives NaN or (with a 'Residual growth limit') a residual above that "
+      "many times the previous one is replaced by the previous iterate plus half the "
+      "increment, this many times at most before the step fails (and is cut back). "
+      "0: off, the full Newton step always (a failing iterate fails the step). The "
+      "EVAR cases use 5. Range: 0..30.");
+    prm.declare_entry(
+      "Residual growth limit",
+      "0",
+      Patterns::Double(0.),
+      "See 'Maximum step halvings'; 0: no residual test (the first iterate's residual is "
+      "often far above the load residual it starts from, by design of Newton). Not "
+      "applied to an increment that closes a gap of prescribed dofs (a morphing or "
+      "Dirichlet target moved). A stage may set its own. Dimensionless. Range: 0 or >= 1.");
+    prm.declare_entry(
+      "Tangent check",
+      "false",
+      Patterns::Bool(),
+      "Diagnosis of a Newton iteration that stalls: after every linear solve, the "
+      "residual is evaluated at u + a du for a = 1e-2, 1e-4, 1e-6 and compared with "
+      "its linearisation (1 - a) R(u) on the free dofs. The defect "
+      "|R(u + a du) - (1 - a) R(u)| / a falls linearly with a for a consistent tangent "
+      "of a differentiable residual; a defect that stays at a fraction of |R| as a "
+      "falls means a wrong tangent or a kink or jump of the residual (a contact or "
+      "friction switch) at the dof printed with it. Then the curvature R''(du, du) / 2 "
+      "by finite differences, split into each coupling and the cells and loads: where a "
+      "stalling iteration's nonlinearity sits. 3 + 3 (couplings + 1) residual assemblies "
+      "per iteration; printed with 'Verbose'. A stage may switch it on for itself.");
     prm.leave_subsection();
   }
 
@@ -64,17 +89,19 @@ namespace evar
   NewtonParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Nonlinear solver");
-    max_iterations      = prm.get_integer("Maximum iterations");
-    residual_tolerance  = prm.get_double("Relative residual tolerance");
-    increment_tolerance = prm.get_double("Relative increment tolerance");
-    absolute_tolerance  = prm.get_double("Absolute residual tolerance");
+    max_iterations        = prm.get_integer("Maximum iterations");
+    residual_tolerance    = prm.get_double("Relative residual tolerance");
+    increment_tolerance   = prm.get_double("Relative increment tolerance");
+    absolute_tolerance    = prm.get_double("Absolute residual tolerance");
     max_cutbacks          = prm.get_integer("Maximum cutbacks");
     max_step_halvings     = prm.get_integer("Maximum step halvings");
     residual_growth_limit = prm.get_double("Residual growth limit");
     tangent_check         = prm.get_bool("Tangent check");
-    AssertThrow(residual_growth_limit == 0. || residual_growth_limit >= 1.,
-                ExcMessage("Nonlinear solver/Residual growth limit: 0 (off) or at least 1, got " +
-                           prm.get("Residual growth limit") + "."));
+    AssertThrow(
+      residual_growth_limit == 0. || residual_growth_limit >= 1.,
+      ExcMessage(
+        "Nonlinear solver/Residual growth limit: 0 (off) or at least 1, got " +
+        prm.get("Residual growth limit") + "."));
     prm.leave_subsection();
   }
 
@@ -86,17 +113,20 @@ namespace evar
      * all ranks (MPI_MAXLOC) and printed by rank 0.
      */
     void
-    print_largest_increment(const SolidSystem<3> &                s,
+    print_largest_increment(const SolidSystem<3>                &s,
                             const TrilinosWrappers::MPI::Vector &du,
-                            const ConditionalOStream &           pcout,
-                            const std::string &                  label = "largest increment",
-                            const std::string &                  unit  = "mm")
+                            const ConditionalOStream            &pcout,
+                            const std::string &label = "largest increment",
+                            const std::string &unit  = "mm")
     {
       struct
       {
         double value;
         int    rank;
-      } local{-1., static_cast<int>(Utilities::MPI::this_mpi_process(s.mpi_communicator))}, global{};
+      } local{-1.,
+              static_cast<int>(
+                Utilities::MPI::this_mpi_process(s.mpi_communicator))},
+        global{};
       std::array<double, 4> where{{0., 0., 0., 0.}};
       for (const auto &node : s.nodes)
         if (node.owned)
@@ -106,19 +136,22 @@ namespace evar
               n2 += du[d] * du[d];
             if (std::sqrt(n2) > local.value)
               {
-                local.value        = std::sqrt(n2);
-                const Point<3> x   = s.current_position(node);
-                where              = {{x[0], x[1], x[2], static_cast<double>(node.body)}};
+                local.value      = std::sqrt(n2);
+                const Point<3> x = s.current_position(node);
+                where = {{x[0], x[1], x[2], static_cast<double>(node.body)}};
               }
           }
-      MPI_Allreduce(&local, &global, 1, MPI_DOUBLE_INT, MPI_MAXLOC, s.mpi_communicator);
+      MPI_Allreduce(
+        &local, &global, 1, MPI_DOUBLE_INT, MPI_MAXLOC, s.mpi_communicator);
       if (global.value < 0.)
         return;
       MPI_Bcast(where.data(), 4, MPI_DOUBLE, global.rank, s.mpi_communicator);
-      pcout << "           " << label << " " << std::scientific << std::setprecision(3) << global.value
-            << " " << unit << " in body " << s.body(static_cast<types::material_id>(where[3])).name << " at ("
-            << std::defaultfloat << std::setprecision(4) << where[0] << ", " << where[1] << ", " << where[2]
-            << ")" << std::endl;
+      pcout << "           " << label << " " << std::scientific
+            << std::setprecision(3) << global.value << " " << unit
+            << " in body "
+            << s.body(static_cast<types::material_id>(where[3])).name << " at ("
+            << std::defaultfloat << std::setprecision(4) << where[0] << ", "
+            << where[1] << ", " << where[2] << ")" << std::endl;
     }
 
     /**
@@ -141,27 +174,30 @@ namespace evar
      * 3 + 3 (couplings + 1) residual assemblies.
      */
     void
-    check_tangent(SolidSystem<3> &                    s,
+    check_tangent(SolidSystem<3>                      &s,
                   const TrilinosWrappers::MPI::Vector &du,
-                  const AffineConstraints<double> &    constraints,
-                  const AffineConstraints<double> &    zero_constraints,
-                  const std::vector<BoundaryLoad> &    loads,
-                  const std::vector<double> &          load_values,
-                  const ConditionalOStream &           pcout)
+                  const AffineConstraints<double>     &constraints,
+                  const AffineConstraints<double>     &zero_constraints,
+                  const std::vector<BoundaryLoad>     &loads,
+                  const std::vector<double>           &load_values,
+                  const ConditionalOStream            &pcout)
     {
       const MPI_Comm                comm = s.mpi_communicator;
-      TrilinosWrappers::MPI::Vector u0(s.locally_owned_dofs, comm), r0(s.locally_owned_dofs, comm),
-        u(s.locally_owned_dofs, comm), v(s.locally_owned_dofs, comm), r1(s.locally_owned_dofs, comm),
+      TrilinosWrappers::MPI::Vector u0(s.locally_owned_dofs, comm),
+        r0(s.locally_owned_dofs, comm), u(s.locally_owned_dofs, comm),
+        v(s.locally_owned_dofs, comm), r1(s.locally_owned_dofs, comm),
         r2(s.locally_owned_dofs, comm);
       u0 = s.solution;
       r0 = s.residual;
       // R(u0 + c du) into r; false (on every rank) if not evaluable there.
-      const auto evaluate = [&](const double c, TrilinosWrappers::MPI::Vector &r) {
+      const auto evaluate = [&](const double                   c,
+                                TrilinosWrappers::MPI::Vector &r) {
         u = u0;
         u.add(c, du);
         s.set_solution(u);
-        const bool ok = s.assemble(loads, load_values, constraints, zero_constraints, false);
-        r             = s.residual;
+        const bool ok =
+          s.assemble(loads, load_values, constraints, zero_constraints, false);
+        r = s.residual;
         return !Utilities::MPI::logical_or(!ok, comm);
       };
       const auto free_dofs_only = [&](TrilinosWrappers::MPI::Vector &r) {
@@ -170,19 +206,22 @@ namespace evar
             r[i] = 0.;
       };
 
-      pcout << "           tangent check, |R| " << std::scientific << std::setprecision(3) << r0.l2_norm()
+      pcout << "           tangent check, |R| " << std::scientific
+            << std::setprecision(3) << r0.l2_norm()
             << ", defect |R(u + a du) - (1 - a) R(u)| / a:";
       for (const double a : {1e-2, 1e-4, 1e-6})
         {
           if (!evaluate(a, v))
             {
-              pcout << "  a = " << std::setprecision(0) << a << ": not evaluable";
+              pcout << "  a = " << std::setprecision(0) << a
+                    << ": not evaluable";
               continue;
             }
           v.add(-(1. - a), r0);
           v /= a;
           free_dofs_only(v);
-          pcout << "  a = " << std::setprecision(0) << a << ": " << std::setprecision(3) << v.l2_norm();
+          pcout << "  a = " << std::setprecision(0) << a << ": "
+                << std::setprecision(3) << v.l2_norm();
         }
       pcout << std::defaultfloat << std::endl;
       print_largest_increment(s, v, pcout, "largest defect (a = 1e-6)", "N");
@@ -199,8 +238,9 @@ namespace evar
       TrilinosWrappers::MPI::Vector all(s.locally_owned_dofs, comm);
       if (curvature(all))
         {
-          pcout << "           curvature |R''(du, du)| / 2 of everything: " << std::scientific
-                << std::setprecision(3) << all.l2_norm() << std::defaultfloat << std::endl;
+          pcout << "           curvature |R''(du, du)| / 2 of everything: "
+                << std::scientific << std::setprecision(3) << all.l2_norm()
+                << std::defaultfloat << std::endl;
           print_largest_increment(s, all, pcout, "  largest", "N");
           TrilinosWrappers::MPI::Vector rest(all);
           // The flag is set directly: switching a coupling off and on through
@@ -215,21 +255,23 @@ namespace evar
                   continue;
                 v.sadd(-1., 1., all); // everything minus everything without it
                 rest -= v;
-                pcout << "           curvature of coupling '" << c->name << "': " << std::scientific
-                      << std::setprecision(3) << v.l2_norm() << std::defaultfloat << std::endl;
+                pcout << "           curvature of coupling '" << c->name
+                      << "': " << std::scientific << std::setprecision(3)
+                      << v.l2_norm() << std::defaultfloat << std::endl;
                 print_largest_increment(s, v, pcout, "  largest", "N");
               }
-          pcout << "           curvature of the cells and loads: " << std::scientific << std::setprecision(3)
-                << rest.l2_norm() << std::defaultfloat << std::endl;
+          pcout << "           curvature of the cells and loads: "
+                << std::scientific << std::setprecision(3) << rest.l2_norm()
+                << std::defaultfloat << std::endl;
           print_largest_increment(s, rest, pcout, "  largest", "N");
         }
       s.set_solution(u0);
     }
   } // namespace
 
-  NewtonSolver::NewtonSolver(const NewtonParameters &  parameters,
-                             LinearSolver &            linear_solver,
-                             TimerOutput &             timer,
+  NewtonSolver::NewtonSolver(const NewtonParameters   &parameters,
+                             LinearSolver             &linear_solver,
+                             TimerOutput              &timer,
                              const ConditionalOStream &pcout,
                              const bool                verbose)
     : parameters(parameters)
@@ -240,11 +282,11 @@ namespace evar
   {}
 
   StepRecord
-  NewtonSolver::solve(SolidSystem<3> &                                 s,
+  NewtonSolver::solve(SolidSystem<3>                                  &s,
                       const std::map<types::global_dof_index, double> &targets,
-                      const std::vector<BoundaryLoad> &                loads,
-                      const std::vector<double> &                      load_values,
-                      ConvergenceScales &                              scales) const
+                      const std::vector<BoundaryLoad>                 &loads,
+                      const std::vector<double> &load_values,
+                      ConvergenceScales         &scales) const
   {
     const MPI_Comm            comm = s.mpi_communicator;
     AffineConstraints<double> zero_constraints(s.locally_relevant_dofs);
@@ -258,14 +300,16 @@ namespace evar
     // A step that starts near equilibrium (a MULF hold step, a tiny load
     // increment) must not demand a residual below round-off: the reference
     // is also never smaller than the largest residual of the stage so far.
-    double residual_ref = scales.residual, increment_ref = scales.increment, last_increment = 0.;
-    // Step-length control: the last accepted iterate, the increment from it, its fraction.
+    double residual_ref = scales.residual, increment_ref = scales.increment,
+           last_increment = 0.;
+    // Step-length control: the last accepted iterate, the increment from it,
+    // its fraction.
     TrilinosWrappers::MPI::Vector u_accepted(s.locally_owned_dofs, comm);
     double                        alpha = 1., accepted_res = 0.;
     unsigned int                  halvings = 0;
     // The kernels' state (enhanced parameters) at the last accepted iterate.
     std::map<types::material_id, std::any> accepted_kernel_states;
-    bool                          increment_moves_constraints = false;
+    bool                                   increment_moves_constraints = false;
 
     for (unsigned int it = 0;; ++it)
       {
@@ -284,15 +328,18 @@ namespace evar
         bool ok;
         {
           TimerOutput::Scope ts(timer, "assembly");
-          ok = s.assemble(loads, load_values, constraints, zero_constraints, true);
+          ok =
+            s.assemble(loads, load_values, constraints, zero_constraints, true);
         }
         const double res = ok ? s.residual.l2_norm() : 0.;
         // The residual-growth test only for increments that do not move
         // prescribed dofs: an increment that closes a Dirichlet gap (a
         // morphing target) raises the residual by design.
-        const bool grew = parameters.residual_growth_limit > 0. && !increment_moves_constraints &&
+        const bool grew = parameters.residual_growth_limit > 0. &&
+                          !increment_moves_constraints &&
                           res > parameters.residual_growth_limit * accepted_res;
-        if (it > 0 && (!ok || !std::isfinite(res) || grew) && halvings < parameters.max_step_halvings)
+        if (it > 0 && (!ok || !std::isfinite(res) || grew) &&
+            halvings < parameters.max_step_halvings)
           {
             // Not acceptable: go back along the increment.
             alpha *= 0.5;
@@ -312,8 +359,8 @@ namespace evar
                     for (const auto b : s.inverted_bodies())
                       what += " " + s.body(b).name;
                   }
-                pcout << "    it " << std::setw(2) << it << "  " << what << ": increment halved to " << alpha
-                      << std::endl;
+                pcout << "    it " << std::setw(2) << it << "  " << what
+                      << ": increment halved to " << alpha << std::endl;
               }
             --it;
             continue;
@@ -324,13 +371,17 @@ namespace evar
             for (const auto b : s.inverted_bodies())
               bodies += (bodies.empty() ? "" : ", ") + s.body(b).name;
             if (bodies.empty())
-              throw NewtonFailure("a coupling or an element could not be evaluated in Newton iteration " +
-                                  std::to_string(it) + " (its message above names it)");
-            throw NewtonFailure("an element inverted (det F <= 0) in Newton iteration " + std::to_string(it) +
-                                " (in body " + bodies + ")");
+              throw NewtonFailure(
+                "a coupling or an element could not be evaluated in Newton iteration " +
+                std::to_string(it) + " (its message above names it)");
+            throw NewtonFailure(
+              "an element inverted (det F <= 0) in Newton iteration " +
+              std::to_string(it) + " (in body " + bodies + ")");
           }
         if (!std::isfinite(res))
-          throw NewtonFailure("the residual is not a number in Newton iteration " + std::to_string(it));
+          throw NewtonFailure(
+            "the residual is not a number in Newton iteration " +
+            std::to_string(it));
         alpha        = 1.;
         halvings     = 0;
         accepted_res = res;
@@ -344,31 +395,41 @@ namespace evar
         // order K * volume strain, so |R| can stall at eps times those, above
         // the relative tolerance. Once the increment has converged, a residual
         // below 1000 x the tolerance that no longer halves counts as converged.
-        const double previous_res = r.residual_history.size() > 1 ?
-                                      r.residual_history[r.residual_history.size() - 2] :
-                                      std::numeric_limits<double>::max();
+        const double previous_res =
+          r.residual_history.size() > 1 ?
+            r.residual_history[r.residual_history.size() - 2] :
+            std::numeric_limits<double>::max();
         // The force level of the state also sets the scale: a step that starts
         // in equilibrium under load (a stage after MULF at the same pressure)
         // converges relative to the forces it carries, not to round-off.
-        const double force_ref = std::max(residual_ref, s.internal_force_norm());
-        const bool   stalled_at_round_off =
-          res <= 1e3 * parameters.residual_tolerance * force_ref && res > 0.5 * previous_res;
+        const double force_ref =
+          std::max(residual_ref, s.internal_force_norm());
+        const bool stalled_at_round_off =
+          res <= 1e3 * parameters.residual_tolerance * force_ref &&
+          res > 0.5 * previous_res;
         const bool residual_ok =
-          res <= std::max(parameters.residual_tolerance * force_ref, parameters.absolute_tolerance) ||
+          res <= std::max(parameters.residual_tolerance * force_ref,
+                          parameters.absolute_tolerance) ||
           stalled_at_round_off;
         // Before any increment: converged only if the state is already in
         // equilibrium to the tolerance relative to the forces it carries.
         const bool increment_ok =
-          (it == 0) ? res <= std::max(parameters.absolute_tolerance,
-                                      parameters.residual_tolerance * s.internal_force_norm()) :
-                      (last_increment <= parameters.increment_tolerance * increment_ref ||
-                       (stalled_at_round_off &&
-                        last_increment <= parameters.increment_tolerance * scales.previous_increment));
+          (it == 0) ?
+            res <= std::max(parameters.absolute_tolerance,
+                            parameters.residual_tolerance *
+                              s.internal_force_norm()) :
+            (last_increment <= parameters.increment_tolerance * increment_ref ||
+             (stalled_at_round_off &&
+              last_increment <=
+                parameters.increment_tolerance * scales.previous_increment));
         const bool constraints_ok = gap <= 1e-14 * (1. + s.max_displacement());
         if (verbose)
-          pcout << "    it " << std::setw(2) << it << "  |R| " << std::scientific << std::setprecision(3) << res
-                << "  |R|/|R|ref " << (residual_ref > 0 ? res / residual_ref : 0.) << "  |du| " << last_increment
-                << "  f_e " << s.internal_force_norm() << std::defaultfloat << std::endl;
+          pcout << "    it " << std::setw(2) << it << "  |R| "
+                << std::scientific << std::setprecision(3) << res
+                << "  |R|/|R|ref "
+                << (residual_ref > 0 ? res / residual_ref : 0.) << "  |du| "
+                << last_increment << "  f_e " << s.internal_force_norm()
+                << std::defaultfloat << std::endl;
         if (residual_ok && increment_ok && constraints_ok)
           {
             r.newton_iterations = it;
@@ -377,8 +438,10 @@ namespace evar
             return r;
           }
         if (it == parameters.max_iterations)
-          throw NewtonFailure("Newton did not converge in " + std::to_string(parameters.max_iterations) +
-                              " iterations (|R| = " + std::to_string(res) + ")");
+          throw NewtonFailure("Newton did not converge in " +
+                              std::to_string(parameters.max_iterations) +
+                              " iterations (|R| = " + std::to_string(res) +
+                              ")");
 
         du = 0.;
         // A failing linear solve fails the step on every rank: the failure is
@@ -388,22 +451,28 @@ namespace evar
         try
           {
             TimerOutput::Scope    ts(timer, "linear solve");
-            const LinearSolveInfo info = linear_solver.solve(s, s.system_matrix, du, s.system_rhs);
+            const LinearSolveInfo info =
+              linear_solver.solve(s, s.system_matrix, du, s.system_rhs);
             r.linear_iterations.push_back(info.iterations);
           }
         catch (const SolverControl::NoConvergence &e)
           {
-            linear_failure = "the linear solver did not converge (" + std::to_string(e.last_step) +
-                             " iterations, residual " + std::to_string(e.last_residual) + ")";
+            linear_failure = "the linear solver did not converge (" +
+                             std::to_string(e.last_step) +
+                             " iterations, residual " +
+                             std::to_string(e.last_residual) + ")";
           }
         catch (const ExceptionBase &e)
           {
             // E.g. MUMPS running out of its estimated work space (INFOG(1) =
             // -9) on an ill-conditioned contact matrix.
-            linear_failure = std::string("the linear solver failed: ") + e.get_exc_name();
+            linear_failure =
+              std::string("the linear solver failed: ") + e.get_exc_name();
           }
         if (Utilities::MPI::logical_or(!linear_failure.empty(), comm))
-          throw NewtonFailure(linear_failure.empty() ? "the linear solver failed on another rank" : linear_failure);
+          throw NewtonFailure(linear_failure.empty() ?
+                                "the linear solver failed on another rank" :
+                                linear_failure);
         constraints.distribute(du);
         increment_moves_constraints = gap > 1e-14 * (1. + s.max_displacement());
         last_increment              = du.l2_norm();
@@ -413,9 +482,10 @@ namespace evar
         if (verbose)
           print_largest_increment(s, du, pcout);
         if (verbose && parameters.tangent_check)
-          check_tangent(s, du, constraints, zero_constraints, loads, load_values, pcout);
-        u_accepted    = s.solution;
-        u             = u_accepted;
+          check_tangent(
+            s, du, constraints, zero_constraints, loads, load_values, pcout);
+        u_accepted = s.solution;
+        u          = u_accepted;
         u += du;
         s.set_solution(u);
       }

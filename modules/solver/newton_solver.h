@@ -31,13 +31,17 @@ namespace evar
     double       residual_tolerance  = 1e-9;
     double       increment_tolerance = 1e-9;
     double       absolute_tolerance  = 1e-12;
-    /** How often a failed step is halved before the run stops (used by the stage loop). */
+    /** How often a failed step is halved before the run stops (used by the
+     * stage loop). */
     unsigned int max_cutbacks = 5;
-    /** Step-length control: halvings of a Newton increment that inverts an element or explodes. */
+    /** Step-length control: halvings of a Newton increment that inverts an
+     * element or explodes. */
     unsigned int max_step_halvings = 0;
-    /** A Newton iterate whose residual exceeds this times the previous one is halved back. */
+    /** A Newton iterate whose residual exceeds this times the previous one is
+     * halved back. */
     double residual_growth_limit = 0.;
-    /** Diagnosis: after every linear solve, R(u + a du) against (1 - a) R(u) (see the parameter). */
+    /** Diagnosis: after every linear solve, R(u + a du) against (1 - a) R(u)
+     * (see the parameter). */
     bool tangent_check = false;
 
     static void
@@ -72,14 +76,14 @@ namespace evar
    * Prescribed dofs: @p targets gives u at every constrained dof; each
    * iteration constrains the increment to target - u, so the prescribed
    * increment enters in the first iteration and later iterations keep it.
-   * Converged when |R| <= max(tol_R max(|R|_ref, f_e), tol_abs) and |du| <= tol_du
-   * |du|_ref (f_e the force level of the state, SolidSystem::internal_force_norm())
-   * and every constraint holds; a residual that stalls below
-   * 1000 tol_R |R|_ref once the increment has converged counts as converged
-   * (the round-off floor of near-incompressible bodies), and then the
-   * increment may also be measured against the earlier stages' increments. Throws
-   * NewtonFailure on divergence, NaN, an inverted element, a failed linear
-   * solve or too many iterations.
+   * Converged when |R| <= max(tol_R max(|R|_ref, f_e), tol_abs) and |du| <=
+   * tol_du |du|_ref (f_e the force level of the state,
+   * SolidSystem::internal_force_norm()) and every constraint holds; a residual
+   * that stalls below 1000 tol_R |R|_ref once the increment has converged
+   * counts as converged (the round-off floor of near-incompressible bodies),
+   * and then the increment may also be measured against the earlier stages'
+   * increments. Throws NewtonFailure on divergence, NaN, an inverted element, a
+   * failed linear solve or too many iterations.
    *
    * Step-length control: an iterate that inverts an element, gives NaN or a
    * residual more than 'Residual growth limit' times the previous one is
@@ -90,23 +94,23 @@ namespace evar
   class NewtonSolver
   {
   public:
-    NewtonSolver(const NewtonParameters &  parameters,
-                 LinearSolver &            linear_solver,
-                 TimerOutput &             timer,
+    NewtonSolver(const NewtonParameters   &parameters,
+                 LinearSolver             &linear_solver,
+                 TimerOutput              &timer,
                  const ConditionalOStream &pcout,
                  const bool                verbose);
 
     StepRecord
-    solve(SolidSystem<3> &                                 system,
+    solve(SolidSystem<3>                                  &system,
           const std::map<types::global_dof_index, double> &targets,
-          const std::vector<BoundaryLoad> &                loads,
-          const std::vector<double> &                      load_values,
-          ConvergenceScales &                              scales) const;
+          const std::vector<BoundaryLoad>                 &loads,
+          const std::vector<double>                       &load_values,
+          ConvergenceScales                               &scales) const;
 
   private:
-    const NewtonParameters &  parameters;
-    LinearSolver &            linear_solver;
-    TimerOutput &             timer;
+    const NewtonParameters   &parameters;
+    LinearSolver             &linear_solver;
+    TimerOutput              &timer;
     const ConditionalOStream &pcout;
     const bool                verbose;
   };

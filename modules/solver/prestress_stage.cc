@@ -20,13 +20,22 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("Prestressed bodies", "", Patterns::List(Patterns::Anything()),
-                        "Names of the bodies whose deformation is folded into F_p (at least one).");
-      prm.declare_entry("Maximum hold steps", "20", Patterns::Integer(0),
-                        "Extra steps at the final load, each followed by a fold, until the step's "
-                        "displacement is below the tolerance. Range: >= 0.");
-      prm.declare_entry("Prestress displacement tolerance", "1e-10", Patterns::Double(0.),
-                        "Stop holding when max |u| of a hold step is below this. Units: mm. Range: >= 0.");
+      prm.declare_entry(
+        "Prestressed bodies",
+        "",
+        Patterns::List(Patterns::Anything()),
+        "Names of the bodies whose deformation is folded into F_p (at least one).");
+      prm.declare_entry(
+        "Maximum hold steps",
+        "20",
+        Patterns::Integer(0),
+        "Extra steps at the final load, each followed by a fold, until the step's "
+        "displacement is below the tolerance. Range: >= 0.");
+      prm.declare_entry(
+        "Prestress displacement tolerance",
+        "1e-10",
+        Patterns::Double(0.),
+        "Stop holding when max |u| of a hold step is below this. Units: mm. Range: >= 0.");
     }
 
     void
@@ -35,8 +44,10 @@ namespace evar
       body_names     = get_names(prm, "Prestressed bodies");
       max_hold_steps = prm.get_integer("Maximum hold steps");
       tolerance      = prm.get_double("Prestress displacement tolerance");
-      AssertThrow(!body_names.empty(),
-                  ExcMessage("Stage " + settings().name + " is a prestress stage but names no 'Prestressed bodies'."));
+      AssertThrow(
+        !body_names.empty(),
+        ExcMessage("Stage " + settings().name +
+                   " is a prestress stage but names no 'Prestressed bodies'."));
     }
 
     void
@@ -47,7 +58,8 @@ namespace evar
         {
           const auto names = get_body_names();
           AssertThrow(std::find(names.begin(), names.end(), b) != names.end(),
-                      ExcMessage("Stage " + settings().name + "/Prestressed bodies: '" + b +
+                      ExcMessage("Stage " + settings().name +
+                                 "/Prestressed bodies: '" + b +
                                  "' is not one of the 'Bodies'."));
           bodies.insert(get_body_id(b));
         }
@@ -65,14 +77,18 @@ namespace evar
       for (unsigned int h = 0; h < max_hold_steps; ++h)
         {
           const StepRecord r = solve_held_step(settings().name + " hold");
-          get_pcout() << "  MULF hold " << h + 1 << ": max |u| = " << r.max_displacement << " mm" << std::endl;
+          get_pcout() << "  MULF hold " << h + 1
+                      << ": max |u| = " << r.max_displacement << " mm"
+                      << std::endl;
           if (r.max_displacement <= tolerance)
             return;
-          AssertThrow(h + 1 < max_hold_steps,
-                      ExcMessage("Stage '" + settings().name +
-                                 "': MULF did not reach the prestress displacement tolerance in 'Maximum hold "
-                                 "steps' (max |u| = " +
-                                 std::to_string(r.max_displacement) + " mm)."));
+          AssertThrow(
+            h + 1 < max_hold_steps,
+            ExcMessage(
+              "Stage '" + settings().name +
+              "': MULF did not reach the prestress displacement tolerance in 'Maximum hold "
+              "steps' (max |u| = " +
+              std::to_string(r.max_displacement) + " mm)."));
         }
     }
 
@@ -83,9 +99,10 @@ namespace evar
     double                       tolerance      = 1e-10;
   };
 
-  EVAR_REGISTER_STAGE(PrestressStage,
-                      "prestress",
-                      "MULF prestressing (METHOD 4.1): after each converged step the deformation of the "
-                      "'Prestressed bodies' is folded into F_p and u reset, then the final load is held "
-                      "until max |u| of a hold step is below the tolerance.")
+  EVAR_REGISTER_STAGE(
+    PrestressStage,
+    "prestress",
+    "MULF prestressing (METHOD 4.1): after each converged step the deformation of the "
+    "'Prestressed bodies' is folded into F_p and u reset, then the final load is held "
+    "until max |u| of a hold step is below the tolerance.")
 } // namespace evar

@@ -21,7 +21,8 @@ namespace evar
 {
   namespace
   {
-    /** Throws at the first control character (other than tab and CR) of a parameter file or text. */
+    /** Throws at the first control character (other than tab and CR) of a
+     * parameter file or text. */
     void
     check_characters(std::istream &in, const std::string &what)
     {
@@ -31,16 +32,21 @@ namespace evar
         {
           ++line_no;
           for (const unsigned char c : line)
-            AssertThrow((c >= 0x20 && c != 0x7f) || c == '\t' || c == '\r',
-                        ExcMessage(what + ", line " + std::to_string(line_no) + ": control character " +
-                                   std::to_string(static_cast<unsigned int>(c)) +
-                                   " (a binary or damaged file?): parameter files are text."));
+            AssertThrow(
+              (c >= 0x20 && c != 0x7f) || c == '\t' || c == '\r',
+              ExcMessage(
+                what + ", line " + std::to_string(line_no) +
+                ": control character " +
+                std::to_string(static_cast<unsigned int>(c)) +
+                " (a binary or damaged file?): parameter files are text."));
         }
     }
 
     void
-    parse_text_or_file(ParameterHandler &prm, const std::string &source, const bool is_text,
-                       const bool skip_undefined)
+    parse_text_or_file(ParameterHandler  &prm,
+                       const std::string &source,
+                       const bool         is_text,
+                       const bool         skip_undefined)
     {
       if (is_text)
         {
@@ -57,8 +63,11 @@ namespace evar
           if (skip_undefined)
             {
               std::ifstream in(source);
-              AssertThrow(in.good(), ExcMessage("Cannot open the parameter file '" + source +
-                                                "': check the path (relative to the current directory)."));
+              AssertThrow(
+                in.good(),
+                ExcMessage(
+                  "Cannot open the parameter file '" + source +
+                  "': check the path (relative to the current directory)."));
               prm.parse_input(source, "", true, false);
             }
           else
@@ -74,18 +83,21 @@ namespace evar
             {
               std::ostringstream msg;
               e.print_info(msg);
-              AssertThrow(false, ExcMessage("Invalid parameters:\n" + msg.str()));
+              AssertThrow(false,
+                          ExcMessage("Invalid parameters:\n" + msg.str()));
             }
         }
     }
 
     void
-    check_unique(const std::vector<std::string> &names, const std::string &entry)
+    check_unique(const std::vector<std::string> &names,
+                 const std::string              &entry)
     {
       std::set<std::string> seen;
       for (const auto &n : names)
         AssertThrow(seen.insert(n).second,
-                    ExcMessage("'" + entry + "' names '" + n + "' twice: names must be unique."));
+                    ExcMessage("'" + entry + "' names '" + n +
+                               "' twice: names must be unique."));
     }
   } // namespace
 
@@ -109,19 +121,34 @@ namespace evar
   void
   ParameterLists::declare_parameters(ParameterHandler &prm)
   {
-    prm.declare_entry("Bodies", "body", Patterns::List(Patterns::Anything()),
-                      "Names of the bodies; each has a subsection 'Body <name>'.");
-    prm.declare_entry("Loads", "", Patterns::List(Patterns::Anything()),
-                      "Names of the boundary loads; each has a subsection 'Load <name>'.");
-    prm.declare_entry("Stages", "load", Patterns::List(Patterns::Anything()),
-                      "Names of the stages, run in this order; each has a subsection 'Stage <name>'.");
-    prm.declare_entry("Couplings", "", Patterns::List(Patterns::Anything()),
-                      "Names of the couplings between bodies (mortar tying, contact); each has a "
-                      "subsection 'Coupling <name>'.");
-    prm.declare_entry("Step observers", "history, solution", Patterns::List(Patterns::Anything()),
-                      StepObserverList::documentation(
-                        "What each converged step writes, in this order; each observer reads "
-                        "subsection 'Step observer <name>'. Registered:"));
+    prm.declare_entry(
+      "Bodies",
+      "body",
+      Patterns::List(Patterns::Anything()),
+      "Names of the bodies; each has a subsection 'Body <name>'.");
+    prm.declare_entry(
+      "Loads",
+      "",
+      Patterns::List(Patterns::Anything()),
+      "Names of the boundary loads; each has a subsection 'Load <name>'.");
+    prm.declare_entry(
+      "Stages",
+      "load",
+      Patterns::List(Patterns::Anything()),
+      "Names of the stages, run in this order; each has a subsection 'Stage <name>'.");
+    prm.declare_entry(
+      "Couplings",
+      "",
+      Patterns::List(Patterns::Anything()),
+      "Names of the couplings between bodies (mortar tying, contact); each has a "
+      "subsection 'Coupling <name>'.");
+    prm.declare_entry(
+      "Step observers",
+      "history, solution",
+      Patterns::List(Patterns::Anything()),
+      StepObserverList::documentation(
+        "What each converged step writes, in this order; each observer reads "
+        "subsection 'Step observer <name>'. Registered:"));
   }
 
   ParameterLists
@@ -139,8 +166,9 @@ namespace evar
       l.observers = get_names(first, "Step observers");
     }
     AssertThrow(!l.stages.empty(),
-                ExcMessage("'Stages' is empty: name at least one stage (each has a "
-                           "subsection 'Stage <name>'); nothing would be solved."));
+                ExcMessage(
+                  "'Stages' is empty: name at least one stage (each has a "
+                  "subsection 'Stage <name>'); nothing would be solved."));
     check_unique(l.bodies, "Bodies");
     check_unique(l.loads, "Loads");
     check_unique(l.stages, "Stages");
@@ -167,8 +195,9 @@ namespace evar
         l.stage_types[name] = second.get("Type");
         second.leave_subsection();
         AssertThrow(StageList::has(l.stage_types[name]),
-                    ExcMessage("Stage " + name + "/Type: unknown stage type '" + l.stage_types[name] +
-                               "'. Registered: " + StageList::documentation("")));
+                    ExcMessage("Stage " + name + "/Type: unknown stage type '" +
+                               l.stage_types[name] + "'. Registered: " +
+                               StageList::documentation("")));
       }
     for (const auto &name : l.couplings)
       {
@@ -176,8 +205,10 @@ namespace evar
         l.coupling_types[name] = second.get("Type");
         second.leave_subsection();
         AssertThrow(CouplingList::has(l.coupling_types[name]),
-                    ExcMessage("Coupling " + name + "/Type: unknown coupling type '" + l.coupling_types[name] +
-                               "'. Registered: " + CouplingList::documentation("")));
+                    ExcMessage(
+                      "Coupling " + name + "/Type: unknown coupling type '" +
+                      l.coupling_types[name] +
+                      "'. Registered: " + CouplingList::documentation("")));
       }
     return l;
   }
@@ -205,13 +236,22 @@ namespace evar
   void
   OutputParameters::declare_parameters(ParameterHandler &prm)
   {
-    prm.declare_entry("Output directory", "output", Patterns::Anything(),
-                      "Directory of solution.pvd, the .pvtu/.vtu files and history.csv "
-                      "(relative to the current directory); created if missing.");
-    prm.declare_entry("Output interval", "1", Patterns::Integer(0),
-                      "Write fields every this many converged steps (0: never; the last step of "
-                      "each stage is always written unless 0). Range: >= 0.");
-    prm.declare_entry("Verbose", "true", Patterns::Bool(), "Print a line per Newton iteration (rank 0).");
+    prm.declare_entry(
+      "Output directory",
+      "output",
+      Patterns::Anything(),
+      "Directory of solution.pvd, the .pvtu/.vtu files and history.csv "
+      "(relative to the current directory); created if missing.");
+    prm.declare_entry(
+      "Output interval",
+      "1",
+      Patterns::Integer(0),
+      "Write fields every this many converged steps (0: never; the last step of "
+      "each stage is always written unless 0). Range: >= 0.");
+    prm.declare_entry("Verbose",
+                      "true",
+                      Patterns::Bool(),
+                      "Print a line per Newton iteration (rank 0).");
   }
 
   void
@@ -225,102 +265,146 @@ namespace evar
   void
   StageSettings::declare_parameters(ParameterHandler &prm)
   {
-    prm.declare_entry("End time", "1.0", Patterns::Double(),
-                      "Pseudo-time at the end of the stage; the stage starts where the one "
-                      "before ended (the first at 0). Loads are functions of this time.");
-    prm.declare_entry("Number of steps", "1", Patterns::Integer(1, 100000),
-                      "Equal pseudo-time steps of the stage (before cutbacks). Range: 1..100000.");
-    prm.declare_entry("Active couplings", "all", Patterns::Anything(),
-                      "Names of the couplings that act in this stage ('all': every coupling; "
-                      "'none': no coupling). An inactive coupling adds nothing; one that is "
-                      "switched on starts from the state of that moment.");
-    prm.declare_entry("Load values", "", Patterns::Anything(),
-                      "'load name: expression' pairs separated by ';': the load's magnitude in this "
-                      "stage as a function of the stage's pseudo-time xi in [0, 1] and of t, in the "
-                      "load's Unit. The value at the stage end holds in the following stages until "
-                      "another stage sets the load; a load no stage has set follows its own 'Value'.");
-    prm.declare_entry("Held bodies", "", Patterns::List(Patterns::Anything()),
-                      "Bodies whose every displacement dof keeps, through the stage, the value it "
-                      "has at the stage start (e.g. the stent-graft during vessel prestressing).");
-    prm.declare_entry("Residual growth limit", "0", Patterns::Double(0.),
-                      "The stage's own 'Nonlinear solver/Residual growth limit' (the step-length "
-                      "control of Newton); 0: that one. A thin free body (the graft in predeformation) "
-                      "needs a tight one (2); contact stages converge faster with a loose one. "
-                      "Dimensionless. Range: 0 or >= 1.");
-    prm.declare_entry("Tangent check", "false", Patterns::Bool(),
-                      "'Nonlinear solver/Tangent check' in this stage only (with 'Verbose').");
-    prm.declare_entry("Stabilisation factor", "0", Patterns::Double(0.),
-                      "Automatic stabilisation of the stage's steps (a viscous regularisation in "
-                      "pseudo-time, as Abaqus' automatic stabilization): every free dof of the "
-                      "'Stabilised bodies' carries the force (c / dxi) M_L (u - u_0), c this factor, M_L the "
-                      "lumped volume of its node, dxi the step's increment of the stage's xi, u_0 the "
-                      "displacement at the step start (a cutback halves dxi and so doubles the damping). It "
-                      "lets a step pass an instability (the released graft membrane wrinkling in "
-                      "deployment), at the price of a force that is not in equilibrium: its norm and work "
-                      "are in results.csv (stabilisation_force, stabilisation_work) and "
-                      "should stay small against the force level f_e. Choose c against the stiffness per "
-                      "volume of the stabilised body, E / R^2 for a tube of radius R (doc/method.md 4.5). "
-                      "0: off. Units: MPa/mm. Range: >= 0.");
-    prm.declare_entry("Stabilised bodies", "", Patterns::List(Patterns::Anything()),
-                      "The bodies the 'Stabilisation factor' acts on; empty: every body.");
-    prm.declare_entry("Stabilisation relaxation steps", "0", Patterns::Integer(0, 1000),
-                      "With a 'Stabilisation factor': at the stage end, hold the loads and constraints and "
-                      "take up to this many more stabilised steps ('<stage> relaxation' in the output), "
-                      "each with half the damping of the one before (the first: half that of a nominal "
-                      "step), while |f_s| is above 'Stabilisation relaxation tolerance' times the largest "
-                      "|f_s| of the stage: the damped motion creeps towards the equilibrium that the "
-                      "closing step without stabilisation then finds. Range: 0..1000.");
-    prm.declare_entry("Stabilisation relaxation tolerance", "0.01", Patterns::Double(0., 1.),
-                      "See 'Stabilisation relaxation steps'. Dimensionless. Range: [0, 1].");
+    prm.declare_entry(
+      "End time",
+      "1.0",
+      Patterns::Double(),
+      "Pseudo-time at the end of the stage; the stage starts where the one "
+      "before ended (the first at 0). Loads are functions of this time.");
+    prm.declare_entry(
+      "Number of steps",
+      "1",
+      Patterns::Integer(1, 100000),
+      "Equal pseudo-time steps of the stage (before cutbacks). Range: 1..100000.");
+    prm.declare_entry(
+      "Active couplings",
+      "all",
+      Patterns::Anything(),
+      "Names of the couplings that act in this stage ('all': every coupling; "
+      "'none': no coupling). An inactive coupling adds nothing; one that is "
+      "switched on starts from the state of that moment.");
+    prm.declare_entry(
+      "Load values",
+      "",
+      Patterns::Anything(),
+      "'load name: expression' pairs separated by ';': the load's magnitude in this "
+      "stage as a function of the stage's pseudo-time xi in [0, 1] and of t, in the "
+      "load's Unit. The value at the stage end holds in the following stages until "
+      "another stage sets the load; a load no stage has set follows its own 'Value'.");
+    prm.declare_entry(
+      "Held bodies",
+      "",
+      Patterns::List(Patterns::Anything()),
+      "Bodies whose every displacement dof keeps, through the stage, the value it "
+      "has at the stage start (e.g. the stent-graft during vessel prestressing).");
+    prm.declare_entry(
+      "Residual growth limit",
+      "0",
+      Patterns::Double(0.),
+      "The stage's own 'Nonlinear solver/Residual growth limit' (the step-length "
+      "control of Newton); 0: that one. A thin free body (the graft in predeformation) "
+      "needs a tight one (2); contact stages converge faster with a loose one. "
+      "Dimensionless. Range: 0 or >= 1.");
+    prm.declare_entry(
+      "Tangent check",
+      "false",
+      Patterns::Bool(),
+      "'Nonlinear solver/Tangent check' in this stage only (with 'Verbose').");
+    prm.declare_entry(
+      "Stabilisation factor",
+      "0",
+      Patterns::Double(0.),
+      "Automatic stabilisation of the stage's steps (a viscous regularisation in "
+      "pseudo-time, as Abaqus' automatic stabilization): every free dof of the "
+      "'Stabilised bodies' carries the force (c / dxi) M_L (u - u_0), c this factor, M_L the "
+      "lumped volume of its node, dxi the step's increment of the stage's xi, u_0 the "
+      "displacement at the step start (a cutback halves dxi and so doubles the damping). It "
+      "lets a step pass an instability (the released graft membrane wrinkling in "
+      "deployment), at the price of a force that is not in equilibrium: its norm and work "
+      "are in results.csv (stabilisation_force, stabilisation_work) and "
+      "should stay small against the force level f_e. Choose c against the stiffness per "
+      "volume of the stabilised body, E / R^2 for a tube of radius R (doc/method.md 4.5). "
+      "0: off. Units: MPa/mm. Range: >= 0.");
+    prm.declare_entry(
+      "Stabilised bodies",
+      "",
+      Patterns::List(Patterns::Anything()),
+      "The bodies the 'Stabilisation factor' acts on; empty: every body.");
+    prm.declare_entry(
+      "Stabilisation relaxation steps",
+      "0",
+      Patterns::Integer(0, 1000),
+      "With a 'Stabilisation factor': at the stage end, hold the loads and constraints and "
+      "take up to this many more stabilised steps ('<stage> relaxation' in the output), "
+      "each with half the damping of the one before (the first: half that of a nominal "
+      "step), while |f_s| is above 'Stabilisation relaxation tolerance' times the largest "
+      "|f_s| of the stage: the damped motion creeps towards the equilibrium that the "
+      "closing step without stabilisation then finds. Range: 0..1000.");
+    prm.declare_entry(
+      "Stabilisation relaxation tolerance",
+      "0.01",
+      Patterns::Double(0., 1.),
+      "See 'Stabilisation relaxation steps'. Dimensionless. Range: [0, 1].");
   }
 
   void
-  StageSettings::parse_parameters(ParameterHandler &prm, const std::string &stage_name)
+  StageSettings::parse_parameters(ParameterHandler  &prm,
+                                  const std::string &stage_name)
   {
-    name     = stage_name;
-    type     = prm.get("Type");
-    end_time = prm.get_double("End time");
-    n_steps  = prm.get_integer("Number of steps");
+    name                        = stage_name;
+    type                        = prm.get("Type");
+    end_time                    = prm.get_double("End time");
+    n_steps                     = prm.get_integer("Number of steps");
     const std::string couplings = Utilities::trim(prm.get("Active couplings"));
     active_couplings.reset();
     if (couplings == "none")
       active_couplings = std::set<std::string>();
     else if (couplings != "all")
       {
-        const auto l = Utilities::split_string_list(couplings);
+        const auto l     = Utilities::split_string_list(couplings);
         active_couplings = std::set<std::string>(l.begin(), l.end());
       }
     load_values.clear();
-    for (const auto &pair : Utilities::split_string_list(prm.get("Load values"), ';'))
+    for (const auto &pair :
+         Utilities::split_string_list(prm.get("Load values"), ';'))
       {
         const auto colon = pair.find(':');
         AssertThrow(colon != std::string::npos,
-                    ExcMessage("Stage " + stage_name + "/Load values: expected 'load name: expression', got '" +
-                               pair + "'."));
+                    ExcMessage(
+                      "Stage " + stage_name +
+                      "/Load values: expected 'load name: expression', got '" +
+                      pair + "'."));
         const std::string load = Utilities::trim(pair.substr(0, colon));
         AssertThrow(load_values.count(load) == 0,
-                    ExcMessage("Stage " + stage_name + "/Load values: load '" + load + "' is set twice."));
+                    ExcMessage("Stage " + stage_name + "/Load values: load '" +
+                               load + "' is set twice."));
         load_values[load] = Utilities::trim(pair.substr(colon + 1));
       }
-    held_bodies           = get_names(prm, "Held bodies");
-    stabilisation_factor  = prm.get_double("Stabilisation factor");
-    stabilised_bodies     = get_names(prm, "Stabilised bodies");
-    stabilisation_relaxation_steps     = prm.get_integer("Stabilisation relaxation steps");
-    stabilisation_relaxation_tolerance = prm.get_double("Stabilisation relaxation tolerance");
+    held_bodies          = get_names(prm, "Held bodies");
+    stabilisation_factor = prm.get_double("Stabilisation factor");
+    stabilised_bodies    = get_names(prm, "Stabilised bodies");
+    stabilisation_relaxation_steps =
+      prm.get_integer("Stabilisation relaxation steps");
+    stabilisation_relaxation_tolerance =
+      prm.get_double("Stabilisation relaxation tolerance");
     tangent_check         = prm.get_bool("Tangent check");
     residual_growth_limit = prm.get_double("Residual growth limit");
     AssertThrow(residual_growth_limit == 0. || residual_growth_limit >= 1.,
-                ExcMessage("Stage " + stage_name + "/Residual growth limit: 0 or at least 1, got " +
+                ExcMessage("Stage " + stage_name +
+                           "/Residual growth limit: 0 or at least 1, got " +
                            prm.get("Residual growth limit") + "."));
   }
 
-  Simulation::Simulation(const MPI_Comm comm, const std::string &source, const bool is_text)
+  Simulation::Simulation(const MPI_Comm     comm,
+                         const std::string &source,
+                         const bool         is_text)
     : mpi_communicator(comm)
     , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
     , timer(comm, pcout, TimerOutput::never, TimerOutput::wall_times)
   {
     lists = ParameterLists::read(source, is_text);
-    AssertThrow(!lists.bodies.empty(), ExcMessage("'Bodies' is empty: name at least one body."));
+    AssertThrow(!lists.bodies.empty(),
+                ExcMessage("'Bodies' is empty: name at least one body."));
     declare_parameters(prm, lists);
     parse_text_or_file(prm, source, is_text, false);
 
@@ -346,7 +430,8 @@ namespace evar
         prm.leave_subsection();
         for (const auto &[other, other_id] : body_ids)
           AssertThrow(other_id != id,
-                      ExcMessage("Body " + name + "/Material id = " + std::to_string(id) +
+                      ExcMessage("Body " + name +
+                                 "/Material id = " + std::to_string(id) +
                                  " is also the material id of Body " + other +
                                  ": each body needs its own id."));
         body_ids[name] = id;
@@ -363,26 +448,35 @@ namespace evar
         stage->set_settings(settings);
         stage->parse_parameters(prm);
         prm.leave_subsection();
-        AssertThrow(settings.end_time > previous_end,
-                    ExcMessage("Stage " + name + "/End time (" + std::to_string(settings.end_time) +
-                               ") must be larger than the end time of the stage before (" +
-                               std::to_string(previous_end) + "): pseudo-time runs forward."));
+        AssertThrow(
+          settings.end_time > previous_end,
+          ExcMessage(
+            "Stage " + name + "/End time (" +
+            std::to_string(settings.end_time) +
+            ") must be larger than the end time of the stage before (" +
+            std::to_string(previous_end) + "): pseudo-time runs forward."));
         if (settings.active_couplings)
           for (const auto &c : *settings.active_couplings)
-            AssertThrow(std::find(lists.couplings.begin(), lists.couplings.end(), c) != lists.couplings.end(),
-                        ExcMessage("Stage " + name + "/Active couplings: '" + c +
-                                   "' is not one of the 'Couplings'."));
+            AssertThrow(std::find(lists.couplings.begin(),
+                                  lists.couplings.end(),
+                                  c) != lists.couplings.end(),
+                        ExcMessage("Stage " + name + "/Active couplings: '" +
+                                   c + "' is not one of the 'Couplings'."));
         for (const auto &b : settings.held_bodies)
           AssertThrow(body_ids.count(b),
-                      ExcMessage("Stage " + name + "/Held bodies: '" + b + "' is not one of the 'Bodies'."));
+                      ExcMessage("Stage " + name + "/Held bodies: '" + b +
+                                 "' is not one of the 'Bodies'."));
         for (const auto &b : settings.stabilised_bodies)
-          AssertThrow(body_ids.count(b), ExcMessage("Stage " + name + "/Stabilised bodies: '" + b +
-                                                    "' is not one of the 'Bodies'."));
+          AssertThrow(body_ids.count(b),
+                      ExcMessage("Stage " + name + "/Stabilised bodies: '" + b +
+                                 "' is not one of the 'Bodies'."));
         for (const auto &lv : settings.load_values)
           {
-            const auto it = std::find(lists.loads.begin(), lists.loads.end(), lv.first);
-            AssertThrow(it != lists.loads.end(), ExcMessage("Stage " + name + "/Load values: '" + lv.first +
-                                                            "' is not one of the 'Loads'."));
+            const auto it =
+              std::find(lists.loads.begin(), lists.loads.end(), lv.first);
+            AssertThrow(it != lists.loads.end(),
+                        ExcMessage("Stage " + name + "/Load values: '" +
+                                   lv.first + "' is not one of the 'Loads'."));
             auto f = std::make_shared<FunctionParser<2>>(1);
             try
               {
@@ -390,10 +484,14 @@ namespace evar
               }
             catch (...)
               {
-                AssertThrow(false, ExcMessage("Stage " + name + "/Load values: the expression '" + lv.second +
-                                              "' of load '" + lv.first + "' does not parse (variables: xi, t)."));
+                AssertThrow(false,
+                            ExcMessage("Stage " + name +
+                                       "/Load values: the expression '" +
+                                       lv.second + "' of load '" + lv.first +
+                                       "' does not parse (variables: xi, t)."));
               }
-            stage_load_functions[it - lists.loads.begin()][stage_list.size()] = f;
+            stage_load_functions[it - lists.loads.begin()][stage_list.size()] =
+              f;
           }
         previous_end = settings.end_time;
         stage_list.push_back(std::move(stage));
@@ -420,13 +518,17 @@ namespace evar
   Simulation::~Simulation() = default;
 
   void
-  Simulation::declare_parameters(ParameterHandler &prm, const ParameterLists &lists)
+  Simulation::declare_parameters(ParameterHandler     &prm,
+                                 const ParameterLists &lists)
   {
     ParameterLists::declare_parameters(prm);
     OutputParameters::declare_parameters(prm);
     CheckpointParameters::declare_parameters(prm);
-    prm.declare_entry("Finite element degree", "1", Patterns::Integer(1, 3),
-                      "Polynomial degree of the FE_Q displacement. Range: 1..3.");
+    prm.declare_entry(
+      "Finite element degree",
+      "1",
+      Patterns::Integer(1, 3),
+      "Polynomial degree of the FE_Q displacement. Range: 1..3.");
     MeshGenerator::declare_parameters(prm);
     DirichletConditions::declare_parameters(prm);
     LinearSolver::declare_parameters(prm);
@@ -435,29 +537,44 @@ namespace evar
     for (const auto &name : lists.couplings)
       {
         prm.enter_subsection("Coupling " + name);
-        prm.declare_entry("Type", lists.coupling_types.at(name), Patterns::Selection(CouplingList::pattern()),
-                          CouplingList::documentation("The kind of coupling. Registered:"));
+        prm.declare_entry("Type",
+                          lists.coupling_types.at(name),
+                          Patterns::Selection(CouplingList::pattern()),
+                          CouplingList::documentation(
+                            "The kind of coupling. Registered:"));
         CouplingList::declare_parameters(lists.coupling_types.at(name), prm);
         prm.leave_subsection();
       }
     for (const auto &b : lists.bodies)
       {
         prm.enter_subsection("Body " + b);
-        prm.declare_entry("Material id", "0", Patterns::Integer(0, 254),
-                          "Material id of the body's cells in the mesh. Range: 0..254.");
-        prm.declare_entry("Material law", "neo-Hooke", Patterns::Selection(MaterialLawList::pattern()),
-                          MaterialLawList::documentation(
-                            "Constitutive law of the body (its parameters: subsection of the same name). "
-                            "Registered:"));
-        prm.declare_entry("Element technology", "displacement", Patterns::Selection(CellKernelList::pattern()),
-                          CellKernelList::documentation(
-                            "Element kernel of the body's cells (its parameters: subsection of the same "
-                            "name). Registered:"));
-        prm.declare_entry("Field providers", "", Patterns::List(Patterns::Anything()),
-                          MaterialFieldProviderList::documentation(
-                            "Material field providers applied in this order at set-up (fibres, diameter, "
-                            "blend weight, ILT depth, Hounsfield; METHOD section 3); each reads subsection "
-                            "'Field provider <name>'. Registered:"));
+        prm.declare_entry(
+          "Material id",
+          "0",
+          Patterns::Integer(0, 254),
+          "Material id of the body's cells in the mesh. Range: 0..254.");
+        prm.declare_entry(
+          "Material law",
+          "neo-Hooke",
+          Patterns::Selection(MaterialLawList::pattern()),
+          MaterialLawList::documentation(
+            "Constitutive law of the body (its parameters: subsection of the same name). "
+            "Registered:"));
+        prm.declare_entry(
+          "Element technology",
+          "displacement",
+          Patterns::Selection(CellKernelList::pattern()),
+          CellKernelList::documentation(
+            "Element kernel of the body's cells (its parameters: subsection of the same "
+            "name). Registered:"));
+        prm.declare_entry(
+          "Field providers",
+          "",
+          Patterns::List(Patterns::Anything()),
+          MaterialFieldProviderList::documentation(
+            "Material field providers applied in this order at set-up (fibres, diameter, "
+            "blend weight, ILT depth, Hounsfield; METHOD section 3); each reads subsection "
+            "'Field provider <name>'. Registered:"));
         MaterialFieldProviderFactory::declare_parameters(prm);
         MaterialLawFactory<3>::declare_parameters(prm);
         CellKernelFactory<3>::declare_parameters(prm);
@@ -472,8 +589,11 @@ namespace evar
     for (const auto &s : lists.stages)
       {
         prm.enter_subsection("Stage " + s);
-        prm.declare_entry("Type", lists.stage_types.at(s), Patterns::Selection(StageList::pattern()),
-                          StageList::documentation("The kind of stage. Registered:"));
+        prm.declare_entry("Type",
+                          lists.stage_types.at(s),
+                          Patterns::Selection(StageList::pattern()),
+                          StageList::documentation(
+                            "The kind of stage. Registered:"));
         StageSettings::declare_parameters(prm);
         StageList::declare_parameters(lists.stage_types.at(s), prm);
         prm.leave_subsection();
@@ -493,7 +613,7 @@ namespace evar
       return;
     TimerOutput::Scope t(timer, "setup");
     const unsigned int degree = prm.get_integer("Finite element degree");
-    solid                     = std::make_unique<SolidSystem<3>>(mpi_communicator, degree);
+    solid = std::make_unique<SolidSystem<3>>(mpi_communicator, degree);
     if (mesh_builder)
       mesh_builder(solid->triangulation);
     else
@@ -521,8 +641,10 @@ namespace evar
         auto coupling = CouplingList::create(lists.coupling_types.at(name));
         coupling->parse_parameters(prm);
         prm.leave_subsection();
-        coupling->name = name;
-        const auto &first = stage_list.empty() ? std::nullopt : stage_list.front()->settings().active_couplings;
+        coupling->name    = name;
+        const auto &first = stage_list.empty() ?
+                              std::nullopt :
+                              stage_list.front()->settings().active_couplings;
         coupling->active  = !first || first->count(name) > 0;
         solid->couplings.push_back(std::move(coupling));
       }
@@ -533,13 +655,16 @@ namespace evar
         const auto providers = get_names(prm, "Field providers");
         if (!providers.empty())
           {
-            const auto provider =
-              MaterialFieldProviderFactory::create(providers, prm, [this](MaterialFieldProvider<3> &p) {
+            const auto provider = MaterialFieldProviderFactory::create(
+              providers, prm, [this](MaterialFieldProvider<3> &p) {
                 if (auto *access = dynamic_cast<SimulatorAccess *>(&p))
                   access->initialize_simulator(*this);
               });
             solid->set_material_fields(prm.get_integer("Material id"),
-                                       [&](const Point<3> &X, MaterialPointFields<3> &f) { provider->fill(X, f); });
+                                       [&](const Point<3>         &X,
+                                           MaterialPointFields<3> &f) {
+                                         provider->fill(X, f);
+                                       });
           }
         prm.leave_subsection();
       }
@@ -554,11 +679,15 @@ namespace evar
         {
           directory_error = e.what();
         }
-    directory_error = Utilities::MPI::broadcast(mpi_communicator, directory_error, 0);
-    AssertThrow(directory_error.empty(), ExcMessage("Output directory '" + output.directory +
-                                                    "': cannot be created (" + directory_error + ")."));
-    pcout << "evar: " << solid->triangulation.n_global_active_cells() << " cells, " << solid->dof_handler.n_dofs()
-          << " dofs, " << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI ranks" << std::endl;
+    directory_error =
+      Utilities::MPI::broadcast(mpi_communicator, directory_error, 0);
+    AssertThrow(directory_error.empty(),
+                ExcMessage("Output directory '" + output.directory +
+                           "': cannot be created (" + directory_error + ")."));
+    pcout << "evar: " << solid->triangulation.n_global_active_cells()
+          << " cells, " << solid->dof_handler.n_dofs() << " dofs, "
+          << Utilities::MPI::n_mpi_processes(mpi_communicator) << " MPI ranks"
+          << std::endl;
     for (auto &s : stage_list)
       s->initialize_simulator(*this);
     for (auto &o : observers)
@@ -582,7 +711,8 @@ namespace evar
           if (cell->material_id() < 256)
             ++cells[cell->material_id()];
           for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() < 256)
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() < 256)
               ++faces[cell->face(f)->boundary_id()];
         }
     Utilities::MPI::sum(cells, mpi_communicator, cells);
@@ -595,19 +725,23 @@ namespace evar
       return list.empty() ? std::string("none") : list;
     };
     for (const auto &[name, id] : body_ids)
-      AssertThrow(cells[id] > 0,
-                  ExcMessage("Body " + name + "/Material id = " + std::to_string(id) +
-                             ": no cell of the mesh has this material id (the mesh has " + present(cells) +
-                             ")."));
+      AssertThrow(
+        cells[id] > 0,
+        ExcMessage("Body " + name + "/Material id = " + std::to_string(id) +
+                   ": no cell of the mesh has this material id (the mesh has " +
+                   present(cells) + ")."));
     // Stages of the EVAR model relabel faces (e.g. the covered lumen): ids
     // may appear later there; any other mesh of subsection Mesh keeps its
     // ids. A mesh_builder (a test hook) builds what the parameters do not
     // describe.
     if (mesh.model_geometry() != nullptr || mesh_builder)
       return;
-    const auto check_surface = [&](const types::boundary_id id, const std::string &parameter) {
+    const auto check_surface = [&](const types::boundary_id id,
+                                   const std::string       &parameter) {
       AssertThrow(id < 256 && faces[id] > 0,
-                  ExcMessage(parameter + ": no boundary face of the mesh has id " + std::to_string(id) +
+                  ExcMessage(parameter +
+                             ": no boundary face of the mesh has id " +
+                             std::to_string(id) +
                              " (the mesh has boundary ids " + present(faces) +
                              "): the load or "
                              "support would act nowhere."));
@@ -637,9 +771,11 @@ namespace evar
   }
 
   std::map<types::global_dof_index, double>
-  Simulation::constraint_targets(Stage &stage, const double t, const double xi) const
+  Simulation::constraint_targets(Stage       &stage,
+                                 const double t,
+                                 const double xi) const
   {
-    SolidSystem<3> &                          s = *solid;
+    SolidSystem<3>                           &s       = *solid;
     std::map<types::global_dof_index, double> targets = held_targets;
     dirichlet.collect(t, s.reference_mapping(), s.dof_handler, targets);
     stage.add_constraints(xi, targets);
@@ -649,19 +785,26 @@ namespace evar
   }
 
   StepRecord
-  Simulation::solve(Stage &stage, const double t, const double xi, const double dxi)
+  Simulation::solve(Stage       &stage,
+                    const double t,
+                    const double xi,
+                    const double dxi)
   {
     NewtonParameters stage_newton = newton_parameters;
     if (stage.settings().residual_growth_limit > 0.)
-      stage_newton.residual_growth_limit = stage.settings().residual_growth_limit;
-    stage_newton.tangent_check = stage_newton.tangent_check || stage.settings().tangent_check;
-    const NewtonSolver newton(stage_newton, linear_solver, timer, pcout, output.verbose);
-    const auto         targets = constraint_targets(stage, t, xi);
-    const auto         values  = load_values(stage, t, xi);
+      stage_newton.residual_growth_limit =
+        stage.settings().residual_growth_limit;
+    stage_newton.tangent_check =
+      stage_newton.tangent_check || stage.settings().tangent_check;
+    const NewtonSolver newton(
+      stage_newton, linear_solver, timer, pcout, output.verbose);
+    const auto targets = constraint_targets(stage, t, xi);
+    const auto values  = load_values(stage, t, xi);
     // Reactions the stage asks for: R at the step start with this step's
     // constraints (so the dofs it releases are free rows), before any change.
     const auto needed = stage.reactions_needed(xi);
-    if (Utilities::MPI::max(static_cast<unsigned int>(needed.size()), mpi_communicator) > 0)
+    if (Utilities::MPI::max(static_cast<unsigned int>(needed.size()),
+                            mpi_communicator) > 0)
       {
         AffineConstraints<double> zero(solid->locally_relevant_dofs);
         for (const auto &c : targets)
@@ -669,7 +812,8 @@ namespace evar
         zero.close();
         solid->nodal_forces.clear();
         if (!solid->assemble(loads, values, zero, zero, false))
-          throw NewtonFailure("an element inverted at the step start (reactions of released constraints)");
+          throw NewtonFailure(
+            "an element inverted at the step start (reactions of released constraints)");
         std::map<types::global_dof_index, double> reactions;
         for (const auto i : needed)
           reactions[i] = solid->residual[i];
@@ -679,14 +823,15 @@ namespace evar
     stage.add_nodal_forces(xi, solid->nodal_forces);
     if (fault_injection)
       fault_injection(stage, t, false);
-    // Automatic stabilisation of the step: damping (c / dxi) M_L about the step start.
+    // Automatic stabilisation of the step: damping (c / dxi) M_L about the step
+    // start.
     if (stage.settings().stabilisation_factor > 0. && dxi > 0.)
       {
         SolidSystem<3>::Stabilisation stab;
         stab.damping = stabilisation_volume;
         stab.damping *= 1. / dxi;
         stab.origin.reinit(solid->locally_owned_dofs, mpi_communicator);
-        stab.origin        = solid->solution;
+        stab.origin          = solid->solution;
         solid->stabilisation = std::move(stab);
       }
     StepRecord r;
@@ -707,9 +852,11 @@ namespace evar
         r.stabilisation_force = solid->stabilisation_force_norm();
         r.stabilisation_work  = solid->stabilisation_work();
         solid->stabilisation.reset();
-        pcout << "    stabilisation: |f_s| " << std::setprecision(4) << r.stabilisation_force << " N ("
-              << 100. * r.stabilisation_force / std::max(r.force_level, 1e-300) << " % of f_e), work "
-              << r.stabilisation_work << " N mm" << std::defaultfloat << std::setprecision(6) << std::endl;
+        pcout << "    stabilisation: |f_s| " << std::setprecision(4)
+              << r.stabilisation_force << " N ("
+              << 100. * r.stabilisation_force / std::max(r.force_level, 1e-300)
+              << " % of f_e), work " << r.stabilisation_work << " N mm"
+              << std::defaultfloat << std::setprecision(6) << std::endl;
       }
     if (fault_injection)
       fault_injection(stage, t, true);
@@ -725,14 +872,15 @@ namespace evar
         for (unsigned int d = 0; d < 3; ++d)
           count[n.body] += targets.count(n.dofs[d]);
     for (const auto &c : count)
-      r.constrained_dofs[c.first] = Utilities::MPI::sum(c.second, mpi_communicator);
+      r.constrained_dofs[c.first] =
+        Utilities::MPI::sum(c.second, mpi_communicator);
     return r;
   }
 
   StepRecord
   Simulation::solve_held_step(const std::string &label, const double dxi)
   {
-    Stage &    stage = *stage_list[current_stage];
+    Stage     &stage = *stage_list[current_stage];
     StepRecord r     = solve(stage, current_time, 1., dxi);
     r.stage          = label;
     r.hold           = true;
@@ -767,9 +915,12 @@ namespace evar
   {
     setup();
     AssertThrow(index == next_stage,
-                ExcMessage("Stages run in order, each once: stage " + std::to_string(index) +
-                           " was asked for, stage " + std::to_string(next_stage) + " is next."));
-    FatalError::injected_failure(mpi_communicator, "the start of stage '" + stage_list[index]->settings().name + "'");
+                ExcMessage("Stages run in order, each once: stage " +
+                           std::to_string(index) + " was asked for, stage " +
+                           std::to_string(next_stage) + " is next."));
+    FatalError::injected_failure(mpi_communicator,
+                                 "the start of stage '" +
+                                   stage_list[index]->settings().name + "'");
     save_stage_start(index);
     ++next_stage;
     current_stage = index;
@@ -783,64 +934,74 @@ namespace evar
   void
   Simulation::begin_stage(const unsigned int index)
   {
-    Stage &              stage = *stage_list[index];
+    Stage               &stage = *stage_list[index];
     const StageSettings &set   = stage.settings();
-    SolidSystem<3> &     s     = *solid;
+    SolidSystem<3>      &s     = *solid;
 
     // Couplings of the stage; held bodies; the stage's own reference scales.
     for (const auto &c : s.couplings)
-      s.set_coupling_active(c->name, !set.active_couplings || set.active_couplings->count(c->name) > 0);
+      s.set_coupling_active(c->name,
+                            !set.active_couplings ||
+                              set.active_couplings->count(c->name) > 0);
     held_targets.clear();
     for (const auto &b : set.held_bodies)
       for (const auto &node : s.nodes)
         if (node.body == body_ids.at(b))
           for (unsigned int d = 0; d < 3; ++d)
             held_targets[node.dofs[d]] = s.solution[node.dofs[d]];
-    // The stage's stabilisation: c M_L on its bodies (scaled by 1 / dxi per step in solve()).
+    // The stage's stabilisation: c M_L on its bodies (scaled by 1 / dxi per
+    // step in solve()).
     if (set.stabilisation_factor > 0.)
       {
         std::set<types::material_id> ids;
         for (const auto &b : body_ids)
           if (set.stabilised_bodies.empty() ||
-              std::find(set.stabilised_bodies.begin(), set.stabilised_bodies.end(), b.first) !=
-                set.stabilised_bodies.end())
+              std::find(set.stabilised_bodies.begin(),
+                        set.stabilised_bodies.end(),
+                        b.first) != set.stabilised_bodies.end())
             ids.insert(b.second);
         stabilisation_volume = s.lumped_volume(ids);
         stabilisation_volume *= set.stabilisation_factor;
       }
-    const double carried_increment = std::max(scales.increment, scales.previous_increment);
-    scales                         = ConvergenceScales();
-    scales.previous_increment      = carried_increment;
+    const double carried_increment =
+      std::max(scales.increment, scales.previous_increment);
+    scales                    = ConvergenceScales();
+    scales.previous_increment = carried_increment;
 
-    progress          = StageProgress();
-    progress.t_begin  = current_time;
-    progress.dt       = (set.end_time - progress.t_begin) / set.n_steps;
-    pcout << "Stage '" << set.name << "' (" << set.type << "): t = " << progress.t_begin << " -> " << set.end_time
-          << " in " << set.n_steps << " steps" << std::endl;
+    progress         = StageProgress();
+    progress.t_begin = current_time;
+    progress.dt      = (set.end_time - progress.t_begin) / set.n_steps;
+    pcout << "Stage '" << set.name << "' (" << set.type
+          << "): t = " << progress.t_begin << " -> " << set.end_time << " in "
+          << set.n_steps << " steps" << std::endl;
     stage.start();
   }
 
   void
   Simulation::run_steps(const unsigned int index)
   {
-    Stage &              stage      = *stage_list[index];
+    Stage               &stage      = *stage_list[index];
     const StageSettings &set        = stage.settings();
-    SolidSystem<3> &     s          = *solid;
+    SolidSystem<3>      &s          = *solid;
     const double         t_begin    = progress.t_begin;
     const double         dt_nominal = (set.end_time - t_begin) / set.n_steps;
-    const auto xi_of = [&](const double t) { return std::min(1., (t - t_begin) / (set.end_time - t_begin)); };
+    const auto           xi_of      = [&](const double t) {
+      return std::min(1., (t - t_begin) / (set.end_time - t_begin));
+    };
     const double eps = 1e-12 * std::max(1., std::abs(set.end_time));
     while (current_time < set.end_time - eps)
       {
-        const double t_new  = std::min(current_time + progress.dt, set.end_time);
+        const double t_new = std::min(current_time + progress.dt, set.end_time);
         const double xi_new = (t_new >= set.end_time - eps) ? 1. : xi_of(t_new);
         const auto   saved  = s.snapshot();
         const auto   mine   = stage.save_state();
-        pcout << "  step " << progress.step + 1 << "  t = " << t_new << std::endl;
+        pcout << "  step " << progress.step + 1 << "  t = " << t_new
+              << std::endl;
         try
           {
             stage.before_step(xi_new);
-            StepRecord r = solve(stage, t_new, xi_new, xi_new - xi_of(current_time));
+            StepRecord r =
+              solve(stage, t_new, xi_new, xi_new - xi_of(current_time));
             r.stage      = set.name;
             r.step       = ++progress.step;
             r.cutbacks   = progress.cutbacks;
@@ -854,16 +1015,19 @@ namespace evar
             s.restore(saved);
             stage.restore_state(mine);
             ++progress.cutbacks;
-            AssertThrow(progress.cutbacks <= newton_parameters.max_cutbacks,
-                        ExcMessage("Stage '" + set.name + "': the step to t = " + std::to_string(t_new) +
-                                   " failed: " + failure.what() + ", after " +
-                                   std::to_string(newton_parameters.max_cutbacks) + " cutbacks (step " +
-                                   std::to_string(progress.dt) + "). The last converged state (t = " +
-                                   std::to_string(current_time) + ") is in '" + output.directory +
-                                   "'. Try more steps, a smaller load, or check the boundary conditions."));
+            AssertThrow(
+              progress.cutbacks <= newton_parameters.max_cutbacks,
+              ExcMessage(
+                "Stage '" + set.name + "': the step to t = " +
+                std::to_string(t_new) + " failed: " + failure.what() +
+                ", after " + std::to_string(newton_parameters.max_cutbacks) +
+                " cutbacks (step " + std::to_string(progress.dt) +
+                "). The last converged state (t = " +
+                std::to_string(current_time) + ") is in '" + output.directory +
+                "'. Try more steps, a smaller load, or check the boundary conditions."));
             progress.dt *= 0.5;
-            pcout << "  cutback " << progress.cutbacks << ": " << failure.what() << "; step halved to "
-                  << progress.dt << std::endl;
+            pcout << "  cutback " << progress.cutbacks << ": " << failure.what()
+                  << "; step halved to " << progress.dt << std::endl;
             continue;
           }
         after_loop_step();
@@ -873,10 +1037,10 @@ namespace evar
   void
   Simulation::finish_stage(const unsigned int index)
   {
-    Stage &              stage      = *stage_list[index];
-    const StageSettings &set        = stage.settings();
-    SolidSystem<3> &     s          = *solid;
-    const double         dt_nominal = (set.end_time - progress.t_begin) / set.n_steps;
+    Stage               &stage = *stage_list[index];
+    const StageSettings &set   = stage.settings();
+    SolidSystem<3>      &s     = *solid;
+    const double dt_nominal = (set.end_time - progress.t_begin) / set.n_steps;
     // A stabilised stage ends with one step without the stabilisation, at the
     // same loads and constraints: the equilibrium the stage ends in (the
     // stabilised steps carry f_s). If it fails, the stage ends in its last
@@ -891,30 +1055,36 @@ namespace evar
         for (const auto &r : records)
           if (r.stage == set.name)
             largest = std::max(largest, r.stabilisation_force);
-        const double dxi_nominal = dt_nominal / (set.end_time - progress.t_begin);
+        const double dxi_nominal =
+          dt_nominal / (set.end_time - progress.t_begin);
         for (unsigned int h = 0; h < set.stabilisation_relaxation_steps; ++h)
           {
             if (records.empty() ||
-                records.back().stabilisation_force <= set.stabilisation_relaxation_tolerance * largest)
+                records.back().stabilisation_force <=
+                  set.stabilisation_relaxation_tolerance * largest)
               break;
             const auto saved = s.snapshot();
             const auto mine  = stage.save_state();
-            pcout << "  relaxation step " << h + 1 << "  t = " << current_time << std::endl;
+            pcout << "  relaxation step " << h + 1 << "  t = " << current_time
+                  << std::endl;
             try
               {
-                solve_held_step(set.name + " relaxation", dxi_nominal * std::pow(2., h + 1.));
+                solve_held_step(set.name + " relaxation",
+                                dxi_nominal * std::pow(2., h + 1.));
               }
             catch (const NewtonFailure &failure)
               {
                 s.restore(saved);
                 stage.restore_state(mine);
-                pcout << "  relaxation stopped: " << failure.what() << std::endl;
+                pcout << "  relaxation stopped: " << failure.what()
+                      << std::endl;
                 break;
               }
           }
         const auto saved = s.snapshot();
         const auto mine  = stage.save_state();
-        pcout << "  equilibrium step without the stabilisation  t = " << current_time << std::endl;
+        pcout << "  equilibrium step without the stabilisation  t = "
+              << current_time << std::endl;
         try
           {
             solve_held_step(set.name + " equilibrium");
@@ -923,9 +1093,12 @@ namespace evar
           {
             s.restore(saved);
             stage.restore_state(mine);
-            pcout << "  warning: stage '" << set.name << "' ends in its last stabilised state (the step without "
-                  << "the stabilisation failed: " << failure.what() << "); |f_s| = "
-                  << (records.empty() ? 0. : records.back().stabilisation_force) << " N" << std::endl;
+            pcout << "  warning: stage '" << set.name
+                  << "' ends in its last stabilised state (the step without "
+                  << "the stabilisation failed: " << failure.what()
+                  << "); |f_s| = "
+                  << (records.empty() ? 0. : records.back().stabilisation_force)
+                  << " N" << std::endl;
           }
       }
     stage.end();
@@ -937,7 +1110,8 @@ namespace evar
       o->stage_end(stage);
     held_targets.clear();
     bool written = false;
-    if (checkpoint_parameters.at_stage_ends && !checkpoint_parameters.directory.empty())
+    if (checkpoint_parameters.at_stage_ends &&
+        !checkpoint_parameters.directory.empty())
       {
         write_checkpoint(false);
         written = true;
@@ -950,7 +1124,8 @@ namespace evar
   {
     ++steps_since_checkpoint;
     bool written = false;
-    if (checkpoint_parameters.every_steps > 0 && steps_since_checkpoint >= checkpoint_parameters.every_steps &&
+    if (checkpoint_parameters.every_steps > 0 &&
+        steps_since_checkpoint >= checkpoint_parameters.every_steps &&
         !checkpoint_parameters.directory.empty())
       {
         write_checkpoint(true);
@@ -963,23 +1138,31 @@ namespace evar
   Simulation::stop_if_signalled(const bool written, const bool in_stage)
   {
     // Every rank takes part: a signal on any rank stops all of them here.
-    const int signal = Utilities::MPI::max(stop_signal_received(), mpi_communicator);
+    const int signal =
+      Utilities::MPI::max(stop_signal_received(), mpi_communicator);
     if (signal == 0)
       return;
-    const std::string name = signal == SIGTERM ? "SIGTERM" : signal == SIGINT ? "SIGINT" : std::to_string(signal);
+    const std::string  name = signal == SIGTERM ? "SIGTERM" :
+                              signal == SIGINT  ? "SIGINT" :
+                                                  std::to_string(signal);
     std::ostringstream where;
-    where << "stage '" << stage_list[current_stage]->settings().name << "', t = " << current_time;
+    where << "stage '" << stage_list[current_stage]->settings().name
+          << "', t = " << current_time;
     if (checkpoint_parameters.directory.empty())
       {
-        pcout << "evar: " << name << " received: stopped after the converged step at " << where.str()
-              << " without a checkpoint ('Checkpoint/Directory' is not set) (exit code " << stop_exit_code << ")"
-              << std::endl;
+        pcout
+          << "evar: " << name
+          << " received: stopped after the converged step at " << where.str()
+          << " without a checkpoint ('Checkpoint/Directory' is not set) (exit code "
+          << stop_exit_code << ")" << std::endl;
         throw StopRequested("stopped by " + name + "; no checkpoint");
       }
-    const std::string dir = written ? last_checkpoint : write_checkpoint(in_stage);
-    pcout << "evar: " << name << " received: stopped after the converged step at " << where.str()
-          << "; continue with: evar <case.prm> --restart " << dir << " (exit code " << stop_exit_code << ")"
-          << std::endl;
+    const std::string dir =
+      written ? last_checkpoint : write_checkpoint(in_stage);
+    pcout << "evar: " << name
+          << " received: stopped after the converged step at " << where.str()
+          << "; continue with: evar <case.prm> --restart " << dir
+          << " (exit code " << stop_exit_code << ")" << std::endl;
     throw StopRequested("stopped by " + name + "; checkpoint " + dir);
   }
 
@@ -1068,7 +1251,8 @@ namespace evar
   SimulatorAccess::get_body_id(const std::string &name) const
   {
     const auto it = simulation->body_ids.find(name);
-    AssertThrow(it != simulation->body_ids.end(), ExcMessage("'" + name + "' is not one of the 'Bodies'."));
+    AssertThrow(it != simulation->body_ids.end(),
+                ExcMessage("'" + name + "' is not one of the 'Bodies'."));
     return it->second;
   }
 
@@ -1103,7 +1287,8 @@ namespace evar
   SimulatorAccess::get_stages_before() const
   {
     const auto all = get_stages();
-    return std::vector<const Stage *>(all.begin(), all.begin() + simulation->current_stage);
+    return std::vector<const Stage *>(all.begin(),
+                                      all.begin() + simulation->current_stage);
   }
 
   const Coupling<3> *
@@ -1119,7 +1304,8 @@ namespace evar
   }
 
   double
-  SimulatorAccess::get_result(const std::string &name, const double fallback) const
+  SimulatorAccess::get_result(const std::string &name,
+                              const double       fallback) const
   {
     const auto it = simulation->published_results.find(name);
     return it == simulation->published_results.end() ? fallback : it->second;
@@ -1132,41 +1318,47 @@ namespace evar
   }
 
   void
-  SimulatorAccess::set_coupling_active(const std::string &name, const bool active) const
+  SimulatorAccess::set_coupling_active(const std::string &name,
+                                       const bool         active) const
   {
     simulation->solid->set_coupling_active(name, active);
   }
 
   void
   SimulatorAccess::relabel_boundary_faces(
-    const std::function<types::boundary_id(const typename DoFHandler<3>::active_cell_iterator &,
-                                           const unsigned int,
-                                           const types::boundary_id)> &new_id) const
+    const std::function<
+      types::boundary_id(const typename DoFHandler<3>::active_cell_iterator &,
+                         const unsigned int,
+                         const types::boundary_id)> &new_id) const
   {
     simulation->solid->relabel_boundary_faces(new_id);
   }
 
   void
   SimulatorAccess::change_reference_configuration(
-    const types::material_id                                                body,
-    const std::function<Point<3>(const Node<3> &, const Point<3> &)> &new_reference) const
+    const types::material_id body,
+    const std::function<Point<3>(const Node<3> &, const Point<3> &)>
+      &new_reference) const
   {
     simulation->solid->change_reference_configuration(body, new_reference);
   }
 
   void
   SimulatorAccess::displace_current_configuration(
-    const types::material_id                                                    body,
-    const std::function<Tensor<1, 3>(const Node<3> &, const Point<3> &)> &displacement) const
+    const types::material_id body,
+    const std::function<Tensor<1, 3>(const Node<3> &, const Point<3> &)>
+      &displacement) const
   {
     simulation->solid->displace_current_configuration(body, displacement);
   }
 
   void
-  SimulatorAccess::fold_prestress(const std::set<types::material_id> &bodies) const
+  SimulatorAccess::fold_prestress(
+    const std::set<types::material_id> &bodies) const
   {
     simulation->solid->fold_prestress(bodies);
-    simulation->solid->commit_couplings(); // the fold moved the prestressed bodies back
+    simulation->solid
+      ->commit_couplings(); // the fold moved the prestressed bodies back
   }
 
   StepRecord

@@ -5,6 +5,7 @@
 #include <deal.II/base/timer.h>
 
 #include <modules/core/boundary_load.h>
+#include <modules/core/checkpoint.h>
 #include <modules/core/dirichlet_conditions.h>
 #include <modules/core/solid_system.h>
 #include <modules/geometry/mesh_generator.h>
@@ -13,7 +14,6 @@
 #include <modules/solver/stage.h>
 #include <modules/solver/step_observer.h>
 #include <modules/solver/step_record.h>
-#include <modules/core/checkpoint.h>
 
 #include <functional>
 #include <map>
@@ -33,14 +33,16 @@ namespace evar
    */
   struct ParameterLists
   {
-    std::vector<std::string>           bodies, loads, stages, couplings, observers;
+    std::vector<std::string> bodies, loads, stages, couplings, observers;
     std::map<std::string, std::string> stage_types, coupling_types;
 
-    /** Read from a file or from text (first pass: every other entry ignored). */
+    /** Read from a file or from text (first pass: every other entry ignored).
+     */
     static ParameterLists
     read(const std::string &source, const bool is_text);
 
-    /** One of each: a body, a load, a stage of every type, a coupling of every type, every observer. */
+    /** One of each: a body, a load, a stage of every type, a coupling of every
+     * type, every observer. */
     static ParameterLists
     examples();
 
@@ -67,7 +69,8 @@ namespace evar
    */
   struct CheckpointParameters
   {
-    /** Where checkpoint_<NNNNNN>/ and stage_starts/ go; empty: no checkpoints. */
+    /** Where checkpoint_<NNNNNN>/ and stage_starts/ go; empty: no checkpoints.
+     */
     std::string  directory;
     bool         at_stage_ends = true;
     unsigned int every_steps   = 0;
@@ -76,7 +79,8 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm);
     void
-    parse_parameters(ParameterHandler &prm, const std::string &output_directory);
+    parse_parameters(ParameterHandler  &prm,
+                     const std::string &output_directory);
   };
 
   /**
@@ -97,7 +101,9 @@ namespace evar
      * bodies, loads, stages, couplings and observers and the types of the
      * stages and couplings, then everything strictly.
      */
-    Simulation(const MPI_Comm comm, const std::string &parameter_file_or_text, const bool is_text = false);
+    Simulation(const MPI_Comm     comm,
+               const std::string &parameter_file_or_text,
+               const bool         is_text = false);
 
     ~Simulation();
 
@@ -105,7 +111,8 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm, const ParameterLists &lists);
 
-    /** Mesh, bodies, dofs, states, observers; called by run() if not done before. */
+    /** Mesh, bodies, dofs, states, observers; called by run() if not done
+     * before. */
     void
     setup();
 
@@ -181,9 +188,11 @@ namespace evar
     LinearSolver              linear_solver;
 
     /** Test hook: extra prescribed displacements per dof at pseudo-time t. */
-    std::function<void(double t, std::map<types::global_dof_index, double> &)> constraint_provider;
+    std::function<void(double t, std::map<types::global_dof_index, double> &)>
+      constraint_provider;
 
-    /** Builds the mesh instead of subsection "Mesh" when set (before setup()). */
+    /** Builds the mesh instead of subsection "Mesh" when set (before setup()).
+     */
     std::function<void(Triangulation<3> &)> mesh_builder;
 
     /**
@@ -192,9 +201,11 @@ namespace evar
      * run (true: it converged and nothing is recorded yet); throwing
      * NewtonFailure makes the step fail there and be cut back.
      */
-    std::function<void(const Stage &, double t, bool after_solve)> fault_injection;
+    std::function<void(const Stage &, double t, bool after_solve)>
+      fault_injection;
 
-    /** Test hook: called after each converged step, after the step observers. */
+    /** Test hook: called after each converged step, after the step observers.
+     */
     std::vector<std::function<void(const StepRecord &)>> step_callbacks;
 
     TimerOutput timer;
@@ -207,11 +218,13 @@ namespace evar
 
     friend class SimulatorAccess;
 
-    /** Magnitudes of the loads at pseudo-time t in the stage (its 'Load values' or the held ones). */
+    /** Magnitudes of the loads at pseudo-time t in the stage (its 'Load values'
+     * or the held ones). */
     std::vector<double>
     load_values(const Stage &stage, const double t, const double xi) const;
 
-    /** Targets of every prescribed dof at t: Dirichlet, held bodies, the stage, the test hook. */
+    /** Targets of every prescribed dof at t: Dirichlet, held bodies, the stage,
+     * the test hook. */
     std::map<types::global_dof_index, double>
     constraint_targets(Stage &stage, const double t, const double xi) const;
 
@@ -231,11 +244,13 @@ namespace evar
     StepRecord
     solve_held_step(const std::string &label, const double dxi = 0.);
 
-    /** Book-keeping of a converged step: record, couplings, stage, observers. */
+    /** Book-keeping of a converged step: record, couplings, stage, observers.
+     */
     void
     converged_step(Stage &stage, StepRecord &r, const double xi);
 
-    /** run_stage() in parts: the stage's set-up and start(), its steps, its end. */
+    /** run_stage() in parts: the stage's set-up and start(), its steps, its
+     * end. */
     void
     begin_stage(const unsigned int index);
     void
@@ -243,14 +258,16 @@ namespace evar
     void
     finish_stage(const unsigned int index);
 
-    /** After a converged step of a stage's step loop: checkpoint every N steps, stop on a signal. */
+    /** After a converged step of a stage's step loop: checkpoint every N steps,
+     * stop on a signal. */
     void
     after_loop_step();
     /** Stop on a signal received on any rank: checkpoint (unless @p written), message, StopRequested. */
     void
     stop_if_signalled(const bool written, const bool in_stage);
 
-    /** The state of the Simulation and the system (vectors, quadrature points, kernels, couplings). */
+    /** The state of the Simulation and the system (vectors, quadrature points,
+     * kernels, couplings). */
     void
     save_simulation_state(CheckpointOut &out) const;
     void
@@ -266,15 +283,17 @@ namespace evar
       double       t_begin = 0., dt = 0.;
       unsigned int step = 0, cutbacks = 0;
     } progress;
-    /** Per started stage: the directory of its start state (save_stage_start()). */
+    /** Per started stage: the directory of its start state
+     * (save_stage_start()). */
     std::map<unsigned int, std::string> stage_start_dirs;
-    unsigned int                         checkpoint_counter     = 0;
-    unsigned int                         steps_since_checkpoint = 0;
-    /** restart_from() stopped inside a stage: run() continues its steps first. */
-    bool                                 resume_in_stage = false;
-    double                               wall_time_offset = 0.;
+    unsigned int                        checkpoint_counter     = 0;
+    unsigned int                        steps_since_checkpoint = 0;
+    /** restart_from() stopped inside a stage: run() continues its steps first.
+     */
+    bool   resume_in_stage  = false;
+    double wall_time_offset = 0.;
     /** The directory of the last checkpoint written or restarted from. */
-    std::string                          last_checkpoint;
+    std::string last_checkpoint;
 
     ParameterHandler                           prm;
     ParameterLists                             lists;
@@ -287,23 +306,27 @@ namespace evar
     std::vector<std::unique_ptr<StepObserver>> observers;
     std::unique_ptr<SolidSystem<3>>            solid;
 
-    /** Per load: the stage expressions of 'Load values' (xi, t), by stage index. */
-    std::vector<std::map<unsigned int, std::shared_ptr<FunctionParser<2>>>> stage_load_functions;
-    /** Per load: the value a stage set at its end, held until another stage sets it. */
+    /** Per load: the stage expressions of 'Load values' (xi, t), by stage
+     * index. */
+    std::vector<std::map<unsigned int, std::shared_ptr<FunctionParser<2>>>>
+      stage_load_functions;
+    /** Per load: the value a stage set at its end, held until another stage
+     * sets it. */
     std::vector<std::optional<double>> held_load_values;
     /** Per load: its value in the last converged step. */
     std::vector<double> current_load_values;
 
-    double                             current_time  = 0.;
-    unsigned int                       current_stage = 0;
-    unsigned int                       next_stage    = 0;
+    double                                    current_time  = 0.;
+    unsigned int                              current_stage = 0;
+    unsigned int                              next_stage    = 0;
     std::map<types::global_dof_index, double> held_targets;
-    ConvergenceScales                  scales;
-    /** The stage's stabilisation factor times the lumped volume per dof (run_stage()). */
-    TrilinosWrappers::MPI::Vector      stabilisation_volume;
-    std::map<std::string, double>      published_results;
-    std::vector<StepRecord>            records;
-    Timer                              wall_timer;
-    bool                               is_set_up = false;
+    ConvergenceScales                         scales;
+    /** The stage's stabilisation factor times the lumped volume per dof
+     * (run_stage()). */
+    TrilinosWrappers::MPI::Vector stabilisation_volume;
+    std::map<std::string, double> published_results;
+    std::vector<StepRecord>       records;
+    Timer                         wall_timer;
+    bool                          is_set_up = false;
   };
 } // namespace evar

@@ -44,11 +44,15 @@ namespace evar
         }
       const int failed = Utilities::MPI::max(error.empty() ? 0 : 1, comm);
       if (failed)
-        throw std::runtime_error(error.empty() ? std::string("Checkpoint: an error on another rank.") : error);
+        throw std::runtime_error(
+          error.empty() ? std::string("Checkpoint: an error on another rank.") :
+                          error);
     }
 
     std::string
-    numbered(const std::string &prefix, const unsigned int n, const unsigned int width)
+    numbered(const std::string &prefix,
+             const unsigned int n,
+             const unsigned int width)
     {
       std::ostringstream s;
       s << prefix << std::setw(width) << std::setfill('0') << n;
@@ -60,9 +64,9 @@ namespace evar
      * state_<rank>.bin in it, written by @p write. Collective.
      */
     void
-    write_rank_files(const MPI_Comm                             comm,
-                     const fs::path &                           tmp,
-                     const DoFHandler<3> &                      dof_handler,
+    write_rank_files(const MPI_Comm                              comm,
+                     const fs::path                             &tmp,
+                     const DoFHandler<3>                        &dof_handler,
                      const std::function<void(CheckpointOut &)> &write)
     {
       const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
@@ -74,31 +78,41 @@ namespace evar
           }
       });
       on_every_rank(comm, [&]() {
-        CheckpointOut out((tmp / numbered("state_", rank, 4)).string() + ".bin", dof_handler);
+        CheckpointOut out((tmp / numbered("state_", rank, 4)).string() + ".bin",
+                          dof_handler);
         write(out);
         out.close();
       });
     }
 
-    /** The rank files state_<r>.bin of a checkpoint (sub)directory, in rank order. */
+    /** The rank files state_<r>.bin of a checkpoint (sub)directory, in rank
+     * order. */
     std::vector<std::string>
     state_files(const std::string &dir)
     {
       std::vector<std::pair<unsigned int, std::string>> found;
-      AssertThrow(fs::is_directory(dir), ExcMessage("The checkpoint directory '" + dir + "' is missing."));
+      AssertThrow(fs::is_directory(dir),
+                  ExcMessage("The checkpoint directory '" + dir +
+                             "' is missing."));
       for (const auto &e : fs::directory_iterator(dir))
         {
           const std::string n = e.path().filename().string();
-          if (n.rfind("state_", 0) == 0 && n.size() > 10 && n.substr(n.size() - 4) == ".bin")
-            found.emplace_back(std::stoul(n.substr(6, n.size() - 10)), e.path().string());
+          if (n.rfind("state_", 0) == 0 && n.size() > 10 &&
+              n.substr(n.size() - 4) == ".bin")
+            found.emplace_back(std::stoul(n.substr(6, n.size() - 10)),
+                               e.path().string());
         }
       std::sort(found.begin(), found.end());
-      AssertThrow(!found.empty(), ExcMessage("The checkpoint directory '" + dir + "' has no state_<rank>.bin files."));
+      AssertThrow(!found.empty(),
+                  ExcMessage("The checkpoint directory '" + dir +
+                             "' has no state_<rank>.bin files."));
       std::vector<std::string> files;
       for (unsigned int r = 0; r < found.size(); ++r)
         {
-          AssertThrow(found[r].first == r, ExcMessage("The checkpoint directory '" + dir + "' misses the file of rank " +
-                                                      std::to_string(r) + "."));
+          AssertThrow(found[r].first == r,
+                      ExcMessage("The checkpoint directory '" + dir +
+                                 "' misses the file of rank " +
+                                 std::to_string(r) + "."));
           files.push_back(found[r].second);
         }
       return files;
@@ -115,7 +129,9 @@ namespace evar
             std::error_code ec;
             fs::create_hard_link(e.path(), to / e.path().filename(), ec);
             if (ec)
-              fs::copy_file(e.path(), to / e.path().filename(), fs::copy_options::overwrite_existing);
+              fs::copy_file(e.path(),
+                            to / e.path().filename(),
+                            fs::copy_options::overwrite_existing);
           }
     }
 
@@ -123,7 +139,8 @@ namespace evar
     bool
     inside(const fs::path &p, const fs::path &dir)
     {
-      const auto a = fs::weakly_canonical(p).string(), b = fs::weakly_canonical(dir).string();
+      const auto a = fs::weakly_canonical(p).string(),
+                 b = fs::weakly_canonical(dir).string();
       return a.size() >= b.size() && a.compare(0, b.size(), b) == 0 &&
              (a.size() == b.size() || a[b.size()] == '/');
     }
@@ -189,26 +206,38 @@ namespace evar
   CheckpointParameters::declare_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Checkpoint");
-    prm.declare_entry("Directory", "", Patterns::Anything(),
-                      "Where checkpoints go: checkpoint_<NNNNNN>/ (each complete or absent) and stage_starts/ "
-                      "(the state at each stage start, which a restart needs; checkpoints hold hard links to "
-                      "it). Empty (the default): no checkpoints; a SIGTERM/SIGINT then stops the run after the "
-                      "current step without one. Continue a run with "
-                      "'evar case.prm --restart <Directory>' (the newest) or '--restart <Directory>/checkpoint_<N>'.");
-    prm.declare_entry("At stage ends", "true", Patterns::Bool(),
+    prm.declare_entry(
+      "Directory",
+      "",
+      Patterns::Anything(),
+      "Where checkpoints go: checkpoint_<NNNNNN>/ (each complete or absent) and stage_starts/ "
+      "(the state at each stage start, which a restart needs; checkpoints hold hard links to "
+      "it). Empty (the default): no checkpoints; a SIGTERM/SIGINT then stops the run after the "
+      "current step without one. Continue a run with "
+      "'evar case.prm --restart <Directory>' (the newest) or '--restart <Directory>/checkpoint_<N>'.");
+    prm.declare_entry("At stage ends",
+                      "true",
+                      Patterns::Bool(),
                       "Write a checkpoint at the end of every stage.");
-    prm.declare_entry("Every steps", "0", Patterns::Integer(0, 100000),
-                      "Write a checkpoint after every this many converged steps of the stages' step loops "
-                      "(not the MULF hold, relaxation and equilibrium steps of a stage end); 0: never. "
-                      "Range: 0..100000.");
-    prm.declare_entry("Keep", "2", Patterns::Integer(1, 1000),
-                      "How many of the newest checkpoints stay on disk (older ones are removed once a new one "
-                      "is complete). Range: 1..1000.");
+    prm.declare_entry(
+      "Every steps",
+      "0",
+      Patterns::Integer(0, 100000),
+      "Write a checkpoint after every this many converged steps of the stages' step loops "
+      "(not the MULF hold, relaxation and equilibrium steps of a stage end); 0: never. "
+      "Range: 0..100000.");
+    prm.declare_entry(
+      "Keep",
+      "2",
+      Patterns::Integer(1, 1000),
+      "How many of the newest checkpoints stay on disk (older ones are removed once a new one "
+      "is complete). Range: 1..1000.");
     prm.leave_subsection();
   }
 
   void
-  CheckpointParameters::parse_parameters(ParameterHandler &prm, const std::string &output_directory)
+  CheckpointParameters::parse_parameters(ParameterHandler  &prm,
+                                         const std::string &output_directory)
   {
     prm.enter_subsection("Checkpoint");
     directory     = prm.get("Directory");
@@ -222,7 +251,7 @@ namespace evar
   std::vector<std::pair<std::string, std::string>>
   Simulation::fingerprint() const
   {
-    const SolidSystem<3> &s = *solid;
+    const SolidSystem<3>                            &s = *solid;
     std::vector<std::pair<std::string, std::string>> f;
     const auto join = [](const std::vector<std::string> &v) {
       std::string t;
@@ -235,13 +264,15 @@ namespace evar
       {
         const auto  id = body_ids.at(name);
         const auto &b  = s.body(id);
-        bodies.push_back(name + " (id " + std::to_string(id) + ", " + b.law_name + ", " + b.kernel_name + ")");
+        bodies.push_back(name + " (id " + std::to_string(id) + ", " +
+                         b.law_name + ", " + b.kernel_name + ")");
       }
     for (const auto &st : stage_list)
       {
         std::ostringstream t;
-        t << std::setprecision(17) << st->settings().name << " (" << st->settings().type << ", end time "
-          << st->settings().end_time << ", " << st->settings().n_steps << " steps)";
+        t << std::setprecision(17) << st->settings().name << " ("
+          << st->settings().type << ", end time " << st->settings().end_time
+          << ", " << st->settings().n_steps << " steps)";
         stages.push_back(t.str());
       }
     for (const auto &c : lists.couplings)
@@ -252,7 +283,8 @@ namespace evar
     f.emplace_back("loads", join(lists.loads));
     f.emplace_back("step observers", join(lists.observers));
     f.emplace_back("finite element degree", std::to_string(s.fe.degree));
-    f.emplace_back("cells", std::to_string(s.triangulation.n_global_active_cells()));
+    f.emplace_back("cells",
+                   std::to_string(s.triangulation.n_global_active_cells()));
     f.emplace_back("dofs", std::to_string(s.dof_handler.n_dofs()));
     // Nodes per body and a hash of their mesh positions (rounded to 1e-9 mm),
     // summed over the nodes: neither depends on the partition.
@@ -262,7 +294,7 @@ namespace evar
       if (n.owned)
         {
           ++count[n.body];
-          std::uint64_t h = 1469598103934665603ull;
+          std::uint64_t h   = 1469598103934665603ull;
           const auto    mix = [&h](const long long v) {
             for (unsigned int b = 0; b < 8; ++b)
               {
@@ -276,14 +308,16 @@ namespace evar
           hash += h;
         }
     std::uint64_t total_hash = 0;
-    MPI_Allreduce(&hash, &total_hash, 1, MPI_UINT64_T, MPI_SUM, mpi_communicator);
+    MPI_Allreduce(
+      &hash, &total_hash, 1, MPI_UINT64_T, MPI_SUM, mpi_communicator);
     std::vector<std::string> per_body;
     for (const auto &name : lists.bodies)
       {
         const auto id = body_ids.at(name);
-        per_body.push_back(name + " " +
-                           std::to_string(Utilities::MPI::sum(count.count(id) ? count.at(id) : 0ull,
-                                                              mpi_communicator)));
+        per_body.push_back(
+          name + " " +
+          std::to_string(Utilities::MPI::sum(
+            count.count(id) ? count.at(id) : 0ull, mpi_communicator)));
       }
     f.emplace_back("nodes per body", join(per_body));
     std::ostringstream h;
@@ -321,9 +355,11 @@ namespace evar
     in.read(published_results);
     std::vector<std::pair<bool, double>> held;
     in.read(held);
-    AssertThrow(held.size() == held_load_values.size(), ExcMessage("The checkpoint has other loads."));
+    AssertThrow(held.size() == held_load_values.size(),
+                ExcMessage("The checkpoint has other loads."));
     for (unsigned int l = 0; l < held.size(); ++l)
-      held_load_values[l] = held[l].first ? std::optional<double>(held[l].second) : std::nullopt;
+      held_load_values[l] =
+        held[l].first ? std::optional<double>(held[l].second) : std::nullopt;
     in.read(current_load_values);
     const auto n = in.read<unsigned int>();
     records.clear();
@@ -337,11 +373,16 @@ namespace evar
   {
     if (checkpoint_parameters.directory.empty())
       return;
-    const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator);
-    const fs::path     root = fs::path(checkpoint_parameters.directory) / "stage_starts";
-    const fs::path     dir  = root / numbered("stage_", index, 2);
-    const fs::path     tmp  = root / numbered(".partial_stage_", index, 2);
-    write_rank_files(mpi_communicator, tmp, solid->dof_handler, [&](CheckpointOut &out) { save_simulation_state(out); });
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    const fs::path root =
+      fs::path(checkpoint_parameters.directory) / "stage_starts";
+    const fs::path dir = root / numbered("stage_", index, 2);
+    const fs::path tmp = root / numbered(".partial_stage_", index, 2);
+    write_rank_files(mpi_communicator,
+                     tmp,
+                     solid->dof_handler,
+                     [&](CheckpointOut &out) { save_simulation_state(out); });
     on_every_rank(mpi_communicator, [&]() {
       if (rank == 0)
         {
@@ -356,28 +397,32 @@ namespace evar
   Simulation::write_checkpoint(const bool in_stage)
   {
     Timer              clock(mpi_communicator, true);
-    const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator);
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
     ++checkpoint_counter;
     const fs::path root  = checkpoint_parameters.directory;
     const fs::path name  = numbered("checkpoint_", checkpoint_counter, 6);
     const fs::path tmp   = root / (".partial_" + name.string());
     const fs::path final = root / name;
     const auto     print = fingerprint(); // collective
-    write_rank_files(mpi_communicator, tmp, solid->dof_handler, [&](CheckpointOut &out) {
-      out.write(in_stage);
-      out.write(current_stage);
-      out.write(next_stage);
-      out.write(progress.t_begin);
-      out.write(progress.dt);
-      out.write(progress.step);
-      out.write(progress.cutbacks);
-      out.write(checkpoint_counter);
-      for (unsigned int j = 0; j < next_stage; ++j)
-        stage_list[j]->save_checkpoint(out);
-      save_simulation_state(out);
-      for (const auto &o : observers)
-        o->save_checkpoint(out);
-    });
+    write_rank_files(mpi_communicator,
+                     tmp,
+                     solid->dof_handler,
+                     [&](CheckpointOut &out) {
+                       out.write(in_stage);
+                       out.write(current_stage);
+                       out.write(next_stage);
+                       out.write(progress.t_begin);
+                       out.write(progress.dt);
+                       out.write(progress.step);
+                       out.write(progress.cutbacks);
+                       out.write(checkpoint_counter);
+                       for (unsigned int j = 0; j < next_stage; ++j)
+                         stage_list[j]->save_checkpoint(out);
+                       save_simulation_state(out);
+                       for (const auto &o : observers)
+                         o->save_checkpoint(out);
+                     });
     std::uintmax_t own_bytes = 0, start_bytes = 0;
     on_every_rank(mpi_communicator, [&]() {
       if (rank != 0)
@@ -385,13 +430,16 @@ namespace evar
       for (unsigned int j = 0; j < next_stage; ++j)
         {
           AssertThrow(stage_start_dirs.count(j),
-                      ExcMessage("Checkpoint: the start state of stage " + std::to_string(j) + " is missing."));
-          link_files(stage_start_dirs.at(j), tmp / numbered("stage_start_", j, 2));
+                      ExcMessage("Checkpoint: the start state of stage " +
+                                 std::to_string(j) + " is missing."));
+          link_files(stage_start_dirs.at(j),
+                     tmp / numbered("stage_start_", j, 2));
         }
       // The CSV and .pvd files of the output directory, so that a restart
       // continues them from this step.
       if (fs::is_directory(output.directory))
-        for (auto it = fs::recursive_directory_iterator(output.directory); it != fs::recursive_directory_iterator();
+        for (auto it = fs::recursive_directory_iterator(output.directory);
+             it != fs::recursive_directory_iterator();
              ++it)
           {
             if (it->is_directory() && inside(it->path(), root))
@@ -402,36 +450,47 @@ namespace evar
             const auto ext = it->path().extension().string();
             if (it->is_regular_file() && (ext == ".csv" || ext == ".pvd"))
               {
-                const fs::path target = tmp / "output" / fs::relative(it->path(), output.directory);
+                const fs::path target =
+                  tmp / "output" / fs::relative(it->path(), output.directory);
                 fs::create_directories(target.parent_path());
-                fs::copy_file(it->path(), target, fs::copy_options::overwrite_existing);
+                fs::copy_file(it->path(),
+                              target,
+                              fs::copy_options::overwrite_existing);
               }
           }
       {
         std::ofstream meta(tmp / "meta.txt");
-        meta << meta_header << '\n' << "format = " << checkpoint_format_version << '\n';
+        meta << meta_header << '\n'
+             << "format = " << checkpoint_format_version << '\n';
         for (const auto &p : print)
           meta << p.first << " = " << p.second << '\n';
-        meta << "ranks = " << Utilities::MPI::n_mpi_processes(mpi_communicator) << '\n';
+        meta << "ranks = " << Utilities::MPI::n_mpi_processes(mpi_communicator)
+             << '\n';
         std::ostringstream where;
-        where << std::setprecision(12) << "stage '" << stage_list[current_stage]->settings().name << "' "
-              << (in_stage ? "after step " + std::to_string(progress.step) : std::string("at its end"))
+        where << std::setprecision(12) << "stage '"
+              << stage_list[current_stage]->settings().name << "' "
+              << (in_stage ? "after step " + std::to_string(progress.step) :
+                             std::string("at its end"))
               << ", t = " << current_time;
         meta << "position = " << where.str() << '\n';
         meta.close();
-        AssertThrow(meta.good(), ExcMessage("Cannot write " + (tmp / "meta.txt").string() + "."));
+        AssertThrow(meta.good(),
+                    ExcMessage("Cannot write " + (tmp / "meta.txt").string() +
+                               "."));
       }
       for (const auto &e : fs::directory_iterator(tmp))
         if (e.is_regular_file())
           own_bytes += e.file_size();
       for (unsigned int j = 0; j < next_stage; ++j)
         start_bytes += size_of(tmp / numbered("stage_start_", j, 2));
-      fs::remove_all(final); // a checkpoint of a run that went further than the one restarted
+      fs::remove_all(final); // a checkpoint of a run that went further than the
+                             // one restarted
       fs::rename(tmp, final);
       // The newest 'Keep' checkpoints stay.
       std::vector<fs::path> all;
       for (const auto &e : fs::directory_iterator(root))
-        if (e.is_directory() && e.path().filename().string().rfind("checkpoint_", 0) == 0)
+        if (e.is_directory() &&
+            e.path().filename().string().rfind("checkpoint_", 0) == 0)
           all.push_back(e.path());
       std::sort(all.begin(), all.end());
       for (unsigned int i = 0; i + checkpoint_parameters.keep < all.size(); ++i)
@@ -440,9 +499,10 @@ namespace evar
     clock.stop();
     steps_since_checkpoint = 0;
     last_checkpoint        = final.string();
-    pcout << "  checkpoint " << final.string() << ": " << std::setprecision(3) << own_bytes / 1048576. << " MB ("
-          << start_bytes / 1048576. << " MB more of stage starts, hard links) in " << clock.wall_time() << " s"
-          << std::setprecision(6) << std::endl;
+    pcout << "  checkpoint " << final.string() << ": " << std::setprecision(3)
+          << own_bytes / 1048576. << " MB (" << start_bytes / 1048576.
+          << " MB more of stage starts, hard links) in " << clock.wall_time()
+          << " s" << std::setprecision(6) << std::endl;
     return final.string();
   }
 
@@ -450,21 +510,27 @@ namespace evar
   Simulation::restart_from(const std::string &directory)
   {
     setup();
-    const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator);
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
     // The checkpoint itself, or the newest in a directory of them.
-    fs::path ck = directory;
+    fs::path   ck              = directory;
     const bool given_directory = !checkpoint_parameters.directory.empty();
     if (!fs::exists(ck / "meta.txt"))
       {
-        AssertThrow(fs::is_directory(ck), ExcMessage("--restart " + directory + ": no such directory."));
+        AssertThrow(fs::is_directory(ck),
+                    ExcMessage("--restart " + directory +
+                               ": no such directory."));
         std::vector<fs::path> all;
         for (const auto &e : fs::directory_iterator(ck))
-          if (e.is_directory() && e.path().filename().string().rfind("checkpoint_", 0) == 0 &&
+          if (e.is_directory() &&
+              e.path().filename().string().rfind("checkpoint_", 0) == 0 &&
               fs::exists(e.path() / "meta.txt"))
             all.push_back(e.path());
-        AssertThrow(!all.empty(), ExcMessage("--restart " + directory +
-                                             ": neither a checkpoint (meta.txt) nor a directory with "
-                                             "checkpoint_<N> directories in it."));
+        AssertThrow(!all.empty(),
+                    ExcMessage(
+                      "--restart " + directory +
+                      ": neither a checkpoint (meta.txt) nor a directory with "
+                      "checkpoint_<N> directories in it."));
         std::sort(all.begin(), all.end());
         ck = all.back();
       }
@@ -474,7 +540,8 @@ namespace evar
       std::ifstream in(ck / "meta.txt");
       std::string   line;
       AssertThrow(std::getline(in, line) && line == meta_header,
-                  ExcMessage("'" + (ck / "meta.txt").string() + "' is not an evar checkpoint."));
+                  ExcMessage("'" + (ck / "meta.txt").string() +
+                             "' is not an evar checkpoint."));
       while (std::getline(in, line))
         {
           const auto eq = line.find(" = ");
@@ -483,15 +550,19 @@ namespace evar
         }
     }
     AssertThrow(meta["format"] == std::to_string(checkpoint_format_version),
-                ExcMessage("The checkpoint '" + ck.string() + "' has format " + meta["format"] +
-                           "; this evar reads format " + std::to_string(checkpoint_format_version) + "."));
+                ExcMessage("The checkpoint '" + ck.string() + "' has format " +
+                           meta["format"] + "; this evar reads format " +
+                           std::to_string(checkpoint_format_version) + "."));
     std::string differences;
     for (const auto &p : fingerprint())
       if (meta[p.first] != p.second)
-        differences += "\n  " + p.first + ": checkpoint '" + meta[p.first] + "', this case '" + p.second + "'";
-    AssertThrow(differences.empty(),
-                ExcMessage("The checkpoint '" + ck.string() + "' was written for another case; what differs:" +
-                           differences + "\nRestart with the parameter file it was written with."));
+        differences += "\n  " + p.first + ": checkpoint '" + meta[p.first] +
+                       "', this case '" + p.second + "'";
+    AssertThrow(
+      differences.empty(),
+      ExcMessage("The checkpoint '" + ck.string() +
+                 "' was written for another case; what differs:" + differences +
+                 "\nRestart with the parameter file it was written with."));
 
     CheckpointIn in(state_files(ck.string()), solid->dof_handler);
     const bool   in_stage = in.read<bool>();
@@ -512,7 +583,8 @@ namespace evar
     pcout.set_condition(false);
     for (unsigned int j = 0; j < stages_started; ++j)
       {
-        const std::string start = (ck / numbered("stage_start_", j, 2)).string();
+        const std::string start =
+          (ck / numbered("stage_start_", j, 2)).string();
         {
           CheckpointIn s(state_files(start), solid->dof_handler);
           load_simulation_state(s);
@@ -536,10 +608,12 @@ namespace evar
     pcout.set_condition(quiet);
 
     // The output files as they were, and the stage starts where this run's
-    // checkpoints find them: 'Checkpoint/Directory', or where the checkpoint is.
+    // checkpoints find them: 'Checkpoint/Directory', or where the checkpoint
+    // is.
     if (!given_directory)
       checkpoint_parameters.directory = ck.parent_path().string();
-    const fs::path root = fs::path(checkpoint_parameters.directory) / "stage_starts";
+    const fs::path root =
+      fs::path(checkpoint_parameters.directory) / "stage_starts";
     on_every_rank(mpi_communicator, [&]() {
       if (rank != 0)
         return;
@@ -548,7 +622,8 @@ namespace evar
         for (const auto &e : fs::recursive_directory_iterator(saved_output))
           if (e.is_regular_file())
             {
-              const fs::path target = fs::path(output.directory) / fs::relative(e.path(), saved_output);
+              const fs::path target = fs::path(output.directory) /
+                                      fs::relative(e.path(), saved_output);
               fs::create_directories(target.parent_path());
               const fs::path t = target.string() + ".tmp";
               fs::copy_file(e.path(), t, fs::copy_options::overwrite_existing);
@@ -568,14 +643,17 @@ namespace evar
       stage_start_dirs[j] = (root / numbered("stage_", j, 2)).string();
 
     resume_in_stage  = in_stage;
-    wall_time_offset = (records.empty() ? 0. : records.back().wall_time) - wall_timer.wall_time();
-    last_checkpoint  = ck.string();
+    wall_time_offset = (records.empty() ? 0. : records.back().wall_time) -
+                       wall_timer.wall_time();
+    last_checkpoint = ck.string();
     std::ostringstream where;
     where << "stage '" << stage_list[current_stage]->settings().name << "' "
-          << (in_stage ? "after step " + std::to_string(progress.step) : std::string("at its end"))
+          << (in_stage ? "after step " + std::to_string(progress.step) :
+                         std::string("at its end"))
           << ", t = " << current_time;
-    pcout << "evar: restart from " << ck.string() << " (" << where.str() << ", written on " << meta["ranks"]
-          << " ranks, read from " << in.n_files() << " file" << (in.n_files() > 1 ? "s" : "") << " on rank 0)"
-          << std::endl;
+    pcout << "evar: restart from " << ck.string() << " (" << where.str()
+          << ", written on " << meta["ranks"] << " ranks, read from "
+          << in.n_files() << " file" << (in.n_files() > 1 ? "s" : "")
+          << " on rank 0)" << std::endl;
   }
 } // namespace evar

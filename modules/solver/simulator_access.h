@@ -85,7 +85,8 @@ namespace evar
     std::shared_ptr<const ModelGeometry>
     get_model_geometry() const;
 
-    /** The stages in run order, the index of the running one (or of the last that ran). */
+    /** The stages in run order, the index of the running one (or of the last
+     * that ran). */
     std::vector<const Stage *>
     get_stages() const;
 
@@ -116,18 +117,21 @@ namespace evar
     /** @{ */
     /**
      * Change the stress-free reference configuration of body @p body, the
-     * current configuration staying (SolidSystem::change_reference_configuration).
+     * current configuration staying
+     * (SolidSystem::change_reference_configuration).
      */
     void
     change_reference_configuration(
-      const types::material_id                                                body,
-      const std::function<Point<3>(const Node<3> &, const Point<3> &)> &new_reference) const;
+      const types::material_id body,
+      const std::function<Point<3>(const Node<3> &, const Point<3> &)>
+        &new_reference) const;
 
     /** u += displacement(node, x) on body @p body (SolidSystem::displace_current_configuration). */
     void
     displace_current_configuration(
-      const types::material_id                                                    body,
-      const std::function<Tensor<1, 3>(const Node<3> &, const Point<3> &)> &displacement) const;
+      const types::material_id body,
+      const std::function<Tensor<1, 3>(const Node<3> &, const Point<3> &)>
+        &displacement) const;
 
     /** MULF fold on @p bodies (SolidSystem::fold_prestress), then commit the couplings. */
     void
@@ -148,11 +152,13 @@ namespace evar
     /** New boundary ids of faces (SolidSystem::relabel_boundary_faces()). */
     void
     relabel_boundary_faces(
-      const std::function<types::boundary_id(const typename DoFHandler<3>::active_cell_iterator &,
-                                             const unsigned int,
-                                             const types::boundary_id)> &new_id) const;
+      const std::function<
+        types::boundary_id(const typename DoFHandler<3>::active_cell_iterator &,
+                           const unsigned int,
+                           const types::boundary_id)> &new_id) const;
 
-    /** Publish a named result for the observers (e.g. "oversizing"); same value on every rank. */
+    /** Publish a named result for the observers (e.g. "oversizing"); same value
+     * on every rank. */
     void
     set_result(const std::string &name, const double value) const;
     /** @} */

@@ -26,9 +26,12 @@ namespace evar
     static void
     declare_every_steps(ParameterHandler &prm)
     {
-      prm.declare_entry("Every steps", "0", Patterns::Integer(0),
-                        "Also write every this many converged steps of a stage (0: only the initial state and "
-                        "the end of every stage). MULF hold steps are never written.");
+      prm.declare_entry(
+        "Every steps",
+        "0",
+        Patterns::Integer(0),
+        "Also write every this many converged steps of a stage (0: only the initial state and "
+        "the end of every stage). MULF hold steps are never written.");
     }
 
     void
@@ -89,7 +92,9 @@ namespace evar
 
     /** Write snapshot number @p index, after step @p step of stage @p stage ("initial", 0 at the start). Collective. */
     virtual void
-    write_snapshot(const unsigned int index, const std::string &stage, const unsigned int step) = 0;
+    write_snapshot(const unsigned int index,
+                   const std::string &stage,
+                   const unsigned int step) = 0;
 
   private:
     void

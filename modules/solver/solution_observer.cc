@@ -37,7 +37,8 @@ namespace evar
     after_step(const StepRecord &r) override
     {
       written_last = false;
-      if (!r.hold && get_output_interval() > 0 && r.step % get_output_interval() == 0)
+      if (!r.hold && get_output_interval() > 0 &&
+          r.step % get_output_interval() == 0)
         write();
     }
 
@@ -81,9 +82,10 @@ namespace evar
     std::string                   series;
   };
 
-  EVAR_REGISTER_STEP_OBSERVER(SolutionObserver,
-                              "solution",
-                              "Fields as solution.pvd (.pvtu/.vtu per output step): displacement, stresses, "
-                              "strains, det F, material and coupling fields; the initial state, every 'Output "
-                              "interval' steps (not the MULF hold steps) and the end of every stage.")
+  EVAR_REGISTER_STEP_OBSERVER(
+    SolutionObserver,
+    "solution",
+    "Fields as solution.pvd (.pvtu/.vtu per output step): displacement, stresses, "
+    "strains, det F, material and coupling fields; the initial state, every 'Output "
+    "interval' steps (not the MULF hold steps) and the end of every stage.")
 } // namespace evar

@@ -33,19 +33,24 @@ namespace evar
     unsigned int n_steps  = 1;
     /** Names of the couplings that act in the stage; unset: every coupling. */
     std::optional<std::set<std::string>> active_couplings;
-    /** Load name -> its magnitude in the stage, an expression in xi and t (in the load's unit). */
+    /** Load name -> its magnitude in the stage, an expression in xi and t (in
+     * the load's unit). */
     std::map<std::string, std::string> load_values;
     /** Bodies whose every dof keeps the value it has at the stage start. */
     std::vector<std::string> held_bodies;
-    /** The Newton step-length control of this stage; 0: 'Nonlinear solver/Residual growth limit'. */
+    /** The Newton step-length control of this stage; 0: 'Nonlinear
+     * solver/Residual growth limit'. */
     double residual_growth_limit = 0.;
-    /** 'Tangent check' of Newton in this stage (NewtonParameters::tangent_check). */
+    /** 'Tangent check' of Newton in this stage
+     * (NewtonParameters::tangent_check). */
     bool tangent_check = false;
-    /** Automatic stabilisation (SolidSystem::Stabilisation): the factor c (MPa/mm); 0: off. */
+    /** Automatic stabilisation (SolidSystem::Stabilisation): the factor c
+     * (MPa/mm); 0: off. */
     double stabilisation_factor = 0.;
     /** Bodies the stabilisation acts on; empty: every body. */
     std::vector<std::string> stabilised_bodies;
-    /** Stabilised hold steps at the stage end before the equilibrium step, at most; and their stop criterion. */
+    /** Stabilised hold steps at the stage end before the equilibrium step, at
+     * most; and their stop criterion. */
     unsigned int stabilisation_relaxation_steps     = 0;
     double       stabilisation_relaxation_tolerance = 0.01;
 
@@ -70,15 +75,18 @@ namespace evar
    *    (set the stage's targets for xi, e.g. change a reference
    *    configuration), add_constraints(xi) (prescribed displacements),
    *    reactions_needed(xi)/set_reactions() and add_nodal_forces(xi) (dead
-   *    nodal forces, e.g. released reactions ramped down), the Newton solve, then after_step(xi) on success or restore_state() on a
-   *    cutback (the Simulation restores the system: displacement, reference
-   *    configuration, prestress, enhanced parameters, coupling history; the
-   *    stage restores what it owns, e.g. its morphing state);
+   *    nodal forces, e.g. released reactions ramped down), the Newton solve,
+   * then after_step(xi) on success or restore_state() on a cutback (the
+   * Simulation restores the system: displacement, reference configuration,
+   * prestress, enhanced parameters, coupling history; the stage restores what
+   * it owns, e.g. its morphing state);
    *  - end(): at the stage end (may solve held steps, e.g. the MULF hold).
    *
    * Each stage has its own convergence reference scales.
    */
-  class Stage : public SimulatorAccess, public plugins::InterfaceBase, public RestorableState
+  class Stage : public SimulatorAccess,
+                public plugins::InterfaceBase,
+                public RestorableState
   {
   public:
     virtual ~Stage() = default;
@@ -90,7 +98,8 @@ namespace evar
       return "stage";
     }
 
-    /** Throws (naming the parameter or the missing stage) if the run order cannot work. */
+    /** Throws (naming the parameter or the missing stage) if the run order
+     * cannot work. */
     virtual void
     check_prerequisites(const std::vector<const Stage *> &stages_before) const
     {
@@ -108,7 +117,8 @@ namespace evar
     }
 
     virtual void
-    add_constraints(const double xi, std::map<types::global_dof_index, double> &targets)
+    add_constraints(const double                               xi,
+                    std::map<types::global_dof_index, double> &targets)
     {
       (void)xi;
       (void)targets;
@@ -135,7 +145,8 @@ namespace evar
 
     /** Dead nodal forces (N) at locally owned dofs during the step to @p xi. */
     virtual void
-    add_nodal_forces(const double xi, std::map<types::global_dof_index, double> &forces) const
+    add_nodal_forces(const double                               xi,
+                     std::map<types::global_dof_index, double> &forces) const
     {
       (void)xi;
       (void)forces;
@@ -185,10 +196,13 @@ namespace evar
    */
   template <typename StageType>
   void
-  require_stage_before(const std::vector<const Stage *> &before, const Stage &stage, const std::string &why)
+  require_stage_before(const std::vector<const Stage *> &before,
+                       const Stage                      &stage,
+                       const std::string                &why)
   {
     AssertThrow(find_last_stage<StageType>(before) != nullptr,
-                ExcMessage("Stage " + stage.settings().name + " (" + stage.settings().type + ") needs a " + why));
+                ExcMessage("Stage " + stage.settings().name + " (" +
+                           stage.settings().type + ") needs a " + why));
   }
 
   /** The registry of stage types (modules/core/plugins.h). */
@@ -197,4 +211,5 @@ namespace evar
 
 /** Register the stage class @p Class under @p name (bottom of its .cc). */
 #define EVAR_REGISTER_STAGE(Class, name, description) \
-  EVAR_REGISTER_PLUGIN(::evar::StageList, ::evar::Stage, Class, name, description)
+  EVAR_REGISTER_PLUGIN(                               \
+    ::evar::StageList, ::evar::Stage, Class, name, description)

@@ -28,7 +28,9 @@ namespace evar
    * nothing: a checkpoint keeps every .csv and .pvd file of the output
    * directory and a restart puts them back.
    */
-  class StepObserver : public SimulatorAccess, public plugins::InterfaceBase, public Checkpointable
+  class StepObserver : public SimulatorAccess,
+                       public plugins::InterfaceBase,
+                       public Checkpointable
   {
   public:
     virtual ~StepObserver() = default;
@@ -65,7 +67,6 @@ namespace evar
     virtual void
     finish()
     {}
-
   };
 
   /** The registry of step observers (modules/core/plugins.h). */
@@ -74,4 +75,5 @@ namespace evar
 
 /** Register the step observer class @p Class under @p name (bottom of its .cc). */
 #define EVAR_REGISTER_STEP_OBSERVER(Class, name, description) \
-  EVAR_REGISTER_PLUGIN(::evar::StepObserverList, ::evar::StepObserver, Class, name, description)
+  EVAR_REGISTER_PLUGIN(                                       \
+    ::evar::StepObserverList, ::evar::StepObserver, Class, name, description)

@@ -18,18 +18,21 @@ namespace evar
     double       xi                = 0.;
     unsigned int newton_iterations = 0;
     /** |R| of the last Newton iteration (N). */
-    double       residual  = 0.;
+    double residual = 0.;
     /** Wall time since the start of the run (s). */
-    double       wall_time = 0.;
-    /** A step at the same pseudo-time as the one before (loads held, e.g. MULF hold). */
+    double wall_time = 0.;
+    /** A step at the same pseudo-time as the one before (loads held, e.g. MULF
+     * hold). */
     bool hold = false;
     /** Cutbacks before this step converged. */
-    unsigned int cutbacks         = 0;
+    unsigned int cutbacks = 0;
     /** max |u| over all nodes after the step (before a MULF fold), mm. */
-    double       max_displacement = 0.;
-    /** The force level f_e of the converged state (SolidSystem::internal_force_norm(), N). */
+    double max_displacement = 0.;
+    /** The force level f_e of the converged state
+     * (SolidSystem::internal_force_norm(), N). */
     double force_level = 0.;
-    /** |f_s| (N) and work (N mm) of the automatic stabilisation at convergence (0: off). */
+    /** |f_s| (N) and work (N mm) of the automatic stabilisation at convergence
+     * (0: off). */
     double stabilisation_force = 0.;
     double stabilisation_work  = 0.;
     /** Prescribed dofs of the step per body (material id), over all ranks. */

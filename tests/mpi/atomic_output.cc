@@ -9,10 +9,9 @@
 //    has as many fields as its header.
 #include <deal.II/base/mpi.h>
 
+#include <gtest/gtest.h>
 #include <modules/core/atomic_file.h>
 #include <modules/solver/simulation.h>
-
-#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
@@ -43,7 +42,9 @@ namespace
   block_case(const std::string &out)
   {
     return "set Bodies = block\nset Loads = top\nset Stages = press\nset Step observers = history, solution\n"
-           "set Output interval = 1\nset Verbose = false\nset Output directory = " + out + "\n"
+           "set Output interval = 1\nset Verbose = false\nset Output directory = " +
+           out +
+           "\n"
            "subsection Mesh\n set Type = block\n set Block size = 2, 2, 2\n set Block cells = 2, 2, 4\nend\n"
            "subsection Body block\n subsection neo-Hooke\n  set c = 0.5\n  set beta = 1\n end\nend\n"
            "subsection Load top\n set Boundary ids = 5\n set Value = 0\n set Unit = MPa\nend\n"
@@ -69,7 +70,8 @@ TEST(AtomicOutput, AtomicFileIsWholeOrOld)
     out.commit();
   }
   EXPECT_EQ(read(f), "a,b\n1,2\n3,4\n");
-  AtomicFile(f, AtomicFile::append) << "5," << 6 << '\n'; // committed by the destructor
+  AtomicFile(f, AtomicFile::append)
+    << "5," << 6 << '\n'; // committed by the destructor
   EXPECT_EQ(read(f), "a,b\n1,2\n3,4\n5,6\n");
   {
     AtomicFile out(f);
@@ -84,7 +86,9 @@ TEST(AtomicOutput, AtomicFileIsWholeOrOld)
     }
   catch (const std::exception &e)
     {
-      EXPECT_NE(std::string(e.what()).find("no_such_directory/t.csv.tmp"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("no_such_directory/t.csv.tmp"),
+                std::string::npos)
+        << e.what();
     }
   for (const auto &e : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(e.path().extension(), ".csv") << e.path();
@@ -93,7 +97,8 @@ TEST(AtomicOutput, AtomicFileIsWholeOrOld)
 TEST(AtomicOutput, RunLeavesOnlyWholeFiles)
 {
   const std::string out =
-    "atomic_output_run." + std::to_string(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD));
+    "atomic_output_run." +
+    std::to_string(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD));
   if (root())
     std::filesystem::remove_all(out);
   MPI_Barrier(MPI_COMM_WORLD);
@@ -114,7 +119,9 @@ TEST(AtomicOutput, RunLeavesOnlyWholeFiles)
   const std::string pvd = read(out + "/solution.pvd");
   const std::regex  file_attribute("file=\"([^\"]+)\"");
   unsigned int      n_pvtu = 0;
-  for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), file_attribute); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), file_attribute);
+       it != std::sregex_iterator();
+       ++it)
     {
       const std::string pvtu = (*it)[1];
       ASSERT_TRUE(std::filesystem::exists(out + "/" + pvtu)) << pvtu;
@@ -122,11 +129,14 @@ TEST(AtomicOutput, RunLeavesOnlyWholeFiles)
       const std::string record = read(out + "/" + pvtu);
       const std::regex  source("Source=\"([^\"]+)\"");
       unsigned int      n_pieces = 0;
-      for (auto p = std::sregex_iterator(record.begin(), record.end(), source); p != std::sregex_iterator(); ++p)
+      for (auto p = std::sregex_iterator(record.begin(), record.end(), source);
+           p != std::sregex_iterator();
+           ++p)
         {
           const std::string piece = out + "/" + std::string((*p)[1]);
           ASSERT_TRUE(std::filesystem::exists(piece)) << piece;
-          EXPECT_NE(read(piece).find("</VTKFile>"), std::string::npos) << piece << " is not whole";
+          EXPECT_NE(read(piece).find("</VTKFile>"), std::string::npos)
+            << piece << " is not whole";
           ++n_pieces;
         }
       EXPECT_GE(n_pieces, 1u) << pvtu;
@@ -136,8 +146,8 @@ TEST(AtomicOutput, RunLeavesOnlyWholeFiles)
   std::ifstream in(out + "/history.csv");
   std::string   line;
   std::getline(in, line);
-  const auto    fields = std::count(line.begin(), line.end(), ',');
-  unsigned int  rows   = 0;
+  const auto   fields = std::count(line.begin(), line.end(), ',');
+  unsigned int rows   = 0;
   while (std::getline(in, line))
     {
       EXPECT_EQ(std::count(line.begin(), line.end(), ','), fields) << line;

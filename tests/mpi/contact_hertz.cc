@@ -20,13 +20,13 @@
 
 #include <gtest/gtest.h>
 
-#include "../contact_test_tools.h"
-#include "../test_utilities.h"
-
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+
+#include "../contact_test_tools.h"
+#include "../test_utilities.h"
 
 using namespace dealii;
 using namespace evar;
@@ -45,11 +45,13 @@ namespace
     return Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   }
 
-  constexpr double R        = 10.;   // indenter radius (mm)
-  constexpr double a_design = 0.04;  // half-width the mesh is designed for (mm); strains ~ a / 2R = 2e-3
+  constexpr double R = 10.; // indenter radius (mm)
+  constexpr double a_design =
+    0.04; // half-width the mesh is designed for (mm); strains ~ a / 2R = 2e-3
   constexpr double thickness = a_design / 8.;
-  constexpr double depth    = 20. * a_design; // block width and depth: 20 a
-  constexpr double approach = 2.6e-4; // prescribed indenter displacement (mm), gives a ~ a_design
+  constexpr double depth     = 20. * a_design; // block width and depth: 20 a
+  constexpr double approach =
+    2.6e-4; // prescribed indenter displacement (mm), gives a ~ a_design
 
   // Neo-Hooke (materials/compressible_neo_hooke.cc): small-strain shear
   // modulus 2c, Poisson ratio beta / (1 + 2 beta), so E = 4 c (1 + nu).
@@ -65,7 +67,8 @@ namespace
     return 4. * c * (1. + poisson());
   }
 
-  /** Node coordinates 0, h, 2h, ... up to 'fine', then growing by q per cell to >= length. */
+  /** Node coordinates 0, h, 2h, ... up to 'fine', then growing by q per cell to
+   * >= length. */
   std::vector<double>
   graded(const double h, const double fine, const double length, const double q)
   {
@@ -98,7 +101,7 @@ namespace
     // Indenter cap: the quarter cylinder's part x in [0, 3 a]; it is 1000 x
     // stiffer, so only the shape of its surface near the contact matters.
     m.phi_max = 3. * a_design / R;
-    m.n_phi   = static_cast<unsigned int>(std::ceil(m.phi_max * R / (0.7 * m.h)));
+    m.n_phi = static_cast<unsigned int>(std::ceil(m.phi_max * R / (0.7 * m.h)));
     return m;
   }
 
@@ -114,26 +117,30 @@ namespace
     const unsigned int nb = m.block_x.size() - 1;
     const double       W  = m.block_x.back();
     const double       hi = a_design; // indenter radial thickness
-    test_tools::make_blocks(tria,
-                            {{Point<3>(0, 0, -1), Point<3>(1, thickness, 0), {nb, 1, nb}, 1},
-                             {Point<3>(0, 0, 0), Point<3>(1, thickness, 1), {m.n_phi, 1, 2}, 2}},
-                            [&](const Point<3> &X, unsigned int b) {
-                              if (b == 0)
-                                return Point<3>(m.block_x[std::lround(X[0] * nb)], X[1],
-                                                -m.block_x[std::lround(-X[2] * nb)]);
-                              const double phi = m.phi_max * X[0], r = R - hi * X[2];
-                              return Point<3>(r * std::sin(phi), X[1], R - r * std::cos(phi));
-                            });
-    test_tools::set_boundary_ids(tria, [&](const Point<3> &c, types::material_id mat) -> types::boundary_id {
-      if (std::abs(c[1]) < 1e-12 || std::abs(c[1] - thickness) < 1e-12)
-        return 6;
-      if (std::abs(c[0]) < 1e-12)
-        return 5;
-      if (mat == 1)
-        return std::abs(c[2]) < 1e-12 ? 1 : std::abs(c[2] + W) < 1e-9 ? 3 : 0;
-      const double d = std::sqrt(c[0] * c[0] + (c[2] - R) * (c[2] - R));
-      return d > R - 0.25 * hi ? 2 : d < R - 0.75 * hi ? 4 : 0;
-    });
+    test_tools::make_blocks(
+      tria,
+      {{Point<3>(0, 0, -1), Point<3>(1, thickness, 0), {nb, 1, nb}, 1},
+       {Point<3>(0, 0, 0), Point<3>(1, thickness, 1), {m.n_phi, 1, 2}, 2}},
+      [&](const Point<3> &X, unsigned int b) {
+        if (b == 0)
+          return Point<3>(m.block_x[std::lround(X[0] * nb)],
+                          X[1],
+                          -m.block_x[std::lround(-X[2] * nb)]);
+        const double phi = m.phi_max * X[0], r = R - hi * X[2];
+        return Point<3>(r * std::sin(phi), X[1], R - r * std::cos(phi));
+      });
+    test_tools::set_boundary_ids(
+      tria,
+      [&](const Point<3> &c, types::material_id mat) -> types::boundary_id {
+        if (std::abs(c[1]) < 1e-12 || std::abs(c[1] - thickness) < 1e-12)
+          return 6;
+        if (std::abs(c[0]) < 1e-12)
+          return 5;
+        if (mat == 1)
+          return std::abs(c[2]) < 1e-12 ? 1 : std::abs(c[2] + W) < 1e-9 ? 3 : 0;
+        const double d = std::sqrt(c[0] * c[0] + (c[2] - R) * (c[2] - R));
+        return d > R - 0.25 * hi ? 2 : d < R - 0.75 * hi ? 4 : 0;
+      });
   }
 
   std::string
@@ -143,15 +150,21 @@ namespace
            "set Couplings = contact\nset Output interval = 0\nset Verbose = false\n"
            "set Output directory = contact_hertz_out\n"
            "subsection Body block\n set Material id = 1\n subsection neo-Hooke\n  set c = " +
-           std::to_string(c_block) + "\n  set beta = " + std::to_string(beta) + "\n end\nend\n" +
+           std::to_string(c_block) + "\n  set beta = " + std::to_string(beta) +
+           "\n end\nend\n" +
            "subsection Body indenter\n set Material id = 2\n subsection neo-Hooke\n  set c = " +
-           std::to_string(c_indenter) + "\n  set beta = " + std::to_string(beta) + "\n end\nend\n" +
+           std::to_string(c_indenter) +
+           "\n  set beta = " + std::to_string(beta) + "\n end\nend\n" +
            "subsection Coupling contact\n set Type = mortar contact\n set Slave surface = 2\n"
            " set Master surface = 1\nend\n"
            "subsection Dirichlet boundary conditions\n set Fixed components = 3: xyz, 5: x, 6: y\n"
            " set Prescribed boundary ids = 4\n set Prescribed components = z\n"
-           " set Prescribed displacement = 0; 0; -" + std::to_string(approach) + "*t\nend\n"
-           "subsection Linear solver\n set Type = " + solver + "\nend\n"
+           " set Prescribed displacement = 0; 0; -" +
+           std::to_string(approach) +
+           "*t\nend\n"
+           "subsection Linear solver\n set Type = " +
+           solver +
+           "\nend\n"
            "subsection Nonlinear solver\n set Relative residual tolerance = 1e-11\n"
            " set Relative increment tolerance = 1e-11\n set Absolute residual tolerance = 1e-16\n"
            " set Maximum iterations = 40\nend\n"
@@ -178,7 +191,7 @@ namespace
   Result
   measure(Simulation &sim, const Mesh &m)
   {
-    const auto &        c = test_tools::coupling(sim, "contact");
+    const auto         &c = test_tools::coupling(sim, "contact");
     std::vector<double> mine;
     for (const auto &p : c.points())
       if (p.pressure > 0.)
@@ -199,13 +212,14 @@ namespace
       else
         u.back().second = std::max(u.back().second, e.second);
     // Slave node positions (current) on the indenter surface.
-    SolidSystem<3> &    s = sim.system();
+    SolidSystem<3>     &s = sim.system();
     std::vector<double> nodes_x;
     for (const auto &n : s.nodes)
       if (n.owned && n.body == 2)
         {
           const Point<3> &X = n.mesh_position;
-          if (std::abs(std::sqrt(X[0] * X[0] + (X[2] - R) * (X[2] - R)) - R) < 1e-9)
+          if (std::abs(std::sqrt(X[0] * X[0] + (X[2] - R) * (X[2] - R)) - R) <
+              1e-9)
             nodes_x.push_back(s.current_position(n)[0]);
         }
     std::vector<double> all_x;
@@ -219,7 +233,8 @@ namespace
     r.p0               = 0.;
     for (const auto &e : u)
       r.p0 = std::max(r.p0, e.second);
-    AssertThrow(u.size() >= 2, ExcMessage("Hertz: fewer than two active positions"));
+    AssertThrow(u.size() >= 2,
+                ExcMessage("Hertz: fewer than two active positions"));
     const auto &last = u[u.size() - 1], &before = u[u.size() - 2];
     r.a_lo = last.first;
     r.a_hi = last.first;
@@ -229,23 +244,28 @@ namespace
           r.a_hi = x;
           break;
         }
-    const double p2l = last.second * last.second, p2b = before.second * before.second;
-    double       a   = p2b > p2l ? last.first + p2l * (last.first - before.first) / (p2b - p2l) : r.a_hi;
+    const double p2l = last.second * last.second,
+                 p2b = before.second * before.second;
+    double a         = p2b > p2l ?
+                         last.first + p2l * (last.first - before.first) / (p2b - p2l) :
+                         r.a_hi;
     r.a              = std::min(std::max(a, r.a_lo), r.a_hi);
 
-    const double nu = poisson();
-    const double E_star =
-      1. / ((1. - nu * nu) / youngs(c_block) + (1. - nu * nu) / youngs(c_indenter));
-    r.a_hertz  = std::sqrt(4. * r.force_per_length * R / (numbers::PI * E_star));
+    const double nu     = poisson();
+    const double E_star = 1. / ((1. - nu * nu) / youngs(c_block) +
+                                (1. - nu * nu) / youngs(c_indenter));
+    r.a_hertz = std::sqrt(4. * r.force_per_length * R / (numbers::PI * E_star));
     r.p0_hertz = 2. * r.force_per_length / (numbers::PI * r.a_hertz);
     return r;
   }
 
   Result
-  run_level(const unsigned int level, const MPI_Comm comm, std::unique_ptr<Simulation> *keep = nullptr)
+  run_level(const unsigned int           level,
+            const MPI_Comm               comm,
+            std::unique_ptr<Simulation> *keep = nullptr)
   {
-    const Mesh m   = mesh_for(level);
-    auto       sim = std::make_unique<Simulation>(comm, case_text("direct"), true);
+    const Mesh m = mesh_for(level);
+    auto sim = std::make_unique<Simulation>(comm, case_text("direct"), true);
     sim->mesh_builder = [m](Triangulation<3> &t) { build(t, m); };
     sim->run();
     Result r = comm == MPI_COMM_WORLD ? measure(*sim, m) : Result{};
@@ -262,25 +282,34 @@ namespace
 TEST(ContactHertz, RefinementStudyConvergesToHertz)
 {
   std::vector<Result> results;
-  for (unsigned int level = EVAR_HERTZ_FIRST_LEVEL; level < EVAR_HERTZ_FIRST_LEVEL + 3; ++level)
+  for (unsigned int level = EVAR_HERTZ_FIRST_LEVEL;
+       level < EVAR_HERTZ_FIRST_LEVEL + 3;
+       ++level)
     results.push_back(run_level(level, MPI_COMM_WORLD));
   if (root())
     {
       const double nu = poisson();
-      std::cout << "Hertz line contact, R = " << R << " mm, block E = " << youngs(c_block)
-                << " MPa, indenter E = " << youngs(c_indenter) << " MPa, nu = " << nu << '\n'
-                << std::setw(10) << "h (mm)" << std::setw(11) << "P' (N/mm)" << std::setw(11) << "a (mm)"
-                << std::setw(22) << "[x_k, x_k+1]" << std::setw(11) << "a_Hertz" << std::setw(9)
-                << "err a" << std::setw(11) << "p0 (MPa)" << std::setw(11) << "p0_Hertz" << std::setw(9)
-                << "err p0" << std::setw(8) << "dofs" << std::setw(8) << "Newton" << std::setw(9) << "wall s"
-                << '\n';
+      std::cout << "Hertz line contact, R = " << R
+                << " mm, block E = " << youngs(c_block)
+                << " MPa, indenter E = " << youngs(c_indenter)
+                << " MPa, nu = " << nu << '\n'
+                << std::setw(10) << "h (mm)" << std::setw(11) << "P' (N/mm)"
+                << std::setw(11) << "a (mm)" << std::setw(22) << "[x_k, x_k+1]"
+                << std::setw(11) << "a_Hertz" << std::setw(9) << "err a"
+                << std::setw(11) << "p0 (MPa)" << std::setw(11) << "p0_Hertz"
+                << std::setw(9) << "err p0" << std::setw(8) << "dofs"
+                << std::setw(8) << "Newton" << std::setw(9) << "wall s" << '\n';
       for (const auto &r : results)
-        std::cout << std::setprecision(5) << std::setw(10) << r.h << std::setw(11) << r.force_per_length
-                  << std::setw(11) << r.a << std::setw(11) << r.a_lo << std::setw(11) << r.a_hi
-                  << std::setw(11) << r.a_hertz << std::setw(9) << std::setprecision(3)
-                  << r.a / r.a_hertz - 1. << std::setw(11) << std::setprecision(5) << r.p0 << std::setw(11)
-                  << r.p0_hertz << std::setw(9) << std::setprecision(3) << r.p0 / r.p0_hertz - 1. << std::setw(8)
-                  << r.dofs << std::setw(8) << r.newton << std::setw(9) << r.wall << '\n';
+        std::cout << std::setprecision(5) << std::setw(10) << r.h
+                  << std::setw(11) << r.force_per_length << std::setw(11) << r.a
+                  << std::setw(11) << r.a_lo << std::setw(11) << r.a_hi
+                  << std::setw(11) << r.a_hertz << std::setw(9)
+                  << std::setprecision(3) << r.a / r.a_hertz - 1.
+                  << std::setw(11) << std::setprecision(5) << r.p0
+                  << std::setw(11) << r.p0_hertz << std::setw(9)
+                  << std::setprecision(3) << r.p0 / r.p0_hertz - 1.
+                  << std::setw(8) << r.dofs << std::setw(8) << r.newton
+                  << std::setw(9) << r.wall << '\n';
     }
   // The load is small: a / 2R = 2e-3 strains, geometric nonlinearity far
   // below the 5 % acceptance; the designed half-width is reached.
@@ -297,7 +326,9 @@ TEST(ContactHertz, SameResultOnOneAndTwoRanks)
   std::unique_ptr<Simulation> parallel, serial;
   run_level(0, MPI_COMM_WORLD, &parallel);
   run_level(0, MPI_COMM_SELF, &serial);
-  const double diff = test_tools::relative_difference(parallel->system(), serial->system(), MPI_COMM_WORLD);
+  const double diff = test_tools::relative_difference(parallel->system(),
+                                                      serial->system(),
+                                                      MPI_COMM_WORLD);
   if (root())
     std::cout << "ranks " << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
               << ": max |u_N - u_1| / max |u_1| = " << diff << '\n';

@@ -15,12 +15,12 @@
 
 #include <gtest/gtest.h>
 
-#include "../contact_test_tools.h"
-#include "../test_utilities.h"
-
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+
+#include "../contact_test_tools.h"
+#include "../test_utilities.h"
 
 using namespace dealii;
 using namespace evar;
@@ -33,11 +33,13 @@ namespace
     return Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   }
 
-  constexpr double deg      = numbers::PI / 180.;
-  constexpr double radius   = 10.;
-  constexpr double press    = 0.03;      // radial displacement of the block top (mm)
-  constexpr double turn     = 24. * deg; // rotation while sliding (rad): 6 master elements
-  constexpr unsigned int n_slide_steps = 48; // an eighth of a master element per step
+  constexpr double deg    = numbers::PI / 180.;
+  constexpr double radius = 10.;
+  constexpr double press  = 0.03; // radial displacement of the block top (mm)
+  constexpr double turn =
+    24. * deg; // rotation while sliding (rad): 6 master elements
+  constexpr unsigned int n_slide_steps =
+    48; // an eighth of a master element per step
 
   // Master (body 1): r in [8, 10], theta in [-40, 40] deg from +z towards
   // +x, 20 x 1 x 3 cells, y in [0, 1]. Block (body 2): r in [10, 11], theta
@@ -48,22 +50,25 @@ namespace
   void
   cylinder_and_block(Triangulation<3> &tria)
   {
-    test_tools::make_blocks(tria,
-                            {{Point<3>(0, 0, 0), Point<3>(1, 1, 1), {20, 1, 3}, 1},
-                             {Point<3>(0, 0, 0), Point<3>(1, 1, 1), {5, 1, 2}, 2}},
-                            [](const Point<3> &X, unsigned int b) {
-                              const double theta = b == 0 ? (-40. + 80. * X[0]) * deg : (-18. + 12. * X[0]) * deg;
-                              const double r     = b == 0 ? 8. + 2. * X[2] : radius + X[2];
-                              return Point<3>(r * std::sin(theta), X[1], r * std::cos(theta));
-                            });
-    test_tools::set_boundary_ids(tria, [](const Point<3> &c, types::material_id m) -> types::boundary_id {
-      const double r = std::sqrt(c[0] * c[0] + c[2] * c[2]);
-      if (std::abs(c[1]) < 1e-12 || std::abs(c[1] - 1.) < 1e-12)
-        return 5;
-      if (m == 1)
-        return r < 8.1 ? 1 : r > 9.9 ? 2 : 0;
-      return r < 10.1 ? 3 : r > 10.9 ? 4 : 0;
-    });
+    test_tools::make_blocks(
+      tria,
+      {{Point<3>(0, 0, 0), Point<3>(1, 1, 1), {20, 1, 3}, 1},
+       {Point<3>(0, 0, 0), Point<3>(1, 1, 1), {5, 1, 2}, 2}},
+      [](const Point<3> &X, unsigned int b) {
+        const double theta =
+          b == 0 ? (-40. + 80. * X[0]) * deg : (-18. + 12. * X[0]) * deg;
+        const double r = b == 0 ? 8. + 2. * X[2] : radius + X[2];
+        return Point<3>(r * std::sin(theta), X[1], r * std::cos(theta));
+      });
+    test_tools::set_boundary_ids(
+      tria, [](const Point<3> &c, types::material_id m) -> types::boundary_id {
+        const double r = std::sqrt(c[0] * c[0] + c[2] * c[2]);
+        if (std::abs(c[1]) < 1e-12 || std::abs(c[1] - 1.) < 1e-12)
+          return 5;
+        if (m == 1)
+          return r < 8.1 ? 1 : r > 9.9 ? 2 : 0;
+        return r < 10.1 ? 3 : r > 10.9 ? 4 : 0;
+      });
   }
 
   // Stage press (t in [0, 1], 2 steps): the block top moves radially in by
@@ -83,18 +88,24 @@ namespace
            "subsection Body block\n set Material id = 2\n subsection neo-Hooke\n  set c = 0.5\n"
            "  set beta = 2\n end\nend\n"
            "subsection Coupling contact\n set Type = mortar contact\n set Slave surface = 3\n"
-           " set Master surface = 2\n set Friction coefficient = " + std::to_string(friction) + "\nend\n"
+           " set Master surface = 2\n set Friction coefficient = " +
+           std::to_string(friction) +
+           "\nend\n"
            "subsection Dirichlet boundary conditions\n set Fixed components = 1: xyz, 5: y\n"
            " set Prescribed boundary ids = 4\n set Prescribed components = xz\n"
-           " set Prescribed displacement = " + s + "*(x*cos(" + phi + ") + z*sin(" + phi + ")) - x; 0; " + s +
-           "*(z*cos(" + phi + ") - x*sin(" + phi + ")) - z\nend\n"
-           "subsection Linear solver\n set Type = " + solver + "\nend\n"
+           " set Prescribed displacement = " +
+           s + "*(x*cos(" + phi + ") + z*sin(" + phi + ")) - x; 0; " + s +
+           "*(z*cos(" + phi + ") - x*sin(" + phi +
+           ")) - z\nend\n"
+           "subsection Linear solver\n set Type = " +
+           solver +
+           "\nend\n"
            "subsection Nonlinear solver\n set Relative residual tolerance = 1e-12\n"
            " set Relative increment tolerance = 1e-12\n set Absolute residual tolerance = 1e-14\n"
            " set Maximum iterations = 30\nend\n"
            "subsection Stage press\n set End time = 1\n set Number of steps = 2\nend\n"
-           "subsection Stage slide\n set End time = 2\n set Number of steps = " + std::to_string(n_slide_steps) +
-           "\nend\n";
+           "subsection Stage slide\n set End time = 2\n set Number of steps = " +
+           std::to_string(n_slide_steps) + "\nend\n";
   }
 
   void
@@ -103,7 +114,8 @@ namespace
     std::cout << "  t = " << std::setw(8) << r.time << ": |R| =";
     for (const double v : r.residual_history)
       std::cout << ' ' << std::setprecision(3) << v;
-    std::cout << std::setprecision(6) << "  order " << test_tools::best_newton_order(r.residual_history) << '\n';
+    std::cout << std::setprecision(6) << "  order "
+              << test_tools::best_newton_order(r.residual_history) << '\n';
   }
 } // namespace
 
@@ -116,7 +128,8 @@ namespace
     sim.mesh_builder = cylinder_and_block;
     std::vector<double> force, time;
     sim.step_callbacks.push_back([&](const StepRecord &r) {
-      force.push_back(test_tools::coupling(sim, "contact").normal_force({}, MPI_COMM_WORLD));
+      force.push_back(
+        test_tools::coupling(sim, "contact").normal_force({}, MPI_COMM_WORLD));
       time.push_back(r.time);
     });
     sim.run();
@@ -130,24 +143,34 @@ namespace
     if (root())
       {
         const double arc = 80. * deg * radius / 20.;
-        std::cout << "large sliding, mu = " << friction << ": master element " << arc << " mm, slide "
-                  << turn * radius / arc << " master elements, " << cutbacks << " cutbacks\n"
-                  << std::setw(8) << "t" << std::setw(12) << "arc (mm)" << std::setw(12) << "N (N)"
-                  << std::setw(14) << "dN/N" << std::setw(8) << "Newton" << std::setw(9) << "cutback" << '\n';
+        std::cout << "large sliding, mu = " << friction << ": master element "
+                  << arc << " mm, slide " << turn * radius / arc
+                  << " master elements, " << cutbacks << " cutbacks\n"
+                  << std::setw(8) << "t" << std::setw(12) << "arc (mm)"
+                  << std::setw(12) << "N (N)" << std::setw(14) << "dN/N"
+                  << std::setw(8) << "Newton" << std::setw(9) << "cutback"
+                  << '\n';
         for (unsigned int k = 0; k < h.size(); ++k)
-          std::cout << std::setw(8) << time[k] << std::setw(12) << std::max(time[k] - 1., 0.) * turn * radius
+          std::cout << std::setw(8) << time[k] << std::setw(12)
+                    << std::max(time[k] - 1., 0.) * turn * radius
                     << std::setw(12) << force[k] << std::setw(14)
-                    << (k > 0 ? force[k] / force[k - 1] - 1. : 0.) << std::setw(8) << h[k].newton_iterations
-                    << std::setw(9) << h[k].cutbacks << '\n';
+                    << (k > 0 ? force[k] / force[k - 1] - 1. : 0.)
+                    << std::setw(8) << h[k].newton_iterations << std::setw(9)
+                    << h[k].cutbacks << '\n';
       }
     // Every step converges at its planned size: with the exact tangent Newton
-    // needs no cutback on a conforming contact whose active set does not change.
+    // needs no cutback on a conforming contact whose active set does not
+    // change.
     EXPECT_EQ(cutbacks, 0u);
     // Newton residuals of the press and of slide steps at the start, in the
     // middle and at the end.
-    const std::vector<unsigned int> shown = {1, 2, 3, static_cast<unsigned int>(h.size() / 2),
-                                             static_cast<unsigned int>(h.size() / 2 + 1),
-                                             static_cast<unsigned int>(h.size() - 1)};
+    const std::vector<unsigned int> shown = {
+      1,
+      2,
+      3,
+      static_cast<unsigned int>(h.size() / 2),
+      static_cast<unsigned int>(h.size() / 2 + 1),
+      static_cast<unsigned int>(h.size() - 1)};
     if (root())
       std::cout << "Newton residual sequences:\n";
     for (const unsigned int k : shown)
@@ -162,26 +185,28 @@ namespace
         // the last fall lands on round-off. A linear (inexact) tangent gives
         // about 1. A relative tangent error of ~5e-6 (a linear term of that
         // rate) would look the same and is not excluded by this test.
-        EXPECT_GT(test_tools::best_newton_order(h[k].residual_history), 1.45) << "t = " << h[k].time;
+        EXPECT_GT(test_tools::best_newton_order(h[k].residual_history), 1.45)
+          << "t = " << h[k].time;
       }
     // Smooth normal force. Physically constant; the faceted surfaces (master
     // chord sag R (1 - cos 2 deg) = 6e-3 mm against the 0.03 mm press) make it
     // ripple with the master element period. A step changes the sliding
-    // position by an eighth of a master element; a slave face losing or gaining a
-    // master face at an element boundary would change the force by about a
+    // position by an eighth of a master element; a slave face losing or gaining
+    // a master face at an element boundary would change the force by about a
     // fifth (5 slave faces carry it): 2 % per step separates the two.
     // From the second slide step on: the first one turns the press state
     // (with friction: sticking) into sliding, a physical change.
     double lo = force[2], hi = force[2];
     for (unsigned int k = 3; k < force.size(); ++k)
       {
-        EXPECT_LT(std::abs(force[k] / force[k - 1] - 1.), 2e-2) << "t = " << time[k];
+        EXPECT_LT(std::abs(force[k] / force[k - 1] - 1.), 2e-2)
+          << "t = " << time[k];
         lo = std::min(lo, force[k]);
         hi = std::max(hi, force[k]);
       }
     if (root())
-      std::cout << "normal force while sliding: min " << lo << " N, max " << hi << " N, (max - min) / max = "
-                << (hi - lo) / hi << '\n';
+      std::cout << "normal force while sliding: min " << lo << " N, max " << hi
+                << " N, (max - min) / max = " << (hi - lo) / hi << '\n';
     EXPECT_GT(lo, 0.);
     // Over the whole slide (press end to slide end): max and min within 5 %.
     EXPECT_LT((hi - lo) / hi, 5e-2);
@@ -209,7 +234,9 @@ TEST(ContactLargeSliding, SameResultOnOneAndTwoRanks)
   Simulation serial(MPI_COMM_SELF, case_text("direct", 0.), true);
   serial.mesh_builder = cylinder_and_block;
   serial.run();
-  const double diff = test_tools::relative_difference(parallel.system(), serial.system(), MPI_COMM_WORLD);
+  const double diff = test_tools::relative_difference(parallel.system(),
+                                                      serial.system(),
+                                                      MPI_COMM_WORLD);
   if (root())
     std::cout << "ranks " << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
               << ": max |u_N - u_1| / max |u_1| = " << diff << '\n';

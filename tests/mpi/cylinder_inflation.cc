@@ -4,16 +4,15 @@
 // here by shooting with RK4; Newton's quadratic rate; 1 vs N ranks.
 #include <deal.II/base/mpi.h>
 
-#include <modules/solver/simulation.h>
-
 #include <gtest/gtest.h>
-
-#include "../test_utilities.h"
+#include <modules/solver/simulation.h>
 
 #include <array>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+
+#include "../test_utilities.h"
 
 using namespace dealii;
 using namespace evar;
@@ -25,14 +24,28 @@ namespace
   // First Piola stresses of (E15) in principal stretches (lambda_z = 1).
   struct Radial
   {
-    static double Jm(double lr, double lt) { return std::pow(lr * lt, -2. * beta); }
-    static double Pr(double lr, double lt) { return 2. * c * (lr - Jm(lr, lt) / lr); }
-    static double Pt(double lr, double lt) { return 2. * c * (lt - Jm(lr, lt) / lt); }
-    static double dPr_dlr(double lr, double lt)
+    static double
+    Jm(double lr, double lt)
+    {
+      return std::pow(lr * lt, -2. * beta);
+    }
+    static double
+    Pr(double lr, double lt)
+    {
+      return 2. * c * (lr - Jm(lr, lt) / lr);
+    }
+    static double
+    Pt(double lr, double lt)
+    {
+      return 2. * c * (lt - Jm(lr, lt) / lt);
+    }
+    static double
+    dPr_dlr(double lr, double lt)
     {
       return 2. * c * (1. + (1. + 2. * beta) * Jm(lr, lt) / (lr * lr));
     }
-    static double dPr_dlt(double lr, double lt)
+    static double
+    dPr_dlt(double lr, double lt)
     {
       return 4. * c * beta * Jm(lr, lt) / (lr * lt);
     }
@@ -66,16 +79,17 @@ namespace
       {
         const double R  = A + i * h;
         auto         k1 = rhs(R, y);
-        auto         k2 = rhs(R + h / 2, {y[0] + h / 2 * k1[0], y[1] + h / 2 * k1[1]});
-        auto         k3 = rhs(R + h / 2, {y[0] + h / 2 * k2[0], y[1] + h / 2 * k2[1]});
-        auto         k4 = rhs(R + h, {y[0] + h * k3[0], y[1] + h * k3[1]});
+        auto k2 = rhs(R + h / 2, {y[0] + h / 2 * k1[0], y[1] + h / 2 * k1[1]});
+        auto k3 = rhs(R + h / 2, {y[0] + h / 2 * k2[0], y[1] + h / 2 * k2[1]});
+        auto k4 = rhs(R + h, {y[0] + h * k3[0], y[1] + h * k3[1]});
         for (unsigned int j = 0; j < 2; ++j)
           y[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
       }
     return Radial::Pr(y[1], y[0] / B);
   }
 
-  // Inner radius r(A) of the reference solution (secant on the shooting residual).
+  // Inner radius r(A) of the reference solution (secant on the shooting
+  // residual).
   double
   reference_inner_radius(const unsigned int n)
   {
@@ -89,19 +103,25 @@ namespace
   }
 
   std::string
-  case_text(const unsigned int nr, const unsigned int nt, const std::string &solver)
+  case_text(const unsigned int nr,
+            const unsigned int nt,
+            const std::string &solver)
   {
     return "set Bodies = tube\nset Loads = lumen\nset Stages = inflate\n"
            "set Output interval = 0\nset Verbose = false\nset Output directory = cylinder_inflation_out\n"
            "subsection Mesh\n set Type = quarter cylinder\n set Inner radius = 10\n"
-           " set Outer radius = 15\n set Length = 1\n set Radial cells = " + std::to_string(nr) +
-           "\n set Circumferential cells = " + std::to_string(nt) + "\n set Axial cells = 1\nend\n"
+           " set Outer radius = 15\n set Length = 1\n set Radial cells = " +
+           std::to_string(nr) +
+           "\n set Circumferential cells = " + std::to_string(nt) +
+           "\n set Axial cells = 1\nend\n"
            "subsection Body tube\n set Material law = neo-Hooke\n subsection neo-Hooke\n"
            "  set c = 0.05\n  set beta = 2.0\n end\nend\n"
            "subsection Load lumen\n set Type = follower pressure\n set Boundary ids = 0\n"
            " set Value = 0.03*t\nend\n"
            "subsection Dirichlet boundary conditions\n set Fixed components = 2: x, 3: y, 4: z, 5: z\nend\n"
-           "subsection Linear solver\n set Type = " + solver + "\nend\n"
+           "subsection Linear solver\n set Type = " +
+           solver +
+           "\nend\n"
            "subsection Nonlinear solver\n set Relative residual tolerance = 1e-12\n"
            " set Relative increment tolerance = 1e-12\n set Absolute residual tolerance = 1e-13\nend\n"
            "subsection Stage inflate\n set End time = 1\n set Number of steps = 4\nend\n";
@@ -113,33 +133,42 @@ namespace
   {
     double sum = 0., count = 0.;
     for (const auto &n : s.nodes)
-      if (n.owned && std::abs(n.mesh_position.norm_square() - n.mesh_position[2] * n.mesh_position[2] - A * A) < 1e-8)
+      if (n.owned &&
+          std::abs(n.mesh_position.norm_square() -
+                   n.mesh_position[2] * n.mesh_position[2] - A * A) < 1e-8)
         {
           const Point<3> x = s.current_position(n);
           sum += std::hypot(x[0], x[1]);
           count += 1.;
         }
-    return Utilities::MPI::sum(sum, s.mpi_communicator) / Utilities::MPI::sum(count, s.mpi_communicator);
+    return Utilities::MPI::sum(sum, s.mpi_communicator) /
+           Utilities::MPI::sum(count, s.mpi_communicator);
   }
 } // namespace
 
 TEST(CylinderInflation, ReferenceSolutionIsConverged)
 {
-  // The RK4 reference must be far more accurate than the FE error checked below.
-  const double a1 = reference_inner_radius(2000), a2 = reference_inner_radius(4000);
+  // The RK4 reference must be far more accurate than the FE error checked
+  // below.
+  const double a1 = reference_inner_radius(2000),
+               a2 = reference_inner_radius(4000);
   EXPECT_LT(std::abs(a1 - a2) / (a2 - A), 1e-10);
   EXPECT_GT(a2 / A, 1.2) << "the case must stretch the lumen by at least 20 %";
 }
 
 TEST(CylinderInflation, ConvergesToRadialSolution)
 {
-  const double r_ref = reference_inner_radius(4000);
-  const double u_ref = r_ref - A;
+  const double        r_ref = reference_inner_radius(4000);
+  const double        u_ref = r_ref - A;
   std::vector<double> errors;
-  const std::vector<std::array<unsigned int, 2>> meshes = {{{2, 4}}, {{4, 8}}, {{8, 16}}, {{16, 32}}};
+  const std::vector<std::array<unsigned int, 2>> meshes = {{{2, 4}},
+                                                           {{4, 8}},
+                                                           {{8, 16}},
+                                                           {{16, 32}}};
   const bool root = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   if (root)
-    std::cout << "cells(r x theta)  dofs  u_r(A) FE  u_r(A) ref  rel. error  rate\n";
+    std::cout
+      << "cells(r x theta)  dofs  u_r(A) FE  u_r(A) ref  rel. error  rate\n";
   std::vector<double> last_residuals;
   for (const auto &m : meshes)
     {
@@ -148,10 +177,13 @@ TEST(CylinderInflation, ConvergesToRadialSolution)
       const double u_fe = fe_inner_radius(sim.system()) - A;
       errors.push_back(std::abs(u_fe - u_ref) / u_ref);
       if (root)
-        std::cout << std::setw(4) << m[0] << " x " << std::setw(3) << m[1] << std::setw(8)
-                  << sim.system().dof_handler.n_dofs() << std::setw(12) << u_fe << std::setw(12)
-                  << u_ref << std::setw(12) << errors.back() << std::setw(8)
-                  << (errors.size() > 1 ? std::log2(errors[errors.size() - 2] / errors.back()) : 0.)
+        std::cout << std::setw(4) << m[0] << " x " << std::setw(3) << m[1]
+                  << std::setw(8) << sim.system().dof_handler.n_dofs()
+                  << std::setw(12) << u_fe << std::setw(12) << u_ref
+                  << std::setw(12) << errors.back() << std::setw(8)
+                  << (errors.size() > 1 ?
+                        std::log2(errors[errors.size() - 2] / errors.back()) :
+                        0.)
                   << '\n';
       last_residuals = sim.history().back().residual_history;
     }
@@ -167,7 +199,8 @@ TEST(CylinderInflation, ConvergesToRadialSolution)
       std::cout << "Newton residuals of the last step (finest mesh):";
       for (const double r : last_residuals)
         std::cout << ' ' << r;
-      std::cout << "\nbest observed order: " << test_tools::best_newton_order(last_residuals) << '\n';
+      std::cout << "\nbest observed order: "
+                << test_tools::best_newton_order(last_residuals) << '\n';
     }
   // Exact tangent + direct solver: quadratic (order 2; 1.8 for noise).
   EXPECT_GT(test_tools::best_newton_order(last_residuals), 1.8);
@@ -182,7 +215,9 @@ TEST(CylinderInflation, SameFieldOnOneAndManyRanks)
   parallel.run();
   Simulation serial(MPI_COMM_SELF, case_text(6, 12, "AMG-GMRES"), true);
   serial.run();
-  const double diff = test_tools::relative_difference(parallel.system(), serial.system(), MPI_COMM_WORLD);
+  const double diff = test_tools::relative_difference(parallel.system(),
+                                                      serial.system(),
+                                                      MPI_COMM_WORLD);
   if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
     std::cout << "ranks: " << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
               << "  max |u_N - u_1| / max |u_1| = " << diff << '\n';

@@ -3,11 +3,10 @@
 // largest node radius per set over all ranks). Run on 1 and 2 ranks.
 #include <deal.II/base/mpi.h>
 
+#include <gtest/gtest.h>
 #include <morphing/arc_line_curve.h>
 #include <morphing/morpher.h>
 #include <morphing/tube_mesh.h>
-
-#include <gtest/gtest.h>
 
 #include <cmath>
 

@@ -4,15 +4,14 @@
 // with the analytically known stress.
 #include <deal.II/base/mpi.h>
 
-#include <modules/solver/simulation.h>
-#include <modules/core/tensor_utilities.h>
-
 #include <gtest/gtest.h>
-
-#include "../test_utilities.h"
+#include <modules/core/tensor_utilities.h>
+#include <modules/solver/simulation.h>
 
 #include <cmath>
 #include <iostream>
+
+#include "../test_utilities.h"
 
 using namespace dealii;
 using namespace evar;
@@ -58,9 +57,10 @@ TEST(Prestress, MULFKeepsImagedGeometryAndBuildsLameHoopStress)
   const double r_imaged = sim.history().back().residual_history.front();
   const double r_load   = sim.history().front().residual_history.front();
   if (root())
-    std::cout << "max |u| after prestress + equilibrium check: " << u_max
-              << " mm; residual of the imaged geometry / residual of the first load step: "
-              << r_imaged / r_load << '\n';
+    std::cout
+      << "max |u| after prestress + equilibrium check: " << u_max
+      << " mm; residual of the imaged geometry / residual of the first load step: "
+      << r_imaged / r_load << '\n';
   EXPECT_LE(u_max, 1e-8);
   EXPECT_LT(r_imaged / r_load, 1e-9);
 
@@ -68,21 +68,22 @@ TEST(Prestress, MULFKeepsImagedGeometryAndBuildsLameHoopStress)
   const double p = 80 * 1.33322e-4, a = 11.25, b = 12.75, r_mid = 12.0;
   double       worst = 0.;
   unsigned int count = 0;
-  test_tools::for_each_point(sim.system(), [&](const SymmetricTensor<2, 3> &sigma, const Point<3> &X) {
-    const double r = std::hypot(X[0], X[1]);
-    if (std::abs(r - r_mid) > 0.2)
-      return; // mid-wall points only
-    const Tensor<1, 3> e_t({-X[1] / r, X[0] / r, 0.});
-    const double       hoop = e_t * (sigma * e_t);
-    const double       lame = p * a * a / (b * b - a * a) * (1. + b * b / (r * r));
-    worst                   = std::max(worst, std::abs(hoop - lame) / lame);
-    ++count;
-  });
+  test_tools::for_each_point(
+    sim.system(), [&](const SymmetricTensor<2, 3> &sigma, const Point<3> &X) {
+      const double r = std::hypot(X[0], X[1]);
+      if (std::abs(r - r_mid) > 0.2)
+        return; // mid-wall points only
+      const Tensor<1, 3> e_t({-X[1] / r, X[0] / r, 0.});
+      const double       hoop = e_t * (sigma * e_t);
+      const double lame = p * a * a / (b * b - a * a) * (1. + b * b / (r * r));
+      worst             = std::max(worst, std::abs(hoop - lame) / lame);
+      ++count;
+    });
   worst = Utilities::MPI::max(worst, MPI_COMM_WORLD);
   count = Utilities::MPI::sum(count, MPI_COMM_WORLD);
   if (root())
-    std::cout << "mid-wall hoop stress vs Lame: worst relative difference " << worst << " over "
-              << count << " points\n";
+    std::cout << "mid-wall hoop stress vs Lame: worst relative difference "
+              << worst << " over " << count << " points\n";
   ASSERT_GT(count, 0u);
   // 2 % (issue). Measured: 1.0 % with 8 cells through the wall, 2.0 % with 4
   // (Q1 stresses converge at first order); the Lame distribution itself is the
@@ -115,7 +116,8 @@ TEST(Prestress, MULFWithTissueSpringsConverges)
   sim.run_stage(1);
   const double u_max = sim.system().max_displacement();
   if (root())
-    std::cout << "block on tissue springs: MULF steps " << sim.history().size() - 1
+    std::cout << "block on tissue springs: MULF steps "
+              << sim.history().size() - 1
               << ", max |u| after the equilibrium check " << u_max << " mm\n";
   EXPECT_LE(u_max, 1e-8);
 }
@@ -145,15 +147,22 @@ TEST(ReferenceChange, FreeBodyEndsStressFree)
   sim.setup();
   // Grow the stress-free configuration uniformly; the current one stays
   // until equilibrium lets the body follow its new reference.
-  sim.system().change_reference_configuration(0, [](const Point<3> &X) { return Point<3>(growth * X); });
+  sim.system().change_reference_configuration(0, [](const Point<3> &X) {
+    return Point<3>(growth * X);
+  });
   EXPECT_GT(sim.system().max_displacement(), 0.1); // the change moved u, not x
   sim.run();
   double vm = 0.;
-  test_tools::for_each_point(sim.system(), [&](const SymmetricTensor<2, 3> &s, const Point<3> &) { vm = std::max(vm, von_mises(s)); });
-  vm = Utilities::MPI::max(vm, MPI_COMM_WORLD);
+  test_tools::for_each_point(sim.system(),
+                             [&](const SymmetricTensor<2, 3> &s,
+                                 const Point<3> &) {
+                               vm = std::max(vm, von_mises(s));
+                             });
+  vm                 = Utilities::MPI::max(vm, MPI_COMM_WORLD);
   const double u_max = sim.system().max_displacement();
   if (root())
-    std::cout << "free body after reference change: max von Mises " << vm << " MPa, max |u| " << u_max << " mm\n";
+    std::cout << "free body after reference change: max von Mises " << vm
+              << " MPa, max |u| " << u_max << " mm\n";
   // Stress-free up to the Newton tolerance, relative to c = 0.5 MPa.
   EXPECT_LT(vm, 1e-9);
   EXPECT_LT(u_max, 1e-10);
@@ -161,27 +170,34 @@ TEST(ReferenceChange, FreeBodyEndsStressFree)
 
 TEST(ReferenceChange, ConstrainedBodyGetsAnalyticStress)
 {
-  // The far faces keep their current position: u = x_old - X_new = -(g-1)/g X_new.
+  // The far faces keep their current position: u = x_old - X_new = -(g-1)/g
+  // X_new.
   Simulation sim(MPI_COMM_WORLD,
                  block(" set Prescribed boundary ids = 1, 3, 5\n"
                        " set Prescribed displacement = -x/11; -y/11; -z/11\n"),
                  true);
   sim.setup();
-  sim.system().change_reference_configuration(0, [](const Point<3> &X) { return Point<3>(growth * X); });
+  sim.system().change_reference_configuration(0, [](const Point<3> &X) {
+    return Point<3>(growth * X);
+  });
   sim.run();
   // Homogeneous F = I/g: S = 2c(I - J^{-2 beta} C^{-1}), sigma = F S F^T / J.
   const double c = 0.5, beta = 0.75, J = std::pow(growth, -3.);
-  const double S     = 2. * c * (1. - std::pow(J, -2. * beta) * growth * growth);
+  const double S = 2. * c * (1. - std::pow(J, -2. * beta) * growth * growth);
   const double sigma = S / (growth * growth) / J;
   double       worst = 0.;
-  test_tools::for_each_point(sim.system(), [&](const SymmetricTensor<2, 3> &s, const Point<3> &) {
-    for (unsigned int i = 0; i < 3; ++i)
-      for (unsigned int j = 0; j < 3; ++j)
-        worst = std::max(worst, std::abs(s[i][j] - (i == j ? sigma : 0.)) / std::abs(sigma));
-  });
+  test_tools::for_each_point(
+    sim.system(), [&](const SymmetricTensor<2, 3> &s, const Point<3> &) {
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          worst = std::max(worst,
+                           std::abs(s[i][j] - (i == j ? sigma : 0.)) /
+                             std::abs(sigma));
+    });
   worst = Utilities::MPI::max(worst, MPI_COMM_WORLD);
   if (root())
-    std::cout << "constrained body: analytic sigma = " << sigma << " MPa, worst relative difference " << worst << '\n';
+    std::cout << "constrained body: analytic sigma = " << sigma
+              << " MPa, worst relative difference " << worst << '\n';
   // The state is homogeneous and exactly representable by Q1: round-off only.
   EXPECT_LT(worst, 1e-8);
 }

@@ -15,30 +15,31 @@
 //   equilibrium') ends in the state of the run without any stabilisation.
 #include <deal.II/base/mpi.h>
 
-#include <modules/solver/simulation.h>
-
 #include <gtest/gtest.h>
-
-#include "../test_utilities.h"
+#include <modules/solver/simulation.h>
 
 #include <cmath>
 #include <iostream>
 #include <numeric>
+
+#include "../test_utilities.h"
 
 using namespace dealii;
 using namespace evar;
 
 namespace
 {
-  constexpr double c_stab = 2.; // MPa/mm
-  constexpr double size   = 2.; // mm, block edge
-  constexpr unsigned int cells = 2;
+  constexpr double       c_stab = 2.; // MPa/mm
+  constexpr double       size   = 2.; // mm, block edge
+  constexpr unsigned int cells  = 2;
 
   std::string
   block_case(const double factor, const std::string &out)
   {
     return "set Bodies = block\nset Loads = top, tissue\nset Stages = press\n"
-           "set Output interval = 0\nset Verbose = false\nset Output directory = " + out + "\n"
+           "set Output interval = 0\nset Verbose = false\nset Output directory = " +
+           out +
+           "\n"
            "subsection Mesh\n set Type = block\n set Block size = 2, 2, 2\n set Block cells = 2, 2, 2\nend\n"
            "subsection Body block\n subsection neo-Hooke\n  set c = 0.5\n  set beta = 1\n end\nend\n"
            "subsection Load top\n set Boundary ids = 5\n set Value = 0\n set Unit = MPa\nend\n"
@@ -59,7 +60,8 @@ namespace
     const double h = size / cells;
     double       v = 1.;
     for (unsigned int d = 0; d < 3; ++d)
-      v *= (std::abs(x[d]) < 1e-9 || std::abs(x[d] - size) < 1e-9) ? 0.5 * h : h;
+      v *=
+        (std::abs(x[d]) < 1e-9 || std::abs(x[d] - size) < 1e-9) ? 0.5 * h : h;
     return v;
   }
 
@@ -73,7 +75,9 @@ namespace
 TEST(Stabilisation, ReportedForceWorkTangentAndEquilibrium)
 {
   // The run without stabilisation: the reference state and step.
-  Simulation plain(MPI_COMM_WORLD, block_case(0., "stabilisation_plain_out"), true);
+  Simulation plain(MPI_COMM_WORLD,
+                   block_case(0., "stabilisation_plain_out"),
+                   true);
   plain.setup();
   double plain_first_step = 0.;
   plain.step_callbacks.push_back([&](const StepRecord &r) {
@@ -81,20 +85,23 @@ TEST(Stabilisation, ReportedForceWorkTangentAndEquilibrium)
       plain_first_step = plain.system().max_displacement();
   });
   plain.run();
-  ASSERT_EQ(plain.history().size(), 2u) << "no equilibrium step without stabilisation";
+  ASSERT_EQ(plain.history().size(), 2u)
+    << "no equilibrium step without stabilisation";
 
   Simulation sim(MPI_COMM_WORLD, block_case(c_stab, "stabilisation_out"), true);
   sim.setup();
   SolidSystem<3> &s = sim.system();
 
   // lumped_volume() sums to the block volume per component.
-  const auto   m     = s.lumped_volume({0});
-  const double total = Utilities::MPI::sum(std::accumulate(m.begin(), m.end(), 0.), MPI_COMM_WORLD);
+  const auto   m = s.lumped_volume({0});
+  const double total =
+    Utilities::MPI::sum(std::accumulate(m.begin(), m.end(), 0.),
+                        MPI_COMM_WORLD);
   EXPECT_NEAR(total, 3. * size * size * size, 1e-12);
 
   // Expected |f_s| and work of every step from the displacement change.
   TrilinosWrappers::MPI::Vector u_before(s.locally_owned_dofs, MPI_COMM_WORLD);
-  u_before = 0.;
+  u_before                = 0.;
   double       first_step = 0., worst_force = 0., worst_work = 0.;
   unsigned int stabilised_steps = 0;
   sim.step_callbacks.push_back([&](const StepRecord &r) {
@@ -107,7 +114,8 @@ TEST(Stabilisation, ReportedForceWorkTangentAndEquilibrium)
         for (const auto dof : node.dofs)
           {
             const double du = s.solution[dof] - u_before[dof];
-            const double f  = c_stab / dxi * node_volume(node.mesh_position) * du;
+            const double f =
+              c_stab / dxi * node_volume(node.mesh_position) * du;
             f2 += f * f;
             work += f * du;
           }
@@ -117,13 +125,18 @@ TEST(Stabilisation, ReportedForceWorkTangentAndEquilibrium)
       {
         ++stabilised_steps;
         ASSERT_GT(r.stabilisation_force, 0.);
-        worst_force = std::max(worst_force, std::abs(r.stabilisation_force - std::sqrt(f2)) / std::sqrt(f2));
-        worst_work  = std::max(worst_work, std::abs(r.stabilisation_work - work) / work);
+        worst_force = std::max(worst_force,
+                               std::abs(r.stabilisation_force - std::sqrt(f2)) /
+                                 std::sqrt(f2));
+        worst_work =
+          std::max(worst_work, std::abs(r.stabilisation_work - work) / work);
         const double order = test_tools::best_newton_order(r.residual_history);
         if (root())
-          std::cout << "stabilised step " << r.step << ": |f_s| " << r.stabilisation_force << " N (here "
-                    << std::sqrt(f2) << "), work " << r.stabilisation_work << " N mm (here " << work
-                    << "), f_e " << r.force_level << " N, Newton order " << order << '\n';
+          std::cout << "stabilised step " << r.step << ": |f_s| "
+                    << r.stabilisation_force << " N (here " << std::sqrt(f2)
+                    << "), work " << r.stabilisation_work << " N mm (here "
+                    << work << "), f_e " << r.force_level << " N, Newton order "
+                    << order << '\n';
         EXPECT_GT(order, 1.8) << "step " << r.step;
       }
     else
@@ -145,10 +158,15 @@ TEST(Stabilisation, ReportedForceWorkTangentAndEquilibrium)
   // Damping: the stabilised first step moves less.
   EXPECT_LT(first_step, 0.95 * plain_first_step);
   // The closing step without stabilisation: the plain run's equilibrium.
-  const double diff = test_tools::relative_difference(sim.system(), plain.system(), MPI_COMM_WORLD);
+  const double diff = test_tools::relative_difference(sim.system(),
+                                                      plain.system(),
+                                                      MPI_COMM_WORLD);
   if (root())
-    std::cout << "first step max |u|: " << first_step << " mm stabilised, " << plain_first_step
-              << " mm plain; final state against the plain run: relative difference " << diff << '\n';
+    std::cout
+      << "first step max |u|: " << first_step << " mm stabilised, "
+      << plain_first_step
+      << " mm plain; final state against the plain run: relative difference "
+      << diff << '\n';
   EXPECT_LT(diff, 1e-9);
 }
 
@@ -158,15 +176,20 @@ TEST(Stabilisation, RelaxationStepsCreepToTheEquilibrium)
   // stabilised hold steps at the stage end ('press relaxation') reduce |f_s|
   // step by step until it is below the tolerance times the stage's largest,
   // and the closing step without stabilisation finds the plain run's state.
-  Simulation plain(MPI_COMM_WORLD, block_case(0., "stabilisation_plain2_out"), true);
+  Simulation plain(MPI_COMM_WORLD,
+                   block_case(0., "stabilisation_plain2_out"),
+                   true);
   plain.setup();
   plain.run();
-  const std::string extra = "subsection Stage press\n set Stabilisation relaxation steps = 40\n"
-                            " set Stabilisation relaxation tolerance = 1e-3\nend\n";
-  Simulation sim(MPI_COMM_WORLD, block_case(20., "stabilisation_relax_out") + extra, true);
+  const std::string extra =
+    "subsection Stage press\n set Stabilisation relaxation steps = 40\n"
+    " set Stabilisation relaxation tolerance = 1e-3\nend\n";
+  Simulation sim(MPI_COMM_WORLD,
+                 block_case(20., "stabilisation_relax_out") + extra,
+                 true);
   sim.setup();
   sim.run();
-  const auto & h = sim.history();
+  const auto  &h       = sim.history();
   double       largest = 0., previous = 1e300;
   unsigned int relaxation = 0;
   for (const auto &r : h)
@@ -176,7 +199,8 @@ TEST(Stabilisation, RelaxationStepsCreepToTheEquilibrium)
       if (r.stage == "press relaxation")
         {
           ++relaxation;
-          EXPECT_LT(r.stabilisation_force, previous) << "relaxation step " << relaxation;
+          EXPECT_LT(r.stabilisation_force, previous)
+            << "relaxation step " << relaxation;
           previous = r.stabilisation_force;
         }
     }
@@ -185,10 +209,13 @@ TEST(Stabilisation, RelaxationStepsCreepToTheEquilibrium)
   ASSERT_GE(h.size(), 2u);
   EXPECT_LE(h[h.size() - 2].stabilisation_force, 1e-3 * largest);
   EXPECT_EQ(h.back().stage, "press equilibrium");
-  const double diff = test_tools::relative_difference(sim.system(), plain.system(), MPI_COMM_WORLD);
+  const double diff = test_tools::relative_difference(sim.system(),
+                                                      plain.system(),
+                                                      MPI_COMM_WORLD);
   if (root())
-    std::cout << "relaxation: " << relaxation << " steps, |f_s| " << largest << " -> " << previous
-              << " N; equilibrium step " << h.back().newton_iterations
+    std::cout << "relaxation: " << relaxation << " steps, |f_s| " << largest
+              << " -> " << previous << " N; equilibrium step "
+              << h.back().newton_iterations
               << " Newton iterations; against the plain run " << diff << '\n';
   EXPECT_LT(diff, 1e-9);
 }

@@ -13,11 +13,10 @@
 
 #include <deal.II/fe/fe_values.h>
 
+#include <gtest/gtest.h>
 #include <modules/core/tensor_utilities.h>
 #include <modules/geometry/vessel_surface_export.h>
 #include <modules/solver/simulation.h>
-
-#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
@@ -32,7 +31,8 @@ using namespace evar;
 
 namespace
 {
-  const std::string work = std::filesystem::absolute("surface_vessel_prestress_output").string();
+  const std::string work =
+    std::filesystem::absolute("surface_vessel_prestress_output").string();
 
   bool
   root()
@@ -47,18 +47,19 @@ namespace
     const std::string file = work + "/" + name + ".prm";
     if (root())
       {
-        std::ifstream in(mesh_testing::preset("vessel_prestress"));
+        std::ifstream      in(mesh_testing::preset("vessel_prestress"));
         std::ostringstream text;
         text << in.rdbuf();
         std::ofstream out(file);
-        out << text.str() << "\n# surface_vessel_prestress: coarse, quiet\n"
-            << "set Output directory = " << work << "/output_" << name << "\n"
-            << "set Output interval = 0\nset Verbose = false\nset Step observers = history\n"
-            << "subsection Synthetic AAA\n set Axial element size = 5\n"
-            << " set Circumferential elements = 32\n set Wall layers = 1\n set ILT layers = 1\nend\n"
-            << "subsection Stage prestress\n set Number of steps = 2\n"
-            << " set Prestress displacement tolerance = 1e-4\nend\n"
-            << extra;
+        out
+          << text.str() << "\n# surface_vessel_prestress: coarse, quiet\n"
+          << "set Output directory = " << work << "/output_" << name << "\n"
+          << "set Output interval = 0\nset Verbose = false\nset Step observers = history\n"
+          << "subsection Synthetic AAA\n set Axial element size = 5\n"
+          << " set Circumferential elements = 32\n set Wall layers = 1\n set ILT layers = 1\nend\n"
+          << "subsection Stage prestress\n set Number of steps = 2\n"
+          << " set Prestress displacement tolerance = 1e-4\nend\n"
+          << extra;
       }
     MPI_Barrier(MPI_COMM_WORLD);
     return file;
@@ -66,7 +67,7 @@ namespace
 
   struct MulfResult
   {
-    double max_displacement = 0., max_von_mises = 0.;
+    double       max_displacement = 0., max_von_mises = 0.;
     unsigned int cells = 0;
   };
 
@@ -83,22 +84,26 @@ namespace
     sim.run();
     MulfResult r;
     for (const auto &record : sim.history())
-      r.max_displacement = std::max(r.max_displacement, record.max_displacement);
+      r.max_displacement =
+        std::max(r.max_displacement, record.max_displacement);
     SymmetricTensor<2, 3> sum;
     unsigned int          n = 0;
     Point<3>              last_cell_point;
     // for_each_point visits the quadrature points cell by cell.
     const unsigned int n_q = sim.system().quadrature.size();
-    test_tools::for_each_point(sim.system(), [&](const SymmetricTensor<2, 3> &sigma, const Point<3> &) {
-      sum += sigma;
-      if (++n == n_q)
-        {
-          r.max_von_mises = std::max(r.max_von_mises, von_mises(SymmetricTensor<2, 3>(sum / double(n_q))));
-          sum             = SymmetricTensor<2, 3>();
-          n               = 0;
-          ++r.cells;
-        }
-    });
+    test_tools::for_each_point(
+      sim.system(), [&](const SymmetricTensor<2, 3> &sigma, const Point<3> &) {
+        sum += sigma;
+        if (++n == n_q)
+          {
+            r.max_von_mises =
+              std::max(r.max_von_mises,
+                       von_mises(SymmetricTensor<2, 3>(sum / double(n_q))));
+            sum = SymmetricTensor<2, 3>();
+            n   = 0;
+            ++r.cells;
+          }
+      });
     r.max_von_mises = Utilities::MPI::max(r.max_von_mises, MPI_COMM_WORLD);
     r.cells         = Utilities::MPI::sum(r.cells, MPI_COMM_WORLD);
     return r;
@@ -127,27 +132,39 @@ TEST(SurfaceVesselPrestress, RoundTripMatchesTheSyntheticModel)
       write_synthetic_vessel_files(builder.synthetic, files);
     }
   MPI_Barrier(MPI_COMM_WORLD);
-  const std::string rebuilt_prm =
-    case_file("rebuilt",
-              "subsection Geometry\n set Vessel source = surfaces\nend\n"
-              "subsection Surface vessel\n"
-              " set Lumen surface file = " + files + "/lumen.stl\n"
-              " set Outer surface file = " + files + "/outer.stl\n"
-              " set Centreline file = " + files + "/centreline.csv\n"
-              " set Hounsfield volume file = " + files + "/hounsfield.vtk\n"
-              " set Axial element size = 5\n set Circumferential elements = 32\n"
-              " set Wall layers = 1\n set ILT layers = 1\n set Wall thickness = 1.5\n"
-              " set Proximal landing zone = 10, 30\n set Distal landing zone = 92.5, 112.5\nend\n");
+  const std::string rebuilt_prm = case_file(
+    "rebuilt",
+    "subsection Geometry\n set Vessel source = surfaces\nend\n"
+    "subsection Surface vessel\n"
+    " set Lumen surface file = " +
+      files +
+      "/lumen.stl\n"
+      " set Outer surface file = " +
+      files +
+      "/outer.stl\n"
+      " set Centreline file = " +
+      files +
+      "/centreline.csv\n"
+      " set Hounsfield volume file = " +
+      files +
+      "/hounsfield.vtk\n"
+      " set Axial element size = 5\n set Circumferential elements = 32\n"
+      " set Wall layers = 1\n set ILT layers = 1\n set Wall thickness = 1.5\n"
+      " set Proximal landing zone = 10, 30\n set Distal landing zone = 92.5, 112.5\nend\n");
 
-  const MulfResult a = run_mulf(synthetic_prm);
-  const MulfResult b = run_mulf(rebuilt_prm);
-  const auto       rel = [](const double x, const double y) { return std::abs(x - y) / std::abs(y); };
+  const MulfResult a   = run_mulf(synthetic_prm);
+  const MulfResult b   = run_mulf(rebuilt_prm);
+  const auto       rel = [](const double x, const double y) {
+    return std::abs(x - y) / std::abs(y);
+  };
   if (root())
     std::cout << "quantity,synthetic,rebuilt,difference_percent\n"
               << "cells," << a.cells << ',' << b.cells << ",\n"
-              << "mulf_max_displacement_mm," << a.max_displacement << ',' << b.max_displacement << ','
+              << "mulf_max_displacement_mm," << a.max_displacement << ','
+              << b.max_displacement << ','
               << 100. * rel(b.max_displacement, a.max_displacement) << '\n'
-              << "mulf_max_von_mises_MPa," << a.max_von_mises << ',' << b.max_von_mises << ','
+              << "mulf_max_von_mises_MPa," << a.max_von_mises << ','
+              << b.max_von_mises << ','
               << 100. * rel(b.max_von_mises, a.max_von_mises) << '\n';
   // Something was solved: the 80 mmHg load moves the imaged geometry by a
   // fraction of a millimetre and stresses the wall to some 10^-1 MPa.

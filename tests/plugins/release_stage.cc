@@ -19,7 +19,8 @@ namespace evar::test_plugins
       for (const auto &cell : s.dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == 5)
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() == 5)
               for (unsigned int v = 0; v < 4; ++v)
                 for (unsigned int d = 0; d < 3; ++d)
                   {
@@ -44,7 +45,9 @@ namespace evar::test_plugins
     }
 
     void
-    add_nodal_forces(const double xi, std::map<types::global_dof_index, double> &forces) const override
+    add_nodal_forces(
+      const double                               xi,
+      std::map<types::global_dof_index, double> &forces) const override
     {
       for (const auto &f : reactions)
         forces[f.first] = (1. - xi) * f.second;
@@ -55,8 +58,9 @@ namespace evar::test_plugins
     std::map<types::global_dof_index, double> reactions;
   };
 
-  EVAR_REGISTER_STAGE(ReleaseStage,
-                      "test release",
-                      "Test stage: the reactions of the top face's released constraints ramped down as "
-                      "dead forces (1 - xi) R.")
+  EVAR_REGISTER_STAGE(
+    ReleaseStage,
+    "test release",
+    "Test stage: the reactions of the top face's released constraints ramped down as "
+    "dead forces (1 - xi) R.")
 } // namespace evar::test_plugins

@@ -12,7 +12,10 @@ namespace evar::test_plugins
     static void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("Stretch", "0.1", Patterns::Double(), "Displacement of the top face at xi = 1 (mm).");
+      prm.declare_entry("Stretch",
+                        "0.1",
+                        Patterns::Double(),
+                        "Displacement of the top face at xi = 1 (mm).");
     }
 
     void
@@ -34,13 +37,15 @@ namespace evar::test_plugins
     }
 
     void
-    add_constraints(const double xi, std::map<types::global_dof_index, double> &targets) override
+    add_constraints(const double                               xi,
+                    std::map<types::global_dof_index, double> &targets) override
     {
       const auto &s = get_system();
       for (const auto &cell : s.dof_handler.active_cell_iterators())
         if (!cell->is_artificial())
           for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == 5)
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() == 5)
               for (unsigned int v = 0; v < 4; ++v)
                 targets[cell->face(f)->vertex_dof_index(v, 2)] = xi * stretch;
     }
@@ -61,5 +66,8 @@ namespace evar::test_plugins
     double stretch = 0.;
   };
 
-  EVAR_REGISTER_STAGE(StretchStage, "test stretch", "Test stage: the top face of a block pulled to xi * Stretch.")
+  EVAR_REGISTER_STAGE(
+    StretchStage,
+    "test stretch",
+    "Test stage: the top face of a block pulled to xi * Stretch.")
 } // namespace evar::test_plugins

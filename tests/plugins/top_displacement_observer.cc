@@ -4,10 +4,10 @@
 
 #include <modules/solver/step_observer.h>
 
-#include "plugin_log.h"
-
 #include <fstream>
 #include <iomanip>
+
+#include "plugin_log.h"
 
 namespace evar::test_plugins
 {
@@ -17,7 +17,10 @@ namespace evar::test_plugins
     static void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry("File name", "top.csv", Patterns::Anything(), "CSV file in the output directory.");
+      prm.declare_entry("File name",
+                        "top.csv",
+                        Patterns::Anything(),
+                        "CSV file in the output directory.");
     }
 
     void
@@ -31,7 +34,8 @@ namespace evar::test_plugins
     {
       log().push_back("observer initialize");
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) == 0)
-        std::ofstream(get_output_directory() + "/" + file) << "stage,step,xi,max_uz\n";
+        std::ofstream(get_output_directory() + "/" + file)
+          << "stage,step,xi,max_uz\n";
     }
 
     void
@@ -45,14 +49,16 @@ namespace evar::test_plugins
       log().push_back("observer step " + std::to_string(r.step));
       if (Utilities::MPI::this_mpi_process(get_mpi_communicator()) == 0)
         std::ofstream(get_output_directory() + "/" + file, std::ios::app)
-          << r.stage << ',' << r.step << ',' << std::setprecision(17) << r.xi << ',' << uz << '\n';
+          << r.stage << ',' << r.step << ',' << std::setprecision(17) << r.xi
+          << ',' << uz << '\n';
     }
 
   private:
     std::string file;
   };
 
-  EVAR_REGISTER_STEP_OBSERVER(TopDisplacementObserver,
-                              "test top displacement",
-                              "Test observer: the largest u_z of every converged step in a CSV file.")
+  EVAR_REGISTER_STEP_OBSERVER(
+    TopDisplacementObserver,
+    "test top displacement",
+    "Test observer: the largest u_z of every converged step in a CSV file.")
 } // namespace evar::test_plugins

@@ -41,7 +41,8 @@
 //   relative <r>        tolerance r |value|,
 //   absolute <a>        tolerance a; given both, the larger one applies;
 //   exact               tolerance 0 (counts, DOF numbers).
-//                       Exactly one of exact / {relative, absolute} is required.
+//                       Exactly one of exact / {relative, absolute} is
+//                       required.
 //   why <text>          why the tolerance has its size (required: the rest of
 //                       the line, '|' not allowed in it).
 //   name <text>         optional name printed for the comparison; default
@@ -101,9 +102,9 @@ namespace
     const std::string t = trim(s);
     if (t.empty())
       return std::nullopt;
-    errno      = 0;
-    char *end  = nullptr;
-    const double v = std::strtod(t.c_str(), &end);
+    errno            = 0;
+    char        *end = nullptr;
+    const double v   = std::strtod(t.c_str(), &end);
     if (end != t.c_str() + t.size() || errno == ERANGE)
       return std::nullopt;
     return v;
@@ -144,7 +145,8 @@ namespace
           std::string list;
           for (const auto &h : header)
             list += (list.empty() ? "" : ", ") + h;
-          throw EvaluationError("no column '" + name + "' in " + file + " (columns: " + list + ")");
+          throw EvaluationError("no column '" + name + "' in " + file +
+                                " (columns: " + list + ")");
         }
       return it - header.begin();
     }
@@ -155,7 +157,8 @@ namespace
   {
     std::ifstream in(path);
     if (!in)
-      throw EvaluationError("cannot open " + path + " (the case did not write it?)");
+      throw EvaluationError("cannot open " + path +
+                            " (the case did not write it?)");
     Csv          csv;
     std::string  line;
     unsigned int n = 0;
@@ -171,8 +174,10 @@ namespace
             continue;
           }
         if (fields.size() != csv.header.size())
-          throw EvaluationError(path + ":" + std::to_string(n) + ": " + std::to_string(fields.size()) +
-                                " fields, the header has " + std::to_string(csv.header.size()));
+          throw EvaluationError(path + ":" + std::to_string(n) + ": " +
+                                std::to_string(fields.size()) +
+                                " fields, the header has " +
+                                std::to_string(csv.header.size()));
         csv.rows.push_back(std::move(fields));
         csv.line_numbers.push_back(n);
       }
@@ -197,7 +202,7 @@ namespace
       max,
       min,
       count
-    } kind = first;
+    } kind                   = first;
     unsigned int           n = 0;
     std::vector<Condition> conditions;
   };
@@ -212,7 +217,8 @@ namespace
       {
         const auto eq = part.find('=');
         if (eq == std::string::npos || trim(part.substr(0, eq)).empty())
-          throw ReferenceError(where + ": row condition '" + part + "' is not <column>=<value>");
+          throw ReferenceError(where + ": row condition '" + part +
+                               "' is not <column>=<value>");
         c.push_back({trim(part.substr(0, eq)), trim(part.substr(eq + 1))});
       }
     return c;
@@ -223,10 +229,13 @@ namespace
   {
     RowSelector       r;
     const std::string word = s.substr(0, s.find(' '));
-    const std::string rest = word.size() < s.size() ? trim(s.substr(word.size())) : "";
-    const bool        is_index =
-      !word.empty() && word.size() <= 9 && word.find_first_not_of("0123456789") == std::string::npos;
-    if (word == "first" || word == "last" || word == "max" || word == "min" || word == "count" || is_index)
+    const std::string rest =
+      word.size() < s.size() ? trim(s.substr(word.size())) : "";
+    const bool is_index =
+      !word.empty() && word.size() <= 9 &&
+      word.find_first_not_of("0123456789") == std::string::npos;
+    if (word == "first" || word == "last" || word == "max" || word == "min" ||
+        word == "count" || is_index)
       {
         r.kind       = word == "first" ? RowSelector::first :
                        word == "last"  ? RowSelector::last :
@@ -245,20 +254,21 @@ namespace
         r.conditions = parse_conditions(s, where);
       }
     else
-      throw ReferenceError(where + ": row '" + s +
-                           "' is none of first, last, <n>, max, min, count (each optionally followed by "
-                           "<column>=<value>[, ...]) or <column>=<value>[, ...]");
+      throw ReferenceError(
+        where + ": row '" + s +
+        "' is none of first, last, <n>, max, min, count (each optionally followed by "
+        "<column>=<value>[, ...]) or <column>=<value>[, ...]");
     return r;
   }
 
   struct Comparison
   {
-    std::string  where; // reference file:line
-    std::string  file, row_text, column, name, why;
-    RowSelector  row;
-    double       value    = 0.;
-    double       relative = 0., absolute = 0.;
-    bool         exact    = false;
+    std::string where; // reference file:line
+    std::string file, row_text, column, name, why;
+    RowSelector row;
+    double      value    = 0.;
+    double      relative = 0., absolute = 0.;
+    bool        exact = false;
 
     double
     tolerance() const
@@ -275,7 +285,8 @@ namespace
       if (relative > 0. || absolute == 0.)
         t = "relative " + format(relative, 3);
       if (absolute > 0.)
-        t += (t.empty() ? "" : ", ") + std::string("absolute ") + format(absolute, 3);
+        t += (t.empty() ? "" : ", ") + std::string("absolute ") +
+             format(absolute, 3);
       return t;
     }
   };
@@ -283,31 +294,45 @@ namespace
   Comparison
   parse_comparison(const std::string &line, const std::string &where)
   {
-    Comparison                         c;
+    Comparison c;
     c.where = where;
     std::map<std::string, std::string> fields;
     for (const auto &field : split(line, '|'))
       {
-        const std::string key  = field.substr(0, field.find(' '));
-        const std::string arg  = key.size() < field.size() ? trim(field.substr(key.size())) : "";
-        static const std::vector<std::string> keys = {"file", "row", "column", "value", "relative",
-                                                      "absolute", "exact", "why", "name"};
+        const std::string key = field.substr(0, field.find(' '));
+        const std::string arg =
+          key.size() < field.size() ? trim(field.substr(key.size())) : "";
+        static const std::vector<std::string> keys = {"file",
+                                                      "row",
+                                                      "column",
+                                                      "value",
+                                                      "relative",
+                                                      "absolute",
+                                                      "exact",
+                                                      "why",
+                                                      "name"};
         if (key.empty())
-          throw ReferenceError(where + ": empty field (two '|' in a row, or '|' at an end of the line)");
+          throw ReferenceError(
+            where +
+            ": empty field (two '|' in a row, or '|' at an end of the line)");
         if (std::find(keys.begin(), keys.end(), key) == keys.end())
-          throw ReferenceError(where + ": unknown field '" + key +
-                               "' (fields: file, row, column, value, relative, absolute, exact, why, name)");
+          throw ReferenceError(
+            where + ": unknown field '" + key +
+            "' (fields: file, row, column, value, relative, absolute, exact, why, name)");
         if (fields.count(key))
           throw ReferenceError(where + ": field '" + key + "' given twice");
         if (key == "exact" ? !arg.empty() : arg.empty())
-          throw ReferenceError(where + ": field '" + key + "' " +
-                               (key == "exact" ? "takes no argument" : "needs an argument"));
+          throw ReferenceError(
+            where + ": field '" + key + "' " +
+            (key == "exact" ? "takes no argument" : "needs an argument"));
         fields[key] = arg;
       }
     for (const std::string required : {"file", "row", "value", "why"})
       if (!fields.count(required))
         throw ReferenceError(where + ": no '" + required + "' field" +
-                             (required == std::string("why") ? " (say why the tolerance has its size)" : ""));
+                             (required == std::string("why") ?
+                                " (say why the tolerance has its size)" :
+                                ""));
     c.file     = fields["file"];
     c.row_text = fields["row"];
     c.row      = parse_row(c.row_text, where);
@@ -315,7 +340,8 @@ namespace
     if (c.row.kind == RowSelector::count)
       {
         if (fields.count("column"))
-          throw ReferenceError(where + ": 'row count' counts rows and takes no column");
+          throw ReferenceError(where +
+                               ": 'row count' counts rows and takes no column");
       }
     else if (!fields.count("column"))
       throw ReferenceError(where + ": no 'column' field");
@@ -325,15 +351,19 @@ namespace
     const auto number = [&](const std::string &key) {
       const auto v = parse_number(fields[key]);
       if (!v || !std::isfinite(*v))
-        throw ReferenceError(where + ": " + key + " '" + fields[key] + "' is not a finite number");
+        throw ReferenceError(where + ": " + key + " '" + fields[key] +
+                             "' is not a finite number");
       return *v;
     };
     c.value = number("value");
     c.exact = fields.count("exact") > 0;
     if (c.exact && (fields.count("relative") || fields.count("absolute")))
-      throw ReferenceError(where + ": 'exact' and a relative/absolute tolerance exclude each other");
+      throw ReferenceError(
+        where +
+        ": 'exact' and a relative/absolute tolerance exclude each other");
     if (!c.exact && !fields.count("relative") && !fields.count("absolute"))
-      throw ReferenceError(where + ": no tolerance (exact, relative <r> or absolute <a>)");
+      throw ReferenceError(
+        where + ": no tolerance (exact, relative <r> or absolute <a>)");
     if (fields.count("relative"))
       c.relative = number("relative");
     if (fields.count("absolute"))
@@ -342,8 +372,9 @@ namespace
       throw ReferenceError(where + ": negative tolerance");
 
     const std::string base = c.file.substr(c.file.find_last_of('/') + 1);
-    c.name = fields.count("name") ? fields["name"] :
-                                    base + "[" + c.row_text + "]" + (c.column.empty() ? "" : "." + c.column);
+    c.name                 = fields.count("name") ? fields["name"] :
+                                                    base + "[" + c.row_text + "]" +
+                                      (c.column.empty() ? "" : "." + c.column);
     return c;
   }
 
@@ -357,12 +388,16 @@ namespace
   }
 
   double
-  cell_number(const Csv &csv, const std::string &file, const unsigned int row, const unsigned int col)
+  cell_number(const Csv         &csv,
+              const std::string &file,
+              const unsigned int row,
+              const unsigned int col)
   {
     const auto v = parse_number(csv.rows[row][col]);
     if (!v)
-      throw EvaluationError(file + ":" + std::to_string(csv.line_numbers[row]) + ": column '" + csv.header[col] +
-                            "' holds '" + csv.rows[row][col] + "', not a number");
+      throw EvaluationError(file + ":" + std::to_string(csv.line_numbers[row]) +
+                            ": column '" + csv.header[col] + "' holds '" +
+                            csv.rows[row][col] + "', not a number");
     return *v;
   }
 
@@ -370,16 +405,20 @@ namespace
   double
   evaluate(const Comparison &c, const Csv &csv, const std::string &file)
   {
-    const auto &r = c.row;
+    const auto               &r = c.row;
     std::vector<unsigned int> rows;
     {
-      std::vector<std::pair<unsigned int, unsigned int>> conditions; // column, index into r.conditions
+      std::vector<std::pair<unsigned int, unsigned int>>
+        conditions; // column, index into r.conditions
       for (unsigned int k = 0; k < r.conditions.size(); ++k)
         conditions.emplace_back(csv.column(r.conditions[k].key, file), k);
       for (unsigned int i = 0; i < csv.rows.size(); ++i)
-        if (std::all_of(conditions.begin(), conditions.end(), [&](const auto &cond) {
-              return matches(csv.rows[i][cond.first], r.conditions[cond.second].value);
-            }))
+        if (std::all_of(conditions.begin(),
+                        conditions.end(),
+                        [&](const auto &cond) {
+                          return matches(csv.rows[i][cond.first],
+                                         r.conditions[cond.second].value);
+                        }))
           rows.push_back(i);
     }
     if (r.kind == RowSelector::count)
@@ -387,8 +426,10 @@ namespace
 
     const unsigned int col = csv.column(c.column, file);
     if (rows.empty())
-      throw EvaluationError("no row " + (r.conditions.empty() ? std::string("at all") : "with " + c.row_text) +
-                            " in " + file + " (" + std::to_string(csv.rows.size()) + " rows)");
+      throw EvaluationError(
+        "no row " +
+        (r.conditions.empty() ? std::string("at all") : "with " + c.row_text) +
+        " in " + file + " (" + std::to_string(csv.rows.size()) + " rows)");
     switch (r.kind)
       {
         case RowSelector::first:
@@ -397,15 +438,19 @@ namespace
           return cell_number(csv, file, rows.back(), col);
         case RowSelector::index:
           if (r.n > rows.size())
-            throw EvaluationError("no row " + std::to_string(r.n) + " in " + file + " (" +
-                                  std::to_string(rows.size()) + " rows)");
+            throw EvaluationError("no row " + std::to_string(r.n) + " in " +
+                                  file + " (" + std::to_string(rows.size()) +
+                                  " rows)");
           return cell_number(csv, file, rows[r.n - 1], col);
         case RowSelector::match:
           if (rows.size() > 1)
-            throw EvaluationError(std::to_string(rows.size()) + " rows with " + c.row_text + " in " + file +
-                                  " (lines " + std::to_string(csv.line_numbers[rows[0]]) + ", " +
+            throw EvaluationError(std::to_string(rows.size()) + " rows with " +
+                                  c.row_text + " in " + file + " (lines " +
+                                  std::to_string(csv.line_numbers[rows[0]]) +
+                                  ", " +
                                   std::to_string(csv.line_numbers[rows[1]]) +
-                                  (rows.size() > 2 ? ", ..." : "") + "); the condition must select one");
+                                  (rows.size() > 2 ? ", ..." : "") +
+                                  "); the condition must select one");
           return cell_number(csv, file, rows.front(), col);
         case RowSelector::max:
         case RowSelector::min:
@@ -416,7 +461,8 @@ namespace
                 const double v = cell_number(csv, file, i, col);
                 if (std::isnan(v))
                   return v;
-                e = r.kind == RowSelector::max ? std::max(e, v) : std::min(e, v);
+                e =
+                  r.kind == RowSelector::max ? std::max(e, v) : std::min(e, v);
               }
             return e;
           }
@@ -432,13 +478,14 @@ main(int argc, char **argv)
 {
   if (argc < 2 || argc > 3 || std::string(argv[1]) == "--help")
     {
-      std::cerr << "usage: compare_results <reference file> [<output directory>]\n"
-                   "Compares named quantities of CSV files with the values of a reference file; the "
-                   "format is documented at the top of tests/tools/compare_results.cc.\n";
+      std::cerr
+        << "usage: compare_results <reference file> [<output directory>]\n"
+           "Compares named quantities of CSV files with the values of a reference file; the "
+           "format is documented at the top of tests/tools/compare_results.cc.\n";
       return 2;
     }
   const std::string reference = argv[1];
-  const std::string base      = argc == 3 ? std::string(argv[2]) : std::string(".");
+  const std::string base = argc == 3 ? std::string(argv[2]) : std::string(".");
 
   std::vector<Comparison> comparisons;
   try
@@ -454,18 +501,22 @@ main(int argc, char **argv)
           const std::string t = trim(line);
           if (t.empty() || t[0] == '#')
             continue;
-          comparisons.push_back(parse_comparison(t, reference + ":" + std::to_string(n)));
+          comparisons.push_back(
+            parse_comparison(t, reference + ":" + std::to_string(n)));
         }
       if (comparisons.empty())
-        throw ReferenceError(reference + " has no comparison: it would check nothing");
+        throw ReferenceError(reference +
+                             " has no comparison: it would check nothing");
     }
   catch (const ReferenceError &e)
     {
-      std::cout << "compare_results: ERROR in the reference: " << e.what() << std::endl;
+      std::cout << "compare_results: ERROR in the reference: " << e.what()
+                << std::endl;
       return 2;
     }
 
-  std::cout << "compare_results: " << comparisons.size() << " comparisons of " << reference << "\n"
+  std::cout << "compare_results: " << comparisons.size() << " comparisons of "
+            << reference << "\n"
             << "                 output in " << base << "\n";
   std::map<std::string, Csv>         files;
   std::map<std::string, std::string> file_errors;
@@ -492,26 +543,34 @@ main(int argc, char **argv)
           const double got   = evaluate(c, files[path], c.file);
           const double error = std::abs(got - c.value);
           ok                 = error <= c.tolerance(); // false for NaN
-          line = "expected " + format(c.value) + ", got " + format(got) + ", error " + format(error, 3) +
-                 (c.value != 0. ? " (relative " + format(error / std::abs(c.value), 3) + ")" : "") +
-                 ", tolerance " + format(c.tolerance(), 3) + " (" + c.tolerance_text() + ")";
+          line = "expected " + format(c.value) + ", got " + format(got) +
+                 ", error " + format(error, 3) +
+                 (c.value != 0. ?
+                    " (relative " + format(error / std::abs(c.value), 3) + ")" :
+                    "") +
+                 ", tolerance " + format(c.tolerance(), 3) + " (" +
+                 c.tolerance_text() + ")";
         }
       catch (const EvaluationError &e)
         {
           line = std::string("cannot evaluate: ") + e.what();
         }
-      std::cout << (ok ? "  ok    " : "  FAIL  ") << c.name << ": " << line << "\n";
+      std::cout << (ok ? "  ok    " : "  FAIL  ") << c.name << ": " << line
+                << "\n";
       if (!ok)
-        std::cout << "        (" << c.where << "; tolerance: " << c.why << ")\n";
+        std::cout << "        (" << c.where << "; tolerance: " << c.why
+                  << ")\n";
       if (!ok)
         failed.push_back(c.name);
     }
   if (failed.empty())
     {
-      std::cout << "compare_results: all " << comparisons.size() << " comparisons passed" << std::endl;
+      std::cout << "compare_results: all " << comparisons.size()
+                << " comparisons passed" << std::endl;
       return 0;
     }
-  std::cout << "compare_results: " << failed.size() << " of " << comparisons.size() << " comparisons FAILED:";
+  std::cout << "compare_results: " << failed.size() << " of "
+            << comparisons.size() << " comparisons FAILED:";
   for (const auto &f : failed)
     std::cout << "\n  " << f;
   std::cout << std::endl;

@@ -4,7 +4,6 @@
 // a slave node shared by two warped slave faces that penetrate two tilted,
 // non-matching master faces after a tangential slip.
 #include <contact/contact_kernel.h>
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,10 +22,18 @@ namespace
   configuration()
   {
     // slave: outward normal -z; faces ordered so that t0 x t1 = -z.
-    const double s[6][3] = {{0.02, 0.01, 0.995}, {0.51, 0.03, 0.993}, {0.03, 0.98, 0.992},
-                            {0.49, 1.01, 0.998}, {1.02, -0.02, 1.001}, {0.98, 1.03, 0.996}};
-    const double m[6][3] = {{0.11, -0.07, 0.999}, {0.11, 1.12, 0.997}, {0.63, -0.05, 1.004},
-                            {0.61, 1.09, 1.002}, {1.23, -0.08, 0.998}, {1.21, 1.15, 1.006}};
+    const double        s[6][3] = {{0.02, 0.01, 0.995},
+                                   {0.51, 0.03, 0.993},
+                                   {0.03, 0.98, 0.992},
+                                   {0.49, 1.01, 0.998},
+                                   {1.02, -0.02, 1.001},
+                                   {0.98, 1.03, 0.996}};
+    const double        m[6][3] = {{0.11, -0.07, 0.999},
+                                   {0.11, 1.12, 0.997},
+                                   {0.63, -0.05, 1.004},
+                                   {0.61, 1.09, 1.002},
+                                   {1.23, -0.08, 0.998},
+                                   {1.21, 1.15, 1.006}};
     std::vector<double> x;
     for (const auto &p : s)
       x.insert(x.end(), p, p + 3);
@@ -37,7 +44,8 @@ namespace
 
   // Face vertex lists (deal.II order 0:(0,0) 1:(1,0) 2:(0,1) 3:(1,1)).
   // Slave face 0: vertices (0, 2, 1, 3) -> t0 = +y, t1 = +x, normal -z.
-  // Slave face 1: vertices (1, 3, 4, 5). Master faces: (0, 2, 1, 3), (2, 4, 3, 5) -> normal +z.
+  // Slave face 1: vertices (1, 3, 4, 5). Master faces: (0, 2, 1, 3), (2, 4, 3,
+  // 5) -> normal +z.
   const unsigned int slave_face[2][4]  = {{0, 2, 1, 3}, {1, 3, 4, 5}};
   const unsigned int master_face[2][4] = {{6, 8, 7, 9}, {8, 10, 9, 11}};
 
@@ -72,11 +80,12 @@ namespace
           for (unsigned int v = 0; v < 4; ++v)
             for (unsigned int d = 0; d < 3; ++d)
               {
-                const unsigned int is = 3 * slave_face[fs][v] + d, im = 3 * master_face[fm][v] + d;
-                s.x[v][d]          = PairAD(24, 3 * v + d, x[is]);
-                m.x[v][d]          = PairAD(24, 12 + 3 * v + d, x[im]);
-                s_old[v][d]        = x_old[is];
-                m_old[v][d]        = x_old[im];
+                const unsigned int is  = 3 * slave_face[fs][v] + d,
+                                   im  = 3 * master_face[fm][v] + d;
+                s.x[v][d]              = PairAD(24, 3 * v + d, x[is]);
+                m.x[v][d]              = PairAD(24, 12 + 3 * v + d, x[im]);
+                s_old[v][d]            = x_old[is];
+                m_old[v][d]            = x_old[im];
                 np.var[3 * v + d]      = is;
                 np.var[12 + 3 * v + d] = im;
               }
@@ -89,7 +98,8 @@ namespace
     Result r;
     r.R.assign(n, 0.);
     r.K.reinit(n, n);
-    r.active = node_contact(pairs, n, Tensor<1, 3>({-0.02, 0.01, 0.003}), law, r.R, &r.K, r.state);
+    r.active = node_contact(
+      pairs, n, Tensor<1, 3>({-0.02, 0.01, 0.003}), law, r.R, &r.K, r.state);
     return r;
   }
 
@@ -99,9 +109,9 @@ namespace
     const auto   x  = configuration();
     const Result r0 = evaluate(x, law);
     EXPECT_TRUE(r0.active);
-    state              = r0.state;
-    double       err   = 0., scale = 0.;
-    const double h     = 1e-7;
+    state            = r0.state;
+    double       err = 0., scale = 0.;
+    const double h = 1e-7;
     for (unsigned int j = 0; j < x.size(); ++j)
       {
         auto xp = x, xm = x;
@@ -122,9 +132,9 @@ namespace
 TEST(ContactNodeTangent, MatchesFiniteDifferencesFrictionlessStickAndSlip)
 {
   PairLaw law;
-  law.eps_n          = 100.;
-  law.eps_t          = 100.;
-  law.segment_degree = 4;
+  law.eps_n            = 100.;
+  law.eps_t            = 100.;
+  law.segment_degree   = 4;
   law.active_tolerance = 1e-10;
   struct Case
   {
@@ -132,14 +142,17 @@ TEST(ContactNodeTangent, MatchesFiniteDifferencesFrictionlessStickAndSlip)
     double      mu;
     bool        slip;
   };
-  for (const Case c : {Case{"frictionless", 0., false}, Case{"stick", 50., false}, Case{"slip", 0.3, true}})
+  for (const Case c : {Case{"frictionless", 0., false},
+                       Case{"stick", 50., false},
+                       Case{"slip", 0.3, true}})
     {
       law.mu = c.mu;
       ContactPoint state;
       const double err = tangent_error(law, state);
-      std::cout << c.name << ": gap " << state.gap << ", p " << state.pressure << ", |t| "
-                << state.tangential.norm() << ", slip " << state.slip
-                << ", max |K_AD - K_FD| / max |K| = " << err << '\n';
+      std::cout << c.name << ": gap " << state.gap << ", p " << state.pressure
+                << ", |t| " << state.tangential.norm() << ", slip "
+                << state.slip << ", max |K_AD - K_FD| / max |K| = " << err
+                << '\n';
       EXPECT_LT(err, 1e-6);
       EXPECT_LT(state.gap, 0.);
       EXPECT_EQ(state.slip, c.slip);
@@ -154,7 +167,7 @@ TEST(ContactNodeTangent, ForcesBalance)
   law.eps_t          = 100.;
   law.mu             = 0.3;
   law.segment_degree = 4;
-  const Result r = evaluate(configuration(), law);
+  const Result r     = evaluate(configuration(), law);
   Tensor<1, 3> fs, fm;
   for (unsigned int v = 0; v < 6; ++v)
     for (unsigned int d = 0; d < 3; ++d)

@@ -2,9 +2,8 @@
 // (Poisson ratio 0.4999, plane strain): the F-bar Q1 tip displacement at
 // 8, 16, 32 elements per edge converges to a fine Q2 reference computed
 // here, while plain Q1 locks.
-#include <modules/solver/simulation.h>
-
 #include <gtest/gtest.h>
+#include <modules/solver/simulation.h>
 
 #include <cmath>
 #include <iomanip>
@@ -15,17 +14,23 @@ using namespace evar;
 
 namespace
 {
-  // mu = 2c = 0.4 MPa... here c = 40.0, beta = 2499.5 gives nu = beta/(1+2 beta) = 0.4999.
+  // mu = 2c = 0.4 MPa... here c = 40.0, beta = 2499.5 gives nu = beta/(1+2
+  // beta) = 0.4999.
   double
-  tip_displacement(const unsigned int n, const unsigned int degree, const std::string &kernel)
+  tip_displacement(const unsigned int n,
+                   const unsigned int degree,
+                   const std::string &kernel)
   {
     const std::string text =
       "set Bodies = panel\nset Loads = shear\nset Stages = load\nset Output interval = 0\n"
       "set Verbose = false\nset Output directory = cook_out\nset Finite element degree = " +
       std::to_string(degree) +
       "\nsubsection Mesh\n set Type = cook membrane\n set Block size = 1, 1, 1\n"
-      " set Block cells = " + std::to_string(n) + ", " + std::to_string(n) + ", 1\nend\n"
-      "subsection Body panel\n set Element technology = " + kernel +
+      " set Block cells = " +
+      std::to_string(n) + ", " + std::to_string(n) +
+      ", 1\nend\n"
+      "subsection Body panel\n set Element technology = " +
+      kernel +
       "\n subsection neo-Hooke\n  set c = 40.0\n  set beta = 2499.5\n end\nend\n"
       "subsection Load shear\n set Type = traction\n set Boundary ids = 1\n"
       " set Direction = 0, 1, 0\n set Value = 0.0625*t\nend\n"
@@ -34,10 +39,11 @@ namespace
       "subsection Stage load\n set Number of steps = 2\nend\n";
     Simulation sim(MPI_COMM_SELF, text, true);
     sim.run();
-    double sum = 0.;
+    double sum   = 0.;
     int    count = 0;
     for (const auto &node : sim.system().nodes)
-      if (std::abs(node.mesh_position[0] - 48.) < 1e-9 && std::abs(node.mesh_position[1] - 60.) < 1e-9)
+      if (std::abs(node.mesh_position[0] - 48.) < 1e-9 &&
+          std::abs(node.mesh_position[1] - 60.) < 1e-9)
         sum += sim.system().solution[node.dofs[1]], ++count;
     return sum / count;
   }
@@ -46,8 +52,9 @@ namespace
 TEST(CookMembrane, FBarConvergesPlainQ1Locks)
 {
   const double reference = tip_displacement(32, 2, "displacement");
-  std::cout << "Cook's membrane, nu = 0.4999, tip vertical displacement (mm); reference Q2 32x32: "
-            << reference << "\n  n   F-bar Q1   rel.err    plain Q1   rel.err\n";
+  std::cout
+    << "Cook's membrane, nu = 0.4999, tip vertical displacement (mm); reference Q2 32x32: "
+    << reference << "\n  n   F-bar Q1   rel.err    plain Q1   rel.err\n";
   std::vector<double> fbar_errors;
   double              q1_error_16 = 0.;
   for (const unsigned int n : {8u, 16u, 32u})
@@ -57,9 +64,9 @@ TEST(CookMembrane, FBarConvergesPlainQ1Locks)
       fbar_errors.push_back(std::abs(fbar - reference) / std::abs(reference));
       if (n == 16)
         q1_error_16 = std::abs(q1 - reference) / std::abs(reference);
-      std::cout << std::setw(3) << n << std::setw(11) << fbar << std::setw(11) << fbar_errors.back()
-                << std::setw(11) << q1 << std::setw(11) << std::abs(q1 - reference) / std::abs(reference)
-                << '\n';
+      std::cout << std::setw(3) << n << std::setw(11) << fbar << std::setw(11)
+                << fbar_errors.back() << std::setw(11) << q1 << std::setw(11)
+                << std::abs(q1 - reference) / std::abs(reference) << '\n';
     }
   // Issue 3: within 1 % of the reference at 32 elements per edge.
   EXPECT_LT(fbar_errors.back(), 0.01);

@@ -14,9 +14,8 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 
-#include <modules/solver/simulation.h>
-
 #include <gtest/gtest.h>
+#include <modules/solver/simulation.h>
 
 #include <cmath>
 #include <iomanip>
@@ -29,7 +28,7 @@ using namespace evar;
 
 namespace
 {
-  constexpr double length = 10., width = 1., c = 50., beta = 1e-6;
+  constexpr double       length = 10., width = 1., c = 50., beta = 1e-6;
   constexpr unsigned int n_length = 10;
 
   double
@@ -48,49 +47,59 @@ namespace
 
   struct Tip
   {
-    double w = 0., u = 0.; // tip displacement in the load direction z and along the beam x
-    std::vector<unsigned int> newton_iterations; // per load step, for the log only
+    double
+      w = 0.,
+      u = 0.; // tip displacement in the load direction z and along the beam x
+    std::vector<unsigned int>
+      newton_iterations; // per load step, for the log only
   };
 
   // skew > 0: trapezoidal elements, the interior vertex planes x = i l_e
   // tilted by shifting their top and bottom vertices by -+ skew l_e
   // (alternating in i), as in the MacNeal-Harder trapezoidal test.
   Tip
-  tip_displacement(const double h, const double P, const std::string &kernel,
-                   const unsigned int n_steps = 1, const double skew = 0.)
+  tip_displacement(const double       h,
+                   const double       P,
+                   const std::string &kernel,
+                   const unsigned int n_steps = 1,
+                   const double       skew    = 0.)
   {
     std::ostringstream traction;
     traction << std::setprecision(17) << P / (width * h) << "*t";
     std::ostringstream text;
-    text << std::setprecision(17)
-         << "set Bodies = beam\nset Loads = shear\nset Stages = load\nset Output interval = 0\n"
-            "set Verbose = false\nset Output directory = eas_cantilever_out\n"
-            "subsection Mesh\n set Type = block\n set Block size = "
-         << length << ", " << width << ", " << h << "\n set Block cells = " << n_length
-         << ", 1, 1\nend\n"
-            "subsection Body beam\n set Element technology = "
-         << kernel << "\n subsection neo-Hooke\n  set c = " << c << "\n  set beta = " << beta
-         << "\n end\nend\n"
-            "subsection Load shear\n set Type = traction\n set Boundary ids = 1\n"
-            " set Direction = 0, 0, 1\n set Value = "
-         << traction.str()
-         << "\nend\n"
-            "subsection Dirichlet boundary conditions\n set Fixed components = 0: xyz\nend\n"
-            "subsection Linear solver\n set Type = direct\nend\n"
-            "subsection Stage load\n set Number of steps = "
-         << n_steps << "\nend\n";
+    text
+      << std::setprecision(17)
+      << "set Bodies = beam\nset Loads = shear\nset Stages = load\nset Output interval = 0\n"
+         "set Verbose = false\nset Output directory = eas_cantilever_out\n"
+         "subsection Mesh\n set Type = block\n set Block size = "
+      << length << ", " << width << ", " << h
+      << "\n set Block cells = " << n_length
+      << ", 1, 1\nend\n"
+         "subsection Body beam\n set Element technology = "
+      << kernel << "\n subsection neo-Hooke\n  set c = " << c
+      << "\n  set beta = " << beta
+      << "\n end\nend\n"
+         "subsection Load shear\n set Type = traction\n set Boundary ids = 1\n"
+         " set Direction = 0, 0, 1\n set Value = "
+      << traction.str()
+      << "\nend\n"
+         "subsection Dirichlet boundary conditions\n set Fixed components = 0: xyz\nend\n"
+         "subsection Linear solver\n set Type = direct\nend\n"
+         "subsection Stage load\n set Number of steps = "
+      << n_steps << "\nend\n";
     Simulation sim(MPI_COMM_SELF, text.str(), true);
     if (skew != 0.)
       sim.mesh_builder = [h, skew](Triangulation<3> &tria) {
-        GridGenerator::subdivided_hyper_rectangle(tria, {n_length, 1, 1}, Point<3>(),
-                                                  Point<3>(length, width, h), true);
+        GridGenerator::subdivided_hyper_rectangle(
+          tria, {n_length, 1, 1}, Point<3>(), Point<3>(length, width, h), true);
         const double l_e = length / n_length;
         GridTools::transform(
           [h, skew, l_e](const Point<3> &p) {
             const long i = std::lround(p[0] / l_e);
             if (i == 0 || i == long(n_length))
               return p;
-            const double s = (i % 2 ? 1. : -1.) * skew * l_e * (p[2] > 0.5 * h ? 1. : -1.);
+            const double s =
+              (i % 2 ? 1. : -1.) * skew * l_e * (p[2] > 0.5 * h ? 1. : -1.);
             return Point<3>(p[0] + s, p[1], p[2]);
           },
           tria);
@@ -124,26 +133,30 @@ namespace
 
 TEST(EASCantilever, ThinBeamBendingMatchesEulerBernoulli)
 {
-  std::cout << "Cantilever L = 10 mm, b = 1 mm, 10 x 1 x 1 elements, nu ~ 0, tip load; "
-               "tip deflection / Euler-Bernoulli\n"
-               "  L/h   l_e/h   w_EB (mm)     Q1 w/w_EB   EAS w/w_EB\n";
+  std::cout
+    << "Cantilever L = 10 mm, b = 1 mm, 10 x 1 x 1 elements, nu ~ 0, tip load; "
+       "tip deflection / Euler-Bernoulli\n"
+       "  L/h   l_e/h   w_EB (mm)     Q1 w/w_EB   EAS w/w_EB\n";
   for (const double h : {1., 0.2, 0.1})
     {
-      const double I     = width * h * h * h / 12.;
-      const double P     = 3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
+      const double I = width * h * h * h / 12.;
+      const double P =
+        3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
       const double w_eb  = euler_bernoulli(h, P);
       const double q1    = tip_deflection(h, P, "displacement") / w_eb;
       const double eas   = tip_deflection(h, P, "EAS") / w_eb;
       const double ratio = length / h;
-      std::cout << std::setw(5) << ratio << std::setw(8) << (length / n_length) / h << std::setw(12)
-                << w_eb << std::setw(14) << q1 << std::setw(13) << eas << '\n';
+      std::cout << std::setw(5) << ratio << std::setw(8)
+                << (length / n_length) / h << std::setw(12) << w_eb
+                << std::setw(14) << q1 << std::setw(13) << eas << '\n';
       // EAS: within 5 % of beam theory at every slenderness (issue 7);
       // the Timoshenko shear term (<= 0.6 %) and the coarse 10-element
       // discretisation of a cubic deflection fit well inside.
       EXPECT_NEAR(eas, 1., 0.05) << "L/h = " << ratio;
       // Plain Q1 shear-locks: at L/h = 50 it must be more than 50 % too
       // stiff, w < w_EB / 1.5 (parasitic shear theory: stiffness ratio
-      // 1 + (l_e/h)^2 / (2 (1 + nu)) = 13.5 there, so this cannot pass by luck).
+      // 1 + (l_e/h)^2 / (2 (1 + nu)) = 13.5 there, so this cannot pass by
+      // luck).
       if (std::abs(ratio - 50.) < 1e-9)
         EXPECT_LT(q1, 1. / 1.5);
     }
@@ -160,7 +173,8 @@ TEST(EASCantilever, LargeDeflectionMatchesElastica)
   const double P   = youngs_modulus() * I / (length * length);
   const Tip    eas = tip_displacement(h, P, "EAS", 5);
   std::cout << "Elastica P L^2/EI = 1, L/h = 50: EAS w/L = " << eas.w / length
-            << " (0.30172), -u/L = " << -eas.u / length << " (0.05643); Newton iterations per step:";
+            << " (0.30172), -u/L = " << -eas.u / length
+            << " (0.05643); Newton iterations per step:";
   for (const unsigned int n : eas.newton_iterations)
     std::cout << ' ' << n;
   std::cout << '\n';
@@ -180,20 +194,24 @@ TEST(EASCantilever, LargeDeflectionMatchesElastica)
 // plain Q1 on the same mesh; the table shows by how much the distortion costs.
 TEST(EASCantilever, TrapezoidalElementsNotStifferThanQ1)
 {
-  std::cout << "Trapezoidal cantilever (10 elements, edge planes tilted by atan(2 skew l_e/h)); "
-               "w/w_EB\n  L/h   skew   Q1          EAS\n";
+  std::cout
+    << "Trapezoidal cantilever (10 elements, edge planes tilted by atan(2 skew l_e/h)); "
+       "w/w_EB\n  L/h   skew   Q1          EAS\n";
   for (const double h : {1., 0.2})
     for (const double skew : {0.1, 0.25})
       {
-        const double I    = width * h * h * h / 12.;
-        const double P    = 3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
+        const double I = width * h * h * h / 12.;
+        const double P = 3. * youngs_modulus() * I * 1e-3 * length /
+                         (length * length * length);
         const double w_eb = euler_bernoulli(h, P);
-        const double q1   = tip_displacement(h, P, "displacement", 1, skew).w / w_eb;
-        const double eas  = tip_displacement(h, P, "EAS", 1, skew).w / w_eb;
-        std::cout << std::setw(5) << length / h << std::setw(7) << skew << std::setw(12) << q1
-                  << std::setw(12) << eas << '\n';
+        const double q1 =
+          tip_displacement(h, P, "displacement", 1, skew).w / w_eb;
+        const double eas = tip_displacement(h, P, "EAS", 1, skew).w / w_eb;
+        std::cout << std::setw(5) << length / h << std::setw(7) << skew
+                  << std::setw(12) << q1 << std::setw(12) << eas << '\n';
         // Energy argument above; 1e-6 relative is the geometric nonlinearity
         // at w = 1e-3 L, far below the differences seen (> 30 %).
-        EXPECT_GT(eas, q1 * (1. - 1e-6)) << "L/h = " << length / h << ", skew = " << skew;
+        EXPECT_GT(eas, q1 * (1. - 1e-6))
+          << "L/h = " << length / h << ", skew = " << skew;
       }
 }

@@ -7,20 +7,21 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 
+#include <gtest/gtest.h>
 #include <modules/solver/simulation.h>
 
-#include "../test_utilities.h"
-
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include "../test_utilities.h"
 
 using namespace dealii;
 using namespace evar;
 
 namespace
 {
-  const double A[3][3] = {{0.10, 0.05, -0.02}, {0.03, -0.08, 0.04}, {0.02, 0.06, 0.12}};
+  const double A[3][3] = {{0.10, 0.05, -0.02},
+                          {0.03, -0.08, 0.04},
+                          {0.02, 0.06, 0.12}};
 
   struct PatchResult
   {
@@ -33,23 +34,28 @@ namespace
   {
     std::string u_expr;
     for (unsigned int a = 0; a < 3; ++a)
-      u_expr += (a ? "; " : "") + std::string("t*(") + std::to_string(A[a][0]) + "*x + " +
-                std::to_string(A[a][1]) + "*y + " + std::to_string(A[a][2]) + "*z)";
+      u_expr += (a ? "; " : "") + std::string("t*(") + std::to_string(A[a][0]) +
+                "*x + " + std::to_string(A[a][1]) + "*y + " +
+                std::to_string(A[a][2]) + "*z)";
     const std::string text =
       "set Bodies = cube\nset Stages = load\nset Output interval = 0\n"
       "set Verbose = false\nset Output directory = eas_patch_out\n"
       "subsection Mesh\n set Type = block\nend\n"
-      "subsection Body cube\n set Element technology = " + kernel +
+      "subsection Body cube\n set Element technology = " +
+      kernel +
       "\n subsection neo-Hooke\n  set c = 1.0\n  set beta = 0.8\n end\nend\n"
       "subsection Dirichlet boundary conditions\n set Prescribed boundary ids = 0, 1, 2, 3, 4, 5\n"
-      " set Prescribed displacement = " + u_expr + "\nend\n"
+      " set Prescribed displacement = " +
+      u_expr +
+      "\nend\n"
       "subsection Nonlinear solver\n set Relative residual tolerance = 1e-13\n"
       " set Relative increment tolerance = 1e-13\nend\n"
       "subsection Linear solver\n set Type = direct\nend\n"
       "subsection Stage load\n set Number of steps = 2\nend\n";
     Simulation sim(MPI_COMM_SELF, text, true);
     sim.mesh_builder = [](Triangulation<3> &tria) {
-      GridGenerator::subdivided_hyper_rectangle(tria, {3, 3, 3}, Point<3>(), Point<3>(1., 1., 1.), true);
+      GridGenerator::subdivided_hyper_rectangle(
+        tria, {3, 3, 3}, Point<3>(), Point<3>(1., 1., 1.), true);
       // Move the interior vertices by up to 0.08 (cell size 1/3): every
       // cell becomes a general (non-parallelepiped) hexahedron.
       GridTools::transform(
@@ -82,18 +88,23 @@ namespace
         ++r.n_interior;
         for (unsigned int a = 0; a < 3; ++a)
           {
-            const double exact = A[a][0] * X[0] + A[a][1] * X[1] + A[a][2] * X[2];
-            r.max_node_error   = std::max(r.max_node_error, std::abs(s.solution[node.dofs[a]] - exact));
+            const double exact =
+              A[a][0] * X[0] + A[a][1] * X[1] + A[a][2] * X[2];
+            r.max_node_error =
+              std::max(r.max_node_error,
+                       std::abs(s.solution[node.dofs[a]] - exact));
           }
       }
     // Uniform Cauchy stress of F = I + A at every quadrature point.
     SymmetricTensor<2, 3> first;
     bool                  have_first = false;
-    test_tools::for_each_point(sim.system(), [&](const SymmetricTensor<2, 3> &sigma, const Point<3> &) {
-      if (!have_first)
-        first = sigma, have_first = true, r.stress_scale = sigma.norm();
-      r.max_stress_deviation = std::max(r.max_stress_deviation, (sigma - first).norm());
-    });
+    test_tools::for_each_point(
+      sim.system(), [&](const SymmetricTensor<2, 3> &sigma, const Point<3> &) {
+        if (!have_first)
+          first = sigma, have_first = true, r.stress_scale = sigma.norm();
+        r.max_stress_deviation =
+          std::max(r.max_stress_deviation, (sigma - first).norm());
+      });
     return r;
   }
 } // namespace
@@ -101,8 +112,9 @@ namespace
 TEST(EASPatchTest, DistortedMeshReproducesHomogeneousDeformation)
 {
   const auto r = run_patch("EAS");
-  std::cout << "EAS patch test: " << r.n_interior << " interior nodes, max |u - A X| = "
-            << r.max_node_error << " mm, max |sigma - sigma_0| / |sigma_0| = "
+  std::cout << "EAS patch test: " << r.n_interior
+            << " interior nodes, max |u - A X| = " << r.max_node_error
+            << " mm, max |sigma - sigma_0| / |sigma_0| = "
             << r.max_stress_deviation / r.stress_scale << '\n';
   ASSERT_EQ(r.n_interior, 8u);
   // Newton converged to a relative residual of 1e-13 on u ~ 0.1 mm with a

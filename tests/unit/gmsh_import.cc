@@ -3,13 +3,12 @@
 // the mesh type "gmsh" of MeshGenerator through the same reader.
 #include <deal.II/grid/tria.h>
 
+#include <gtest/gtest.h>
 #include <modules/core/geometry_ids.h>
 #include <modules/geometry/gmsh_import.h>
 #include <modules/geometry/hounsfield_field.h>
 #include <modules/geometry/mesh_generator.h>
 #include <modules/geometry/mesh_statistics.h>
-
-#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cctype>
@@ -17,8 +16,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <set>
+#include <sstream>
 
 using namespace evar;
 
@@ -26,7 +25,8 @@ namespace
 {
   const std::string data = std::string(EVAR_SOURCE_DIR) + "/tests/data/";
 
-  /** deal.II wraps exception text; collapse whitespace so phrases can be searched. */
+  /** deal.II wraps exception text; collapse whitespace so phrases can be
+   * searched. */
   std::string
   flat(const std::string &s)
   {
@@ -43,14 +43,18 @@ namespace
   mesh_tube(const std::string &format = "msh2")
   {
     const std::string msh = "gmsh_import_tube_" + format + ".msh";
-    const std::string cmd = "gmsh -3 -format " + format + " " + data + "tube.geo -o " + msh +
+    const std::string cmd = "gmsh -3 -format " + format + " " + data +
+                            "tube.geo -o " + msh +
                             " > gmsh_import_tube.log 2>&1";
-    EXPECT_EQ(std::system(cmd.c_str()), 0) << "gmsh failed: see gmsh_import_tube.log";
+    EXPECT_EQ(std::system(cmd.c_str()), 0)
+      << "gmsh failed: see gmsh_import_tube.log";
     return msh;
   }
 
   GmshImport
-  importer(const std::string &msh, const std::string &boundary_map = "11:lumen, 12:abluminal, 13:inlet, 14:outlet")
+  importer(const std::string &msh,
+           const std::string &boundary_map =
+             "11:lumen, 12:abluminal, 13:inlet, 14:outlet")
   {
     ParameterHandler prm;
     GmshImport::declare_parameters(prm);
@@ -87,8 +91,10 @@ TEST(GmshImport, MapsAllIds)
   EXPECT_EQ(cells[BodyIds::wall], 320u);
   EXPECT_EQ(cells[BodyIds::ilt], 320u);
   using namespace BoundaryIds;
-  EXPECT_EQ(ids[BodyIds::wall], (std::set<types::boundary_id>{abluminal, inlet, outlet}));
-  EXPECT_EQ(ids[BodyIds::ilt], (std::set<types::boundary_id>{lumen, inlet, outlet}));
+  EXPECT_EQ(ids[BodyIds::wall],
+            (std::set<types::boundary_id>{abluminal, inlet, outlet}));
+  EXPECT_EQ(ids[BodyIds::ilt],
+            (std::set<types::boundary_id>{lumen, inlet, outlet}));
 
   // Centreline and Hounsfield samples.
   EXPECT_EQ(geo.centreline.size(), 4u);
@@ -124,7 +130,8 @@ TEST(GmshImport, ReadsFormat4Too)
   EXPECT_EQ(cells[BodyIds::wall], 320u);
   EXPECT_EQ(cells[BodyIds::ilt], 320u);
   using namespace BoundaryIds;
-  EXPECT_EQ(ids, (std::set<types::boundary_id>{lumen, abluminal, inlet, outlet}));
+  EXPECT_EQ(ids,
+            (std::set<types::boundary_id>{lumen, abluminal, inlet, outlet}));
 }
 
 TEST(GmshImport, UnmappedTagIsNamed)
@@ -136,7 +143,8 @@ TEST(GmshImport, UnmappedTagIsNamed)
     }
   catch (const std::exception &e)
     {
-      EXPECT_NE(flat(e.what()).find("physical surface 14"), std::string::npos) << e.what();
+      EXPECT_NE(flat(e.what()).find("physical surface 14"), std::string::npos)
+        << e.what();
     }
 }
 
@@ -225,19 +233,21 @@ namespace
     for (std::string l; std::getline(in, l);)
       lines.push_back(l);
     const auto find = [&](const std::string &key) {
-      return static_cast<std::size_t>(std::find(lines.begin(), lines.end(), key) - lines.begin());
+      return static_cast<std::size_t>(
+        std::find(lines.begin(), lines.end(), key) - lines.begin());
     };
     const std::size_t nodes = find("$Nodes"), end_nodes = find("$EndNodes");
-    const std::size_t elements = find("$Elements"), end_elements = find("$EndElements");
+    const std::size_t elements     = find("$Elements"),
+                      end_elements = find("$EndElements");
     EXPECT_LT(end_elements, lines.size());
-    long max_node = 0;
+    long                        max_node = 0;
     std::map<long, std::string> coordinates;
     for (std::size_t i = nodes + 2; i < end_nodes; ++i)
       {
         std::istringstream s(lines[i]);
         long               tag;
         s >> tag;
-        max_node = std::max(max_node, tag);
+        max_node         = std::max(max_node, tag);
         coordinates[tag] = lines[i].substr(lines[i].find(' '));
       }
     std::vector<std::string> new_nodes, kept;
@@ -273,12 +283,15 @@ namespace
     out.push_back(std::to_string(end_nodes - nodes - 2 + new_nodes.size()));
     out.insert(out.end(), lines.begin() + nodes + 2, lines.begin() + end_nodes);
     out.insert(out.end(), new_nodes.begin(), new_nodes.end());
-    out.insert(out.end(), lines.begin() + end_nodes, lines.begin() + elements + 1);
+    out.insert(out.end(),
+               lines.begin() + end_nodes,
+               lines.begin() + elements + 1);
     out.push_back(std::to_string(kept.size()));
     out.insert(out.end(), kept.begin(), kept.end());
     out.insert(out.end(), lines.begin() + end_elements, lines.end());
-    const std::string name = std::string("gmsh_import_tube_") + (orphan ? "orphan" : "unlabelled") + ".msh";
-    std::ofstream     o(name);
+    const std::string name = std::string("gmsh_import_tube_") +
+                             (orphan ? "orphan" : "unlabelled") + ".msh";
+    std::ofstream o(name);
     for (const auto &l : out)
       o << l << '\n';
     return name;
@@ -317,9 +330,11 @@ TEST(GmshImport, BoundaryFacesWithoutPhysicalSurfaceAreRefused)
   EXPECT_EQ(n_quads, 160u);
   const std::string m = mesh_type_gmsh_refuses(msh);
   EXPECT_NE(m.find("160 of"), std::string::npos) << m;
-  EXPECT_NE(m.find("belong to no physical surface (id 0)"), std::string::npos) << m;
+  EXPECT_NE(m.find("belong to no physical surface (id 0)"), std::string::npos)
+    << m;
   EXPECT_NE(m.find(msh), std::string::npos) << m;
-  EXPECT_EQ(m.find("belong to no cell"), std::string::npos) << m; // not the cause here
+  EXPECT_EQ(m.find("belong to no cell"), std::string::npos)
+    << m; // not the cause here
   try
     {
       importer(msh).build();
@@ -327,7 +342,8 @@ TEST(GmshImport, BoundaryFacesWithoutPhysicalSurfaceAreRefused)
     }
   catch (const std::exception &e)
     {
-      EXPECT_NE(flat(e.what()).find("160 of"), std::string::npos) << flat(e.what());
+      EXPECT_NE(flat(e.what()).find("160 of"), std::string::npos)
+        << flat(e.what());
     }
 }
 
@@ -341,8 +357,10 @@ TEST(GmshImport, SurfaceOnNodesNoCellUsesIsRefused)
   EXPECT_EQ(n_quads, 160u);
   const std::string m = mesh_type_gmsh_refuses(msh);
   EXPECT_NE(m.find("160 of"), std::string::npos) << m;
-  EXPECT_NE(m.find("belong to no physical surface (id 0)"), std::string::npos) << m;
-  EXPECT_NE(m.find("640 of the file's"), std::string::npos) << m; // 160 quads x 4 new nodes
+  EXPECT_NE(m.find("belong to no physical surface (id 0)"), std::string::npos)
+    << m;
+  EXPECT_NE(m.find("640 of the file's"), std::string::npos)
+    << m; // 160 quads x 4 new nodes
   EXPECT_NE(m.find("belong to no cell"), std::string::npos) << m;
   // The unmodified file is accepted.
   EXPECT_EQ(mesh_type_gmsh_refuses(mesh_tube()), "");

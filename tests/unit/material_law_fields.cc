@@ -5,12 +5,10 @@
 // and that the laws use these functions as specified.
 #include <deal.II/base/parameter_handler.h>
 
-#include <modules/core/material_law.h>
-
+#include <gtest/gtest.h>
 #include <materials/cosine_ramp.h>
 #include <materials/ilt_stiffness.h>
-
-#include <gtest/gtest.h>
+#include <modules/core/material_law.h>
 
 #include <cmath>
 #include <functional>
@@ -25,7 +23,8 @@ namespace
   constexpr int dim = 3;
 
   std::unique_ptr<MaterialLaw<dim>>
-  make_law(const std::string &name, const std::map<std::string, std::string> &overrides = {})
+  make_law(const std::string                        &name,
+           const std::map<std::string, std::string> &overrides = {})
   {
     ParameterHandler prm;
     MaterialLawFactory<dim>::declare_parameters(prm);
@@ -39,7 +38,10 @@ namespace
   // Jump of f and of its one-sided difference quotients at x0: returns
   // {|f(x0+e) - f(x0-e)|, |D+ - D-|} with D+- = +-(f(x0 +- h) - f(x0))/h.
   std::pair<double, double>
-  jumps(const std::function<double(double)> &f, const double x0, const double e, const double h)
+  jumps(const std::function<double(double)> &f,
+        const double                         x0,
+        const double                         e,
+        const double                         h)
   {
     const double d_plus  = (f(x0 + h) - f(x0)) / h;
     const double d_minus = (f(x0) - f(x0 - h)) / h;
@@ -64,7 +66,7 @@ namespace
   {
     MaterialPointFields<dim> f;
     const double             g = 0.8;
-    f.fibre_directions         = {Tensor<1, dim>({std::cos(g), std::sin(g), 0.}),
+    f.fibre_directions = {Tensor<1, dim>({std::cos(g), std::sin(g), 0.}),
                           Tensor<1, dim>({std::cos(g), -std::sin(g), 0.})};
     return f;
   }
@@ -80,15 +82,18 @@ TEST(BlendWeight, ValuesAtThresholdsAndMidpoint)
   EXPECT_EQ(diameter_blend_weight(50., d_AA), 1.);
   EXPECT_NEAR(diameter_blend_weight(0.5 * (27. + 33.75), d_AA), 0.5, 1e-15);
   // (1 - cos(pi/4))/2 a quarter of the way.
-  EXPECT_NEAR(diameter_blend_weight(27. + 0.25 * 6.75, d_AA), (1. - std::sqrt(0.5)) / 2., 1e-15);
+  EXPECT_NEAR(diameter_blend_weight(27. + 0.25 * 6.75, d_AA),
+              (1. - std::sqrt(0.5)) / 2.,
+              1e-15);
   EXPECT_THROW(diameter_blend_weight(30., 0.), ExceptionBase);
 }
 
 TEST(BlendWeight, ContinuousWithContinuousDerivativeAtThresholds)
 {
-  const double d_AA  = 22.5;
-  const auto   l     = [&](double d) { return diameter_blend_weight(d, d_AA); };
-  const double slope = numbers::PI / (2. * 0.3 * d_AA); // largest slope, at the midpoint
+  const double d_AA = 22.5;
+  const auto   l    = [&](double d) { return diameter_blend_weight(d, d_AA); };
+  const double slope =
+    numbers::PI / (2. * 0.3 * d_AA); // largest slope, at the midpoint
   for (const double d : {1.2 * d_AA, 1.5 * d_AA})
     {
       const auto [jump, kink] = jumps(l, d, 1e-9, 1e-6);
@@ -103,7 +108,9 @@ TEST(BlendWeight, ContinuousWithContinuousDerivativeAtThresholds)
   // Derivative of the ramp = its difference quotient inside (the helper used
   // by the checks above is itself right).
   const double d = 30.;
-  EXPECT_NEAR(cosine_ramp_derivative(d, 27., 33.75), (l(d + 1e-6) - l(d - 1e-6)) / 2e-6, 1e-8);
+  EXPECT_NEAR(cosine_ramp_derivative(d, 27., 33.75),
+              (l(d + 1e-6) - l(d - 1e-6)) / 2e-6,
+              1e-8);
 }
 
 TEST(BlendedWall, IsTheWeightedSumOfHealthyAndAneurysmaticLaws)
@@ -125,9 +132,11 @@ TEST(BlendedWall, IsTheWeightedSumOfHealthyAndAneurysmaticLaws)
       const SymmetricTensor<4, dim> CC_ref = (1. - l) * CC_goh + l * CC_rv;
       // Same operations up to one multiply-add: rounding only.
       EXPECT_LT((S - S_ref).norm(), 1e-14 * S_ref.norm()) << "lambda = " << l;
-      EXPECT_LT((CC - CC_ref).norm(), 1e-14 * CC_ref.norm()) << "lambda = " << l;
+      EXPECT_LT((CC - CC_ref).norm(), 1e-14 * CC_ref.norm())
+        << "lambda = " << l;
       EXPECT_NEAR(blended->strain_energy(C, f),
-                  (1. - l) * goh->strain_energy(C, f) + l * rv->strain_energy(C, f),
+                  (1. - l) * goh->strain_energy(C, f) +
+                    l * rv->strain_energy(C, f),
                   1e-14 * rv->strain_energy(C, f));
     }
   f.blend_weight = 1.2;
@@ -150,9 +159,10 @@ TEST(ILTStiffness, InterpolatesLuminalMedialAbluminal)
 TEST(ILTStiffness, ContinuousAndPiecewiseLinearAcrossTheMedialNode)
 {
   const double lum = 2.62e-3, med = 1.98e-3, abl = 1.73e-3;
-  const auto   c   = [&](double x) { return ilt_stiffness(x, lum, med, abl); };
+  const auto   c = [&](double x) { return ilt_stiffness(x, lum, med, abl); };
   const auto [jump, kink] = jumps(c, 0.5, 1e-9, 1e-6);
-  // Continuous: change over 2e-9 below the largest slope 2 |med - lum| times 2e-9.
+  // Continuous: change over 2e-9 below the largest slope 2 |med - lum| times
+  // 2e-9.
   EXPECT_LT(jump, 2e-9 * 2. * std::abs(med - lum));
   // METHOD (E20) prescribes a piecewise-linear profile, so the slope jumps at
   // the medial node by exactly 2 (abl - med) - 2 (med - lum) (not C1 there,
@@ -161,9 +171,9 @@ TEST(ILTStiffness, ContinuousAndPiecewiseLinearAcrossTheMedialNode)
   EXPECT_NEAR(kink, std::abs(2. * (abl - med) - 2. * (med - lum)), 1e-9);
   // Through the law: the small-strain shear modulus is 8 c_ILT(depth) and the
   // stress is continuous in depth.
-  const auto ilt = make_law("Gasser ILT");
-  auto       f   = some_fields();
-  const auto C   = some_C();
+  const auto ilt       = make_law("Gasser ILT");
+  auto       f         = some_fields();
+  const auto C         = some_C();
   f.ilt_relative_depth = 0.5 - 1e-9;
   const auto S_minus   = ilt->second_piola_kirchhoff(C, f);
   f.ilt_relative_depth = 0.5 + 1e-9;
@@ -182,20 +192,22 @@ TEST(CalcificationRamp, ValuesAndC1ContinuityInHounsfield)
 {
   // h0 = 130, h1 = 400 HU, c_hat = 8.929 MPa (defaults); the calcification
   // adds 2 c_calc(h) to the base law's shear modulus.
-  const auto calc = make_law("calcified Gasser ILT");
-  const auto ilt  = make_law("Gasser ILT");
-  auto       f    = some_fields();
-  const auto C    = some_C();
+  const auto calc   = make_law("calcified Gasser ILT");
+  const auto ilt    = make_law("Gasser ILT");
+  auto       f      = some_fields();
+  const auto C      = some_C();
   const auto c_calc = [&](double h) {
     f.hounsfield = h;
-    return 0.5 * (calc->reference_shear_modulus(f) - ilt->reference_shear_modulus(f));
+    return 0.5 *
+           (calc->reference_shear_modulus(f) - ilt->reference_shear_modulus(f));
   };
   EXPECT_NEAR(c_calc(100.), 0., 1e-15);
   EXPECT_NEAR(c_calc(130.), 0., 1e-15);
   EXPECT_NEAR(c_calc(265.), 0.5 * 8.929, 1e-14);
   EXPECT_NEAR(c_calc(400.), 8.929, 1e-14);
   EXPECT_NEAR(c_calc(1000.), 8.929, 1e-14);
-  const double slope = numbers::PI / 2. * 8.929 / 270.; // largest, mid-ramp, MPa/HU
+  const double slope =
+    numbers::PI / 2. * 8.929 / 270.; // largest, mid-ramp, MPa/HU
   for (const double h : {130., 400.})
     {
       const auto [jump, kink] = jumps(c_calc, h, 1e-9, 1e-5);
@@ -211,7 +223,8 @@ TEST(CalcificationRamp, ValuesAndC1ContinuityInHounsfield)
     return calc->second_piola_kirchhoff(C, f)[0][0];
   };
   // Scale: the largest rate dS_00/dh, mid-ramp (h = 265 HU).
-  const double S_slope = std::abs(S_component(265. + 1e-3) - S_component(265. - 1e-3)) / 2e-3;
+  const double S_slope =
+    std::abs(S_component(265. + 1e-3) - S_component(265. - 1e-3)) / 2e-3;
   ASSERT_GT(S_slope, 0.) << "test set-up: the stress must depend on h";
   for (const double h : {130., 400.})
     {
@@ -222,12 +235,16 @@ TEST(CalcificationRamp, ValuesAndC1ContinuityInHounsfield)
       // C1: quotients differ by ~ (pi/270)^2 h S_slope ~ 1e-9 S_slope; a kink
       // would give ~ S_slope. Rounding eps |S|/h ~ 1e-11 MPa/HU.
       EXPECT_LT(kink, 1e-4 * S_slope);
-      std::cout << "[ measured ] S_00(h) at " << h << " HU: jump " << jump << " MPa, derivative jump "
-                << kink << " MPa/HU (largest rate " << S_slope << " MPa/HU)" << std::endl;
+      std::cout << "[ measured ] S_00(h) at " << h << " HU: jump " << jump
+                << " MPa, derivative jump " << kink << " MPa/HU (largest rate "
+                << S_slope << " MPa/HU)" << std::endl;
     }
   // No calcification below h0: exactly the base law.
   f.hounsfield = 50.;
-  EXPECT_EQ((calc->second_piola_kirchhoff(C, f) - ilt->second_piola_kirchhoff(C, f)).norm(), 0.);
+  EXPECT_EQ((calc->second_piola_kirchhoff(C, f) -
+             ilt->second_piola_kirchhoff(C, f))
+              .norm(),
+            0.);
 }
 
 TEST(CalcifiedWall, AddsToTheBlendedWall)
@@ -240,33 +257,46 @@ TEST(CalcifiedWall, AddsToTheBlendedWall)
   const auto C       = some_C();
   // Fully calcified: S - S_wall = 2 c_hat dbar-I1/dC + S_vol(K_hat), here
   // checked through the shear modulus and a nonzero stress difference.
-  EXPECT_NEAR(calc->reference_shear_modulus(f) - blended->reference_shear_modulus(f), 2. * 8.929,
+  EXPECT_NEAR(calc->reference_shear_modulus(f) -
+                blended->reference_shear_modulus(f),
+              2. * 8.929,
               1e-13);
-  EXPECT_NEAR(calc->reference_bulk_modulus(f) - blended->reference_bulk_modulus(f), 886.9, 1e-11);
-  EXPECT_GT((calc->second_piola_kirchhoff(C, f) - blended->second_piola_kirchhoff(C, f)).norm(),
+  EXPECT_NEAR(calc->reference_bulk_modulus(f) -
+                blended->reference_bulk_modulus(f),
+              886.9,
+              1e-11);
+  EXPECT_GT((calc->second_piola_kirchhoff(C, f) -
+             blended->second_piola_kirchhoff(C, f))
+              .norm(),
             1.);
 }
 
 TEST(ParameterValidation, RejectsNonPhysicalValuesWithAMessage)
 {
-  EXPECT_THROW(make_law("calcified Gasser ILT", {{"h0", "500"}, {"h1", "400"}}), ExceptionBase);
+  EXPECT_THROW(make_law("calcified Gasser ILT", {{"h0", "500"}, {"h1", "400"}}),
+               ExceptionBase);
   EXPECT_THROW(make_law("GOH healthy wall", {{"c", "0"}}), ExceptionBase);
   EXPECT_THROW(make_law("GOH healthy wall", {{"k2", "0"}}), ExceptionBase);
   EXPECT_THROW(make_law("Raghavan-Vorp AAA wall", {{"a", "0"}}), ExceptionBase);
   EXPECT_THROW(make_law("Gasser ILT", {{"c medial", "0"}}), ExceptionBase);
   EXPECT_THROW(make_law("Gasser ILT", {{"Bulk modulus", "0"}}), ExceptionBase);
-  EXPECT_THROW(make_law("blended wall", {{"Healthy wall law", "no such law"}}), ExceptionBase);
-  EXPECT_THROW(make_law("blended wall", {{"Healthy wall law", "blended wall"}}), ExceptionBase);
+  EXPECT_THROW(make_law("blended wall", {{"Healthy wall law", "no such law"}}),
+               ExceptionBase);
+  EXPECT_THROW(make_law("blended wall", {{"Healthy wall law", "blended wall"}}),
+               ExceptionBase);
   // GOH without fibre directions at the point.
   const auto goh = make_law("GOH healthy wall");
-  EXPECT_THROW(goh->second_piola_kirchhoff(some_C(), MaterialPointFields<dim>()), ExceptionBase);
+  EXPECT_THROW(goh->second_piola_kirchhoff(some_C(),
+                                           MaterialPointFields<dim>()),
+               ExceptionBase);
   try
     {
       make_law("GOH healthy wall", {{"k2", "0"}});
     }
   catch (const ExceptionBase &e)
     {
-      EXPECT_NE(std::string(e.what()).find("'k2' must be greater than zero"), std::string::npos);
+      EXPECT_NE(std::string(e.what()).find("'k2' must be greater than zero"),
+                std::string::npos);
     }
 }
 
@@ -275,7 +305,8 @@ TEST(ParameterValidation, GOHOverflowIsAClearError)
   // Fibre stretch 2.5: k2 E^2 ~ 166.5 x 2.3^2 > 700, exp would overflow.
   const auto               goh = make_law("GOH healthy wall");
   MaterialPointFields<dim> f;
-  f.fibre_directions = {Tensor<1, dim>({1., 0., 0.}), Tensor<1, dim>({0., 1., 0.})};
+  f.fibre_directions        = {Tensor<1, dim>({1., 0., 0.}),
+                               Tensor<1, dim>({0., 1., 0.})};
   SymmetricTensor<2, dim> C = unit_symmetric_tensor<dim>();
   C[0][0]                   = 6.25;
   C[1][1] = C[2][2] = 0.4;

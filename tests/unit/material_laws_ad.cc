@@ -4,9 +4,8 @@
 // S(I) = 0, objectivity.
 #include <deal.II/base/parameter_handler.h>
 
-#include <modules/core/material_law.h>
-
 #include <gtest/gtest.h>
+#include <modules/core/material_law.h>
 
 #include <cmath>
 #include <iostream>
@@ -23,11 +22,14 @@ namespace
   // Random F with det F in [0.7, 1.4]: random perturbation of I scaled to the
   // requested determinant.
   Tensor<2, dim>
-  random_F(std::mt19937 &gen, const double perturbation = 0.3, const double det_min = 0.7,
-           const double det_max = 1.4)
+  random_F(std::mt19937 &gen,
+           const double  perturbation = 0.3,
+           const double  det_min      = 0.7,
+           const double  det_max      = 1.4)
   {
-    std::uniform_real_distribution<double> u(-perturbation, perturbation), d(det_min, det_max);
-    Tensor<2, dim>                         F;
+    std::uniform_real_distribution<double> u(-perturbation, perturbation),
+      d(det_min, det_max);
+    Tensor<2, dim> F;
     do
       {
         for (unsigned int i = 0; i < dim; ++i)
@@ -64,7 +66,8 @@ namespace
     K[1][2] = -k[0];
     K[2][0] = -k[1];
     K[2][1] = k[0];
-    return unit_symmetric_tensor<dim>() + std::sin(a) * K + (1. - std::cos(a)) * K * K;
+    return unit_symmetric_tensor<dim>() + std::sin(a) * K +
+           (1. - std::cos(a)) * K * K;
   }
 
   // Random, non-trivial material point fields: two random unit fibre
@@ -88,7 +91,8 @@ namespace
   // take the same branch, but a finite-precision sample right at the switch
   // would make the comparison meaningless. Reject samples within 1e-6 of it.
   bool
-  near_fibre_switch(const SymmetricTensor<2, dim> &C, const MaterialPointFields<dim> &f)
+  near_fibre_switch(const SymmetricTensor<2, dim>  &C,
+                    const MaterialPointFields<dim> &f)
   {
     const double Jm23  = std::pow(determinant(C), -1. / 3.);
     const double kappa = 0.16;
@@ -104,7 +108,8 @@ namespace
 
   struct Laws
   {
-    explicit Laws(const std::string &name, const std::map<std::string, std::string> &overrides = {})
+    explicit Laws(const std::string                        &name,
+                  const std::map<std::string, std::string> &overrides = {})
     {
       MaterialLawFactory<dim>::declare_parameters(prm);
       prm.enter_subsection(name);
@@ -114,54 +119,65 @@ namespace
       law    = MaterialLawFactory<dim>::create(name, prm);
       law_ad = MaterialLawFactory<dim>::create_ad(name, prm);
     }
-    ParameterHandler                             prm;
-    std::unique_ptr<MaterialLaw<dim>>            law;
-    std::unique_ptr<MaterialLaw<dim, ADNumber>>  law_ad;
+    ParameterHandler                            prm;
+    std::unique_ptr<MaterialLaw<dim>>           law;
+    std::unique_ptr<MaterialLaw<dim, ADNumber>> law_ad;
   };
 
   // Largest relative deviations of S from 2 dPsi/dC and of CC from 2 dS/dC
   // (Sacado, first derivatives with respect to the 6 components of C),
   // relative to |S| and |CC|.
   std::pair<double, double>
-  deviation_from_ad(const Laws &laws, const SymmetricTensor<2, dim> &C,
+  deviation_from_ad(const Laws                     &laws,
+                    const SymmetricTensor<2, dim>  &C,
                     const MaterialPointFields<dim> &fields)
   {
     SymmetricTensor<2, dim, ADNumber> C_ad;
-    const unsigned int                n = SymmetricTensor<2, dim>::n_independent_components;
+    const unsigned int n = SymmetricTensor<2, dim>::n_independent_components;
     for (unsigned int k = 0; k < n; ++k)
       {
-        const auto idx = SymmetricTensor<2, dim>::unrolled_to_component_indices(k);
-        C_ad[idx]      = ADNumber(n, k, C[idx]);
+        const auto idx =
+          SymmetricTensor<2, dim>::unrolled_to_component_indices(k);
+        C_ad[idx] = ADNumber(n, k, C[idx]);
       }
-    const ADNumber                          psi  = laws.law_ad->strain_energy(C_ad, fields);
-    const SymmetricTensor<2, dim, ADNumber> S_ad = laws.law_ad->second_piola_kirchhoff(C_ad, fields);
+    const ADNumber psi = laws.law_ad->strain_energy(C_ad, fields);
+    const SymmetricTensor<2, dim, ADNumber> S_ad =
+      laws.law_ad->second_piola_kirchhoff(C_ad, fields);
 
     SymmetricTensor<2, dim> S;
     SymmetricTensor<4, dim> CC;
     laws.law->stress_and_tangent(C, fields, S, CC);
-    const double s_scale  = std::max(S.norm(), 1e-12 * laws.law->reference_shear_modulus(fields));
+    const double s_scale =
+      std::max(S.norm(), 1e-12 * laws.law->reference_shear_modulus(fields));
     const double cc_scale = CC.norm();
 
     double s_err = 0., cc_err = 0.;
     for (unsigned int k = 0; k < n; ++k)
       {
-        const auto idx = SymmetricTensor<2, dim>::unrolled_to_component_indices(k);
+        const auto idx =
+          SymmetricTensor<2, dim>::unrolled_to_component_indices(k);
         // The stored off-diagonal component stands for (ij) and (ji): its
         // derivative is already 2 dPsi/dC_ij; a diagonal one needs the 2.
         const double factor = (idx[0] == idx[1]) ? 2. : 1.;
-        s_err = std::max(s_err, std::abs(factor * psi.dx(k) - S[idx]) / s_scale);
+        s_err =
+          std::max(s_err, std::abs(factor * psi.dx(k) - S[idx]) / s_scale);
         for (unsigned int m = 0; m < n; ++m)
           {
-            const auto   jdx = SymmetricTensor<2, dim>::unrolled_to_component_indices(m);
-            const double f2  = (jdx[0] == jdx[1]) ? 2. : 1.;
-            cc_err           = std::max(cc_err,
-                              std::abs(f2 * S_ad[idx].dx(m) - CC[idx[0]][idx[1]][jdx[0]][jdx[1]]) /
+            const auto jdx =
+              SymmetricTensor<2, dim>::unrolled_to_component_indices(m);
+            const double f2 = (jdx[0] == jdx[1]) ? 2. : 1.;
+            cc_err          = std::max(cc_err,
+                              std::abs(f2 * S_ad[idx].dx(m) -
+                                       CC[idx[0]][idx[1]][jdx[0]][jdx[1]]) /
                                 cc_scale);
           }
       }
-    // second_piola_kirchhoff() and material_tangent() must agree with stress_and_tangent().
-    const SymmetricTensor<2, dim> S_alone = laws.law->second_piola_kirchhoff(C, fields);
-    const SymmetricTensor<4, dim> CC_alone = laws.law->material_tangent(C, fields);
+    // second_piola_kirchhoff() and material_tangent() must agree with
+    // stress_and_tangent().
+    const SymmetricTensor<2, dim> S_alone =
+      laws.law->second_piola_kirchhoff(C, fields);
+    const SymmetricTensor<4, dim> CC_alone =
+      laws.law->material_tangent(C, fields);
     s_err  = std::max(s_err, (S_alone - S).norm() / s_scale);
     cc_err = std::max(cc_err, (CC_alone - CC).norm() / cc_scale);
     return {s_err, cc_err};
@@ -176,21 +192,24 @@ namespace
   // Returns the number of sampled fibres with E_i > 0 but bar-I_i < 1 (where
   // the two GOH tension criteria differ).
   unsigned int
-  check_against_ad(const std::string &name, const bool with_prestress,
+  check_against_ad(const std::string                        &name,
+                   const bool                                with_prestress,
                    const std::map<std::string, std::string> &overrides = {})
   {
     const Laws   laws(name, overrides);
     std::mt19937 gen(with_prestress ? 4711 : 42);
     double       max_s = 0., max_cc = 0.;
-    unsigned int sample = 0, fibres_in_tension = 0, fibres_in_compression = 0, fibres_between = 0;
+    unsigned int sample = 0, fibres_in_tension = 0, fibres_in_compression = 0,
+                 fibres_between = 0;
     while (sample < 20)
       {
         const MaterialPointFields<dim> fields = random_fields(gen);
         // F_p: a MULF prestretch of moderate size (det F_p in [0.9, 1.1]).
         const Tensor<2, dim> Fp =
-          with_prestress ? random_F(gen, 0.15, 0.9, 1.1) : Tensor<2, dim>(unit_symmetric_tensor<dim>());
-        const Tensor<2, dim>          F  = random_F(gen) * Fp;
-        const SymmetricTensor<2, dim> C  = symmetrize(transpose(F) * F);
+          with_prestress ? random_F(gen, 0.15, 0.9, 1.1) :
+                           Tensor<2, dim>(unit_symmetric_tensor<dim>());
+        const Tensor<2, dim>          F = random_F(gen) * Fp;
+        const SymmetricTensor<2, dim> C = symmetrize(transpose(F) * F);
         if (near_fibre_switch(C, fields))
           continue;
         const double Jm23 = std::pow(determinant(C), -1. / 3.);
@@ -202,8 +221,10 @@ namespace
               ++fibres_between;
           }
         const auto [s_err, cc_err] = deviation_from_ad(laws, C, fields);
-        EXPECT_LT(s_err, ad_tolerance) << name << " sample " << sample << ": S vs AD";
-        EXPECT_LT(cc_err, ad_tolerance) << name << " sample " << sample << ": CC vs AD";
+        EXPECT_LT(s_err, ad_tolerance)
+          << name << " sample " << sample << ": S vs AD";
+        EXPECT_LT(cc_err, ad_tolerance)
+          << name << " sample " << sample << ": CC vs AD";
         max_s  = std::max(max_s, s_err);
         max_cc = std::max(max_cc, cc_err);
         ++sample;
@@ -211,10 +232,12 @@ namespace
     // Both branches of the tension-only switch (E17) must have been sampled.
     EXPECT_GT(fibres_in_tension, 5u);
     EXPECT_GT(fibres_in_compression, 5u);
-    std::cout << "[ measured ] " << name << (with_prestress ? " (F F_p)" : " (F)")
-              << ": max rel. error S " << max_s << ", CC " << max_cc << "; fibres in tension "
-              << fibres_in_tension << ", in compression " << fibres_in_compression
-              << " (of which E > 0: " << fibres_between << ")" << std::endl;
+    std::cout << "[ measured ] " << name
+              << (with_prestress ? " (F F_p)" : " (F)") << ": max rel. error S "
+              << max_s << ", CC " << max_cc << "; fibres in tension "
+              << fibres_in_tension << ", in compression "
+              << fibres_in_compression << " (of which E > 0: " << fibres_between
+              << ")" << std::endl;
     return fibres_between;
   }
 } // namespace
@@ -237,9 +260,14 @@ TEST_P(EveryMaterialLaw, StressAndTangentMatchADWithPrestress)
 TEST(GOHFibreStrainCriterion, StressAndTangentMatchAD)
 {
   const unsigned int n =
-    check_against_ad("GOH healthy wall", false, {{"Fibre tension criterion", "fibre strain"}}) +
-    check_against_ad("GOH healthy wall", true, {{"Fibre tension criterion", "fibre strain"}});
-  // The samples must include fibres where this criterion differs from the default.
+    check_against_ad("GOH healthy wall",
+                     false,
+                     {{"Fibre tension criterion", "fibre strain"}}) +
+    check_against_ad("GOH healthy wall",
+                     true,
+                     {{"Fibre tension criterion", "fibre strain"}});
+  // The samples must include fibres where this criterion differs from the
+  // default.
   EXPECT_GT(n, 3u);
 }
 
@@ -250,7 +278,8 @@ TEST_P(EveryMaterialLaw, StressFreeAtIdentity)
   for (unsigned int sample = 0; sample < 20; ++sample)
     {
       const MaterialPointFields<dim> fields = random_fields(gen);
-      const auto S = laws.law->second_piola_kirchhoff(unit_symmetric_tensor<dim>(), fields);
+      const auto                     S =
+        laws.law->second_piola_kirchhoff(unit_symmetric_tensor<dim>(), fields);
       // Every term vanishes exactly at C = I up to rounding of J^{-2/3} and
       // C^{-1} (~1e-16 relative to the moduli); 1e-12 leaves room for
       // summing a handful of terms.
@@ -263,7 +292,7 @@ TEST_P(EveryMaterialLaw, Objectivity)
 {
   const Laws   laws(GetParam());
   std::mt19937 gen(2024);
-  unsigned int sample = 0;
+  unsigned int sample  = 0;
   double       max_err = 0.;
   while (sample < 20)
     {
@@ -284,8 +313,8 @@ TEST_P(EveryMaterialLaw, Objectivity)
       max_err = std::max(max_err, err);
       ++sample;
     }
-  std::cout << "[ measured ] " << GetParam() << ": max rel. change of S under F -> QF " << max_err
-            << std::endl;
+  std::cout << "[ measured ] " << GetParam()
+            << ": max rel. change of S under F -> QF " << max_err << std::endl;
 }
 
 std::vector<std::string>
@@ -297,8 +326,12 @@ registered_laws()
 TEST(MaterialLawRegistry, HoldsEveryLawOfMethodSection3)
 {
   // A law that silently fails to register would escape every test above.
-  for (const std::string name : {"neo-Hooke", "GOH healthy wall", "Raghavan-Vorp AAA wall",
-                                 "blended wall", "Gasser ILT", "calcified blended wall",
+  for (const std::string name : {"neo-Hooke",
+                                 "GOH healthy wall",
+                                 "Raghavan-Vorp AAA wall",
+                                 "blended wall",
+                                 "Gasser ILT",
+                                 "calcified blended wall",
                                  "calcified Gasser ILT"})
     EXPECT_TRUE(MaterialLawList::has(name)) << name;
 }

@@ -2,9 +2,8 @@
 // every number is measured on the generated mesh (modules/mesh_statistics.h).
 #include <deal.II/grid/tria.h>
 
-#include <modules/core/geometry_ids.h>
-
 #include <gtest/gtest.h>
+#include <modules/core/geometry_ids.h>
 
 #include <set>
 
@@ -43,14 +42,16 @@ TEST_P(MeshPresetTest, VesselMatchesReferenceCase)
   // 'Sac lumen diameter' (nodes on the circle: 0.2 mm as above).
   EXPECT_GT(s.get("lumen_diameter_sac_min_mm"), 1.3 * 22.5);
   EXPECT_NEAR(s.get("lumen_diameter_sac_min_mm"), 30., 0.2);
-  // Extremes are nodes (circumferential elements a multiple of 4); 0.5 mm required.
+  // Extremes are nodes (circumferential elements a multiple of 4); 0.5 mm
+  // required.
   EXPECT_NEAR(s.get("outer_diameter_max_mm"), 48., 0.5);
   // Node-to-faceted-surface distance: the facet sag of the coarse demo mesh
   // on the outer side of the neck bend costs up to ~0.045 mm; 0.05 required.
   EXPECT_NEAR(s.get("wall_thickness_mm"), 1.5, 0.05);
   EXPECT_NEAR(s.get("wall_thickness_min_mm"), 1.5, 0.05);
   EXPECT_NEAR(s.get("wall_thickness_max_mm"), 1.5, 0.05);
-  // The thick side of the ILT is a radial node line in the frame; 0.5 mm required.
+  // The thick side of the ILT is a radial node line in the frame; 0.5 mm
+  // required.
   EXPECT_NEAR(s.get("ilt_thickness_max_mm"), 12., 0.5);
   // Spot radius sized with 4^3 Gauss points per cell, measured with 6^3: the
   // difference is the quadrature error of an indicator function, about 1 %
@@ -77,13 +78,14 @@ TEST_P(MeshPresetTest, StentGraftMatchesReferenceCase)
   EXPECT_NEAR(s.get("stent_wire_width_mm"), 0.33, 0.0165);
   // Required mesh quality.
   EXPECT_GT(s.get("min_scaled_jacobian"), 0.2);
-  // Stent exterior nodes lie on the planar graft facets: round-off only; 1e-6 required.
+  // Stent exterior nodes lie on the planar graft facets: round-off only; 1e-6
+  // required.
   EXPECT_LE(s.get("tie_gap_max_mm"), 1e-6);
 }
 
 TEST_P(MeshPresetTest, EveryFaceHasItsId)
 {
-  const auto &geo = measured(GetParam()).geometry;
+  const auto      &geo = measured(GetParam()).geometry;
   Triangulation<3> tria;
   geo.create_triangulation(tria);
   std::map<types::material_id, std::set<types::boundary_id>> ids;
@@ -95,21 +97,27 @@ TEST_P(MeshPresetTest, EveryFaceHasItsId)
           ids[cell->material_id()].insert(cell->face(f)->boundary_id());
         else if (cell->material_id() != cell->neighbor(f)->material_id())
           {
-          // The only bodies that touch are wall and ILT (stent and graft are
-          // separate pieces).
-          const std::set<types::material_id> pair = {cell->material_id(),
-                                                     cell->neighbor(f)->material_id()};
-          EXPECT_EQ(pair, (std::set<types::material_id>{BodyIds::wall, BodyIds::ilt}));
+            // The only bodies that touch are wall and ILT (stent and graft are
+            // separate pieces).
+            const std::set<types::material_id> pair = {
+              cell->material_id(), cell->neighbor(f)->material_id()};
+            EXPECT_EQ(pair,
+                      (std::set<types::material_id>{BodyIds::wall,
+                                                    BodyIds::ilt}));
             ++wall_ilt_interfaces;
           }
       }
   using namespace BoundaryIds;
-  EXPECT_EQ(ids[BodyIds::wall], (std::set<types::boundary_id>{lumen, abluminal, inlet, outlet}));
-  // The ILT has no boundary but the lumen: its abluminal side is shared with the wall.
+  EXPECT_EQ(ids[BodyIds::wall],
+            (std::set<types::boundary_id>{lumen, abluminal, inlet, outlet}));
+  // The ILT has no boundary but the lumen: its abluminal side is shared with
+  // the wall.
   EXPECT_EQ(ids[BodyIds::ilt], (std::set<types::boundary_id>{lumen}));
   EXPECT_GT(wall_ilt_interfaces, 0u);
   EXPECT_EQ(ids[BodyIds::stent],
-            (std::set<types::boundary_id>{stent_exterior, stent_interior, stent_lateral}));
+            (std::set<types::boundary_id>{stent_exterior,
+                                          stent_interior,
+                                          stent_lateral}));
   std::set<types::boundary_id> graft = {graft_luminal, graft_outer, graft_end};
   for (unsigned int k = 0; k < 5; ++k)
     graft.insert(graft_outer_limb(k));
@@ -129,11 +137,12 @@ TEST_P(MeshPresetTest, EveryFaceHasItsId)
 
 TEST_P(MeshPresetTest, LimbRegionsCoverTheLimbs)
 {
-  // Graft outer faces with id graft_outer_limb(k) lie within limb k's axial extent.
-  const auto &geo = measured(GetParam()).geometry;
+  // Graft outer faces with id graft_outer_limb(k) lie within limb k's axial
+  // extent.
+  const auto      &geo = measured(GetParam()).geometry;
   Triangulation<3> tria;
   geo.create_triangulation(tria);
-  const auto &limbs = geo.stent_graft.limbs;
+  const auto         &limbs = geo.stent_graft.limbs;
   std::vector<double> area(limbs.size(), 0.);
   for (const auto &cell : tria.active_cell_iterators())
     for (const unsigned int f : cell->face_indices())
@@ -153,17 +162,21 @@ TEST_P(MeshPresetTest, LimbRegionsCoverTheLimbs)
   for (unsigned int k = 0; k < limbs.size(); ++k)
     // Outer circumference x limb height, up to one graft ring (0.5-2.5 mm) at
     // each limb edge and the polygon's area deficit: 20 %.
-    EXPECT_NEAR(area[k], M_PI * 25.2 * 16., 0.2 * M_PI * 25.2 * 16.) << "limb " << k;
+    EXPECT_NEAR(area[k], M_PI * 25.2 * 16., 0.2 * M_PI * 25.2 * 16.)
+      << "limb " << k;
   // Most proximal limb first (C_I runs from z = 0 to z = -L).
   EXPECT_GT(limbs.front().z_max, limbs.back().z_max);
 }
 
-INSTANTIATE_TEST_SUITE_P(Presets, MeshPresetTest, ::testing::Values("demo", "paper"));
+INSTANTIATE_TEST_SUITE_P(Presets,
+                         MeshPresetTest,
+                         ::testing::Values("demo", "paper"));
 
 TEST(MeshPresets, DemoIsCoarse)
 {
-  const auto &s = measured("demo").stats;
-  const double total = s.get("dofs_stent") + s.get("dofs_graft") + s.get("dofs_wall") + s.get("dofs_ilt");
+  const auto  &s     = measured("demo").stats;
+  const double total = s.get("dofs_stent") + s.get("dofs_graft") +
+                       s.get("dofs_wall") + s.get("dofs_ilt");
   EXPECT_LE(total, 60000.);
 }
 

@@ -2,6 +2,7 @@
 // Helpers shared by the mesh tests: build a model from a parameter file with
 // optional overrides and measure it on a serial triangulation.
 #include <deal.II/base/parameter_handler.h>
+
 #include <deal.II/grid/tria.h>
 
 #include <modules/geometry/model_geometry.h>
@@ -19,7 +20,8 @@ namespace evar::mesh_testing
 
   /** Parameters of @p prm_file with "Subsection/Entry" -> value overrides applied. */
   inline ModelGeometryBuilder
-  make_builder(const std::string &prm_file, const std::map<std::string, std::string> &overrides = {})
+  make_builder(const std::string                        &prm_file,
+               const std::map<std::string, std::string> &overrides = {})
   {
     ParameterHandler prm;
     prm.declare_entry("Output directory", ".", Patterns::Anything());
@@ -39,12 +41,13 @@ namespace evar::mesh_testing
 
   struct MeasuredModel
   {
-    ModelGeometry    geometry;
-    MeshStatistics   stats;
+    ModelGeometry  geometry;
+    MeshStatistics stats;
   };
 
   inline MeasuredModel
-  build_and_measure(const std::string &prm_file, const std::map<std::string, std::string> &overrides = {})
+  build_and_measure(const std::string                        &prm_file,
+                    const std::map<std::string, std::string> &overrides = {})
   {
     MeasuredModel m;
     m.geometry = make_builder(prm_file, overrides).build();

@@ -1,8 +1,7 @@
 // ControlCurve: CSV input with any spacing, arc-length resampling,
 // sub-curves, and the error messages for bad input (METHOD section 2).
-#include <morphing/control_curve.h>
-
 #include <gtest/gtest.h>
+#include <morphing/control_curve.h>
 
 #include <cctype>
 #include <cmath>
@@ -145,7 +144,7 @@ TEST(ControlCurveTest, InterpolationIsLinearInTheParameter)
 TEST(ControlCurveTest, CurvatureScaledArcIsTheArcOfScaledRadius)
 {
   const double       R = 30., a = 0.8;
-  const unsigned int n = 201;
+  const unsigned int n     = 201;
   const double       Theta = numbers::PI / 2.;
   // Points on the circle (chords of equal length), in the x-z plane.
   const auto arc = [&](const double radius, const double angle_per_chord) {
@@ -153,29 +152,33 @@ TEST(ControlCurveTest, CurvatureScaledArcIsTheArcOfScaledRadius)
     for (unsigned int j = 0; j < n; ++j)
       {
         const double phi = angle_per_chord * j;
-        p[j]             = Point<3>(radius * (1. - std::cos(phi)), 0., radius * std::sin(phi));
+        p[j] =
+          Point<3>(radius * (1. - std::cos(phi)), 0., radius * std::sin(phi));
       }
     return p;
   };
   const ControlCurve circle(arc(R, Theta / (n - 1)));
-  const ControlCurve scaled = curvature_scaled(circle, std::vector<double>(n, a));
+  const ControlCurve scaled =
+    curvature_scaled(circle, std::vector<double>(n, a));
   // Chord length of the original: 2 R sin(dphi/2); the scaled curve has the
   // same chords turned by a dphi: a circle through them has radius
   // chord / (2 sin(a dphi / 2)).
-  const double dphi   = Theta / (n - 1);
-  const double chord  = 2. * R * std::sin(dphi / 2.);
-  const double R_a    = chord / (2. * std::sin(a * dphi / 2.));
+  const double dphi  = Theta / (n - 1);
+  const double chord = 2. * R * std::sin(dphi / 2.);
+  const double R_a   = chord / (2. * std::sin(a * dphi / 2.));
   // The chords of the scaled circle subtend a dphi at its centre, starting
   // tangent to the original's first chord: rotate the arc of R_a so that
   // its first chord has the direction of the original's.
-  const double             tilt = (dphi - a * dphi) / 2.;
-  std::vector<Point<3>>    expected(n);
+  const double          tilt = (dphi - a * dphi) / 2.;
+  std::vector<Point<3>> expected(n);
   for (unsigned int j = 0; j < n; ++j)
     {
       const double phi = a * dphi * j;
       const double x = R_a * (1. - std::cos(phi)), z = R_a * std::sin(phi);
       // Rotate (x, z) about the origin by the tilt (towards +x).
-      expected[j] = Point<3>(x * std::cos(tilt) + z * std::sin(tilt), 0., -x * std::sin(tilt) + z * std::cos(tilt));
+      expected[j] = Point<3>(x * std::cos(tilt) + z * std::sin(tilt),
+                             0.,
+                             -x * std::sin(tilt) + z * std::cos(tilt));
     }
   double largest = 0.;
   for (unsigned int j = 0; j < n; ++j)
@@ -185,7 +188,8 @@ TEST(ControlCurveTest, CurvatureScaledArcIsTheArcOfScaledRadius)
   for (unsigned int j = 0; j < n; ++j)
     EXPECT_NEAR(scaled.point(j)[1], 0., 1e-12) << "stays in its plane";
   // A factor 1 returns the curve.
-  const ControlCurve same = curvature_scaled(circle, std::vector<double>(n, 1.));
+  const ControlCurve same =
+    curvature_scaled(circle, std::vector<double>(n, 1.));
   for (unsigned int j = 0; j < n; ++j)
     EXPECT_LT(same.point(j).distance(circle.point(j)), 1e-12 * R);
 }

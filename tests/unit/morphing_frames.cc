@@ -1,9 +1,8 @@
 // Discrete rotation-minimising frames (E6, E7): orthonormality, robustness
 // of the first frame, straight curves, and convergence on a helix against
 // the exact rotation-minimising angle -int tau ds.
-#include <morphing/curve_frames.h>
-
 #include <gtest/gtest.h>
+#include <morphing/curve_frames.h>
 
 #include <cmath>
 #include <iostream>

@@ -5,12 +5,11 @@
 #include <deal.II/grid/tria_accessor.h>
 #include <deal.II/grid/tria_iterator.h>
 
+#include <gtest/gtest.h>
 #include <morphing/arc_line_curve.h>
 #include <morphing/morpher.h>
 #include <morphing/self_intersection_guard.h>
 #include <morphing/tube_mesh.h>
-
-#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>

@@ -2,11 +2,10 @@
 // assignment is independent of the node subset, radius change, release from
 // the proximal end, the EVAR stage schedules of METHOD section 4, stage
 // continuation and step cutting.
+#include <gtest/gtest.h>
 #include <morphing/arc_line_curve.h>
 #include <morphing/morpher.h>
 #include <morphing/tube_mesh.h>
-
-#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -401,25 +400,39 @@ TEST(MorpherTest, SlabPositionsGiveEveryNodeOneRigidMotion)
   const unsigned int    n_C = 41;
   std::vector<Point<3>> other(b.x.size());
   for (unsigned int i = 0; i < b.x.size(); ++i)
-    other[i] = Point<3>(1.05 * b.x[i][0], 1.05 * b.x[i][1], b.x[i][2] + 0.6 / (n_C - 1));
+    other[i] =
+      Point<3>(1.05 * b.x[i][0], 1.05 * b.x[i][1], b.x[i][2] + 0.6 / (n_C - 1));
   const ControlCurve c_i = straight(1., n_C);
-  Tensor<1, 3> d, nh;
+  Tensor<1, 3>       d, nh;
   d[2]  = 1.;
   nh[0] = 1.;
   ArcLineCurve quarter(Point<3>(), d, nh);
   quarter.add_arc(1., numbers::PI / 2., 0.);
   const ControlCurve c_t = quarter.sample(n_C);
-  Morpher together(MorpherParameters(), c_i, c_t, MorphingSchedule("xi", "0", "0"), b.ids, other, b.x,
+  Morpher            together(MorpherParameters(),
+                   c_i,
+                   c_t,
+                   MorphingSchedule("xi", "0", "0"),
+                   b.ids,
+                   other,
+                   b.x,
                    MPI_COMM_SELF);
-  Morpher alone(MorpherParameters(), c_i, c_t, MorphingSchedule("xi", "0", "0"), b.ids, b.x);
+  Morpher            alone(MorpherParameters(),
+                c_i,
+                c_t,
+                MorphingSchedule("xi", "0", "0"),
+                b.ids,
+                b.x);
   together.advance_to(1.);
   alone.advance_to(1.);
   unsigned int split = 0; // nodes whose two positions lie in different slabs
   for (unsigned int i = 0; i < b.x.size(); ++i)
     {
-      const Point<3> x = alone.target_position(b.ids[i]), y = together.target_position(b.ids[i]);
+      const Point<3> x = alone.target_position(b.ids[i]),
+                     y = together.target_position(b.ids[i]);
       EXPECT_NEAR(x.distance(y), b.x[i].distance(other[i]), 1e-12);
-      const double slab = std::round(b.x[i][2] * (n_C - 1)), slab_other = std::round(other[i][2] * (n_C - 1));
+      const double slab       = std::round(b.x[i][2] * (n_C - 1)),
+                   slab_other = std::round(other[i][2] * (n_C - 1));
       split += (slab != slab_other);
     }
   EXPECT_GT(split, b.x.size() / 5);

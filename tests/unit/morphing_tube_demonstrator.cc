@@ -3,10 +3,9 @@
 // segments, first-order convergence of the accumulated torsion T (E14), no
 // twist of the markers in pseudo-time thanks to the first-frame transport
 // (E8), and a valid morphed mesh.
+#include <gtest/gtest.h>
 #include <morphing/tube_demonstrator.h>
 #include <morphing/tube_mesh.h>
-
-#include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>

@@ -1,14 +1,15 @@
-// Segment-based mortar integration (contact/mortar_segment.h): overlap areas against exact
-// geometry computed here independently, mortar integrals against tensor-product Gauss rules
-// over the known overlap, back-projection consistency on warped / tilted faces, partition of
-// unity on a non-matching master tiling, exactness of the triangle rules, and AD derivatives
-// (Sacado DFad over the 24 nodal coordinates) against central finite differences.
+// Segment-based mortar integration (contact/mortar_segment.h): overlap areas
+// against exact geometry computed here independently, mortar integrals against
+// tensor-product Gauss rules over the known overlap, back-projection
+// consistency on warped / tilted faces, partition of unity on a non-matching
+// master tiling, exactness of the triangle rules, and AD derivatives (Sacado
+// DFad over the 24 nodal coordinates) against central finite differences.
 #include <deal.II/base/quadrature_lib.h>
+
 #include <deal.II/lac/full_matrix.h>
 
-#include <contact/mortar_segment.h>
-
 #include <Sacado.hpp>
+#include <contact/mortar_segment.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -57,29 +58,40 @@ namespace
   Face
   square(const double dx = 0., const double dy = 0., const double z = 0.)
   {
-    return face(v3(dx, dy, z), v3(1 + dx, dy, z), v3(dx, 1 + dy, z), v3(1 + dx, 1 + dy, z));
+    return face(v3(dx, dy, z),
+                v3(1 + dx, dy, z),
+                v3(dx, 1 + dy, z),
+                v3(1 + dx, 1 + dy, z));
   }
 
   /** Same square with normal -z (vertices 1 and 2 swapped: xi = (y, x)). */
   Face
-  square_flipped(const double dx = 0., const double dy = 0., const double z = 0.)
+  square_flipped(const double dx = 0.,
+                 const double dy = 0.,
+                 const double z  = 0.)
   {
-    return face(v3(dx, dy, z), v3(dx, 1 + dy, z), v3(1 + dx, dy, z), v3(1 + dx, 1 + dy, z));
+    return face(v3(dx, dy, z),
+                v3(dx, 1 + dy, z),
+                v3(1 + dx, dy, z),
+                v3(1 + dx, 1 + dy, z));
   }
 
   /** Unit square centred at (cx, cy, z), rotated by angle about the z axis. */
   Face
-  rotated_square(const double angle, const double cx, const double cy, const double z = 0.,
-                 const bool flipped = false)
+  rotated_square(const double angle,
+                 const double cx,
+                 const double cy,
+                 const double z       = 0.,
+                 const bool   flipped = false)
   {
-    const double           c = std::cos(angle), s = std::sin(angle);
-    std::array<V3, 4>      x;
+    const double            c = std::cos(angle), s = std::sin(angle);
+    std::array<V3, 4>       x;
     const std::array<V2, 4> ref = {{v2(0, 0), v2(1, 0), v2(0, 1), v2(1, 1)}};
     for (unsigned int a = 0; a < 4; ++a)
       {
         const V2     r  = flipped ? v2(ref[a][1], ref[a][0]) : ref[a];
         const double px = r[0] - 0.5, py = r[1] - 0.5;
-        x[a]            = v3(cx + c * px - s * py, cy + s * px + c * py, z);
+        x[a] = v3(cx + c * px - s * py, cy + s * px + c * py, z);
       }
     Face f;
     f.x = x;
@@ -95,7 +107,8 @@ namespace
     return s;
   }
 
-  // ---- independent exact polygon geometry (doubles) -------------------------------------
+  // ---- independent exact polygon geometry (doubles)
+  // -------------------------------------
 
   double
   cross2(const V2 &a, const V2 &b)
@@ -129,9 +142,10 @@ namespace
     return true;
   }
 
-  /** Area of the intersection of two convex polygons: the vertices of each inside the other
-      plus all edge-edge intersections, sorted by angle about their mean, shoelace. (A
-      different algorithm from the Sutherland-Hodgman clipping under test.) */
+  /** Area of the intersection of two convex polygons: the vertices of each
+     inside the other plus all edge-edge intersections, sorted by angle about
+     their mean, shoelace. (A different algorithm from the Sutherland-Hodgman
+     clipping under test.) */
   double
   convex_intersection_area(std::vector<V2> A, std::vector<V2> B)
   {
@@ -163,13 +177,15 @@ namespace
       m += p;
     m /= pts.size();
     std::sort(pts.begin(), pts.end(), [&](const V2 &a, const V2 &b) {
-      return std::atan2(a[1] - m[1], a[0] - m[0]) < std::atan2(b[1] - m[1], b[0] - m[0]);
+      return std::atan2(a[1] - m[1], a[0] - m[0]) <
+             std::atan2(b[1] - m[1], b[0] - m[0]);
     });
     return shoelace(pts);
   }
 
-  /** Auxiliary plane of a face computed here: centre and unit normal from the vertex
-      differences (t0 = (x1-x0+x3-x2)/2, t1 = (x2-x0+x3-x1)/2 at xi = (1/2,1/2)). */
+  /** Auxiliary plane of a face computed here: centre and unit normal from the
+     vertex differences (t0 = (x1-x0+x3-x2)/2, t1 = (x2-x0+x3-x1)/2 at xi =
+     (1/2,1/2)). */
   struct Plane
   {
     V3 x0, n, e1, e2;
@@ -188,11 +204,11 @@ namespace
   Plane
   plane_of(const Face &f)
   {
-    Plane      P;
-    const V3   t0 = 0.5 * (f.x[1] - f.x[0] + f.x[3] - f.x[2]);
-    const V3   t1 = 0.5 * (f.x[2] - f.x[0] + f.x[3] - f.x[1]);
-    P.x0          = 0.25 * (f.x[0] + f.x[1] + f.x[2] + f.x[3]);
-    P.n           = cross_product_3d(t0, t1);
+    Plane    P;
+    const V3 t0 = 0.5 * (f.x[1] - f.x[0] + f.x[3] - f.x[2]);
+    const V3 t1 = 0.5 * (f.x[2] - f.x[0] + f.x[3] - f.x[1]);
+    P.x0        = 0.25 * (f.x[0] + f.x[1] + f.x[2] + f.x[3]);
+    P.n         = cross_product_3d(t0, t1);
     P.n /= P.n.norm();
     P.e1 = t0 / t0.norm();
     P.e2 = cross_product_3d(P.n, P.e1);
@@ -202,7 +218,10 @@ namespace
   std::vector<V2>
   projected_polygon(const Plane &P, const Face &f)
   {
-    return {P.coords(f.x[0]), P.coords(f.x[1]), P.coords(f.x[3]), P.coords(f.x[2])};
+    return {P.coords(f.x[0]),
+            P.coords(f.x[1]),
+            P.coords(f.x[3]),
+            P.coords(f.x[2])};
   }
 
   double
@@ -219,19 +238,21 @@ namespace
 TEST(MortarSegment, CoplanarOffsetSquares)
 {
   const Face slave = square(), master = square(0.3, 0.2);
-  const auto pts   = segment_integration_points(slave, master, 4);
+  const auto pts = segment_integration_points(slave, master, 4);
   ASSERT_FALSE(pts.empty());
   const double area = sum_weights(pts);
-  std::cout << "  overlap area " << std::setprecision(17) << area << " (exact 0.56), "
-            << pts.size() << " points" << std::endl;
+  std::cout << "  overlap area " << std::setprecision(17) << area
+            << " (exact 0.56), " << pts.size() << " points" << std::endl;
   EXPECT_NEAR(area, 0.56, 1e-14);
 
-  // Mortar matrix M_ab = int N_a^s N_b^m over the overlap [0.3,1] x [0.2,1]: reference by a
-  // 10x10 Gauss rule there with slave xi = (x, y), master xi = (x-0.3, y-0.2).
+  // Mortar matrix M_ab = int N_a^s N_b^m over the overlap [0.3,1] x [0.2,1]:
+  // reference by a 10x10 Gauss rule there with slave xi = (x, y), master xi =
+  // (x-0.3, y-0.2).
   FullMatrix<double> M(4, 4), Mref(4, 4);
   for (const auto &p : pts)
     {
-      const auto Ns = Face::shape_values(p.slave_xi), Nm = Face::shape_values(p.master_xi);
+      const auto Ns = Face::shape_values(p.slave_xi),
+                 Nm = Face::shape_values(p.master_xi);
       for (unsigned int a = 0; a < 4; ++a)
         for (unsigned int b = 0; b < 4; ++b)
           M(a, b) += p.weight * Ns[a] * Nm[b];
@@ -240,9 +261,11 @@ TEST(MortarSegment, CoplanarOffsetSquares)
   for (unsigned int i = 0; i < g.size(); ++i)
     for (unsigned int j = 0; j < g.size(); ++j)
       {
-        const double x = 0.3 + 0.7 * g.point(i)[0], y = 0.2 + 0.8 * g.point(j)[0];
+        const double x  = 0.3 + 0.7 * g.point(i)[0],
+                     y  = 0.2 + 0.8 * g.point(j)[0];
         const double w  = 0.7 * 0.8 * g.weight(i) * g.weight(j);
-        const auto   Ns = Face::shape_values(v2(x, y)), Nm = Face::shape_values(v2(x - 0.3, y - 0.2));
+        const auto   Ns = Face::shape_values(v2(x, y)),
+                   Nm   = Face::shape_values(v2(x - 0.3, y - 0.2));
         for (unsigned int a = 0; a < 4; ++a)
           for (unsigned int b = 0; b < 4; ++b)
             Mref(a, b) += w * Ns[a] * Nm[b];
@@ -264,8 +287,8 @@ TEST(MortarSegment, CoplanarOffsetSquares)
     }
 }
 
-// The triangle rules are exact for the requested degree: identical squares, the clip
-// polygon is the unit square, int x^i y^j = 1 / ((i+1)(j+1)).
+// The triangle rules are exact for the requested degree: identical squares, the
+// clip polygon is the unit square, int x^i y^j = 1 / ((i+1)(j+1)).
 TEST(MortarSegment, RuleExactness)
 {
   const Face slave = square(), master = square_flipped();
@@ -278,7 +301,8 @@ TEST(MortarSegment, RuleExactness)
           {
             double I = 0;
             for (const auto &p : pts)
-              I += p.weight * std::pow(p.slave_xi[0], i) * std::pow(p.slave_xi[1], j);
+              I += p.weight * std::pow(p.slave_xi[0], i) *
+                   std::pow(p.slave_xi[1], j);
             err = std::max(err, std::abs(I - 1. / ((i + 1.) * (j + 1.))));
           }
       std::cout << "  degree " << degree << ": " << pts.size()
@@ -296,8 +320,8 @@ TEST(MortarSegment, RuleExactness)
             double I = 0;
             for (const auto &q : rule)
               I += 0.5 * q.w * std::pow(q.l1, i) * std::pow(q.l2, j);
-            const double exact =
-              std::tgamma(i + 1.) * std::tgamma(j + 1.) / std::tgamma(i + j + 3.);
+            const double exact = std::tgamma(i + 1.) * std::tgamma(j + 1.) /
+                                 std::tgamma(i + j + 3.);
             err = std::max(err, std::abs(I - exact));
           }
       EXPECT_LT(err, 3e-15) << "degree " << degree;
@@ -307,15 +331,16 @@ TEST(MortarSegment, RuleExactness)
 // 2. Master square rotated by 30 degrees about the normal and shifted.
 TEST(MortarSegment, RotatedMaster)
 {
-  const Face   slave = square();
-  const double angle = M_PI / 6.;
+  const Face   slave  = square();
+  const double angle  = M_PI / 6.;
   const Face   master = rotated_square(angle, 0.8, 0.35);
   const auto   pts    = segment_integration_points(slave, master, 4);
   const Plane  P      = plane_of(slave);
-  const double ref = convex_intersection_area(projected_polygon(P, slave), projected_polygon(P, master));
-  const double area = sum_weights(pts);
-  std::cout << "  area " << std::setprecision(17) << area << ", reference " << ref
-            << ", difference " << area - ref << std::endl;
+  const double ref    = convex_intersection_area(projected_polygon(P, slave),
+                                              projected_polygon(P, master));
+  const double area   = sum_weights(pts);
+  std::cout << "  area " << std::setprecision(17) << area << ", reference "
+            << ref << ", difference " << area - ref << std::endl;
   EXPECT_GT(ref, 0.2);
   EXPECT_NEAR(area, ref, 1e-14);
   // master_xi analytically: inverse rotation about the centre (0.8, 0.35).
@@ -343,14 +368,18 @@ TEST(MortarSegment, GapAndOppositeOrientation)
     for (const auto &p : pts)
       {
         const V3 Xs = slave.point(p.slave_xi), Xm = master.point(p.master_xi);
-        err         = std::max({err, std::abs(Xm[0] - Xs[0]), std::abs(Xm[1] - Xs[1]),
-                                std::abs(Xm[2] - 0.1), std::abs(Xs[2])});
+        err = std::max({err,
+                        std::abs(Xm[0] - Xs[0]),
+                        std::abs(Xm[1] - Xs[1]),
+                        std::abs(Xm[2] - 0.1),
+                        std::abs(Xs[2])});
         // analytically: flipped square, xi = (y - 0.2, x - 0.3)
         EXPECT_NEAR(p.master_xi[0], Xs[1] - 0.2, 1e-14);
         EXPECT_NEAR(p.master_xi[1], Xs[0] - 0.3, 1e-14);
       }
-    std::cout << "  offset squares, gap 0.1, flipped: area " << std::setprecision(17)
-              << sum_weights(pts) << ", max point mismatch " << err << std::endl;
+    std::cout << "  offset squares, gap 0.1, flipped: area "
+              << std::setprecision(17) << sum_weights(pts)
+              << ", max point mismatch " << err << std::endl;
     EXPECT_LT(err, 1e-14);
   }
   {
@@ -358,19 +387,22 @@ TEST(MortarSegment, GapAndOppositeOrientation)
     EXPECT_LT(master.unit_normal(v2(0.5, 0.5))[2], 0.);
     const auto   pts = segment_integration_points(slave, master, 6);
     const Plane  P   = plane_of(slave);
-    const double ref =
-      convex_intersection_area(projected_polygon(P, slave), projected_polygon(P, master));
+    const double ref = convex_intersection_area(projected_polygon(P, slave),
+                                                projected_polygon(P, master));
     EXPECT_NEAR(sum_weights(pts), ref, 1e-14);
     double err = 0;
     for (const auto &p : pts)
       {
         const V3 Xs = slave.point(p.slave_xi), Xm = master.point(p.master_xi);
-        err         = std::max({err, std::abs(Xm[0] - Xs[0]), std::abs(Xm[1] - Xs[1]),
-                                std::abs(Xm[2] + 0.05)});
+        err = std::max({err,
+                        std::abs(Xm[0] - Xs[0]),
+                        std::abs(Xm[1] - Xs[1]),
+                        std::abs(Xm[2] + 0.05)});
         EXPECT_LT(max_xi_excess(p.master_xi), 1e-13);
       }
-    std::cout << "  rotated, gap -0.05, flipped: area " << sum_weights(pts) << " (ref " << ref
-              << "), max point mismatch " << err << std::endl;
+    std::cout << "  rotated, gap -0.05, flipped: area " << sum_weights(pts)
+              << " (ref " << ref << "), max point mismatch " << err
+              << std::endl;
     EXPECT_LT(err, 1e-14);
   }
 }
@@ -380,24 +412,32 @@ namespace
   Face
   warped_slave()
   {
-    return face(v3(0.0, 0.0, -0.03), v3(1.05, 0.02, 0.01), v3(-0.04, 0.97, 0.02),
+    return face(v3(0.0, 0.0, -0.03),
+                v3(1.05, 0.02, 0.01),
+                v3(-0.04, 0.97, 0.02),
                 v3(1.02, 1.03, 0.06));
   }
 
-  /** Master tilted by ~10 degrees about an axis, slightly warped, shifted, flipped. */
+  /** Master tilted by ~10 degrees about an axis, slightly warped, shifted,
+   * flipped. */
   Face
   tilted_master()
   {
     const double a = 10. * M_PI / 180.;
     const auto   m = [&](const double x, const double y, const double dz) {
-      // rotate (x, y, 0) about the x axis by a, then about z by 20 deg, then shift
+      // rotate (x, y, 0) about the x axis by a, then about z by 20 deg, then
+      // shift
       const double y1 = y * std::cos(a), z1 = y * std::sin(a);
       const double b = 20. * M_PI / 180.;
       return v3(0.35 + std::cos(b) * x - std::sin(b) * y1,
-                0.15 + std::sin(b) * x + std::cos(b) * y1, 0.12 + z1 + dz);
+                0.15 + std::sin(b) * x + std::cos(b) * y1,
+                0.12 + z1 + dz);
     };
     // flipped: vertex 1 along local y, vertex 2 along local x
-    return face(m(0, 0, 0), m(0, 0.9, 0.01), m(1.1, 0, -0.02), m(1.1, 0.9, 0.0));
+    return face(m(0, 0, 0),
+                m(0, 0.9, 0.01),
+                m(1.1, 0, -0.02),
+                m(1.1, 0.9, 0.0));
   }
 } // namespace
 
@@ -411,15 +451,18 @@ TEST(MortarSegment, WarpedSlaveTiltedMaster)
   double err = 0, excess = 0;
   for (const auto &p : pts)
     {
-      const V3 Ps = P.project(slave.point(p.slave_xi)), Pm = P.project(master.point(p.master_xi));
+      const V3 Ps = P.project(slave.point(p.slave_xi)),
+               Pm = P.project(master.point(p.master_xi));
       err         = std::max(err, (Ps - Pm).norm());
-      excess      = std::max({excess, max_xi_excess(p.slave_xi), max_xi_excess(p.master_xi)});
+      excess      = std::max(
+        {excess, max_xi_excess(p.slave_xi), max_xi_excess(p.master_xi)});
     }
-  const double ref =
-    convex_intersection_area(projected_polygon(P, slave), projected_polygon(P, master));
+  const double ref = convex_intersection_area(projected_polygon(P, slave),
+                                              projected_polygon(P, master));
   std::cout << "  " << pts.size() << " points, max |P(x_s) - P(x_m)| = " << err
-            << ", max xi outside [0,1]^2 " << excess << ", area " << std::setprecision(17)
-            << sum_weights(pts) << " (ref " << ref << ")" << std::endl;
+            << ", max xi outside [0,1]^2 " << excess << ", area "
+            << std::setprecision(17) << sum_weights(pts) << " (ref " << ref
+            << ")" << std::endl;
   EXPECT_LT(err, 1e-12);
   EXPECT_LT(excess, 1e-12);
   EXPECT_NEAR(sum_weights(pts), ref, 1e-14);
@@ -447,9 +490,10 @@ namespace
     using std::sin;
     for (const auto &p : pts)
       {
-        const Number f = (1. + 0.3 * p.slave_xi[0] + 0.2 * p.slave_xi[1] * p.slave_xi[1]) *
-                         (0.5 + p.master_xi[0] * p.master_xi[1] + 0.1 * sin(p.master_xi[0])) *
-                         cos(0.4 * p.slave_xi[1] - 0.2 * p.master_xi[1]);
+        const Number f =
+          (1. + 0.3 * p.slave_xi[0] + 0.2 * p.slave_xi[1] * p.slave_xi[1]) *
+          (0.5 + p.master_xi[0] * p.master_xi[1] + 0.1 * sin(p.master_xi[0])) *
+          cos(0.4 * p.slave_xi[1] - 0.2 * p.master_xi[1]);
         J += p.weight * f;
       }
     return J;
@@ -458,8 +502,8 @@ namespace
 
 namespace
 {
-  /** Master rotated by 30 degrees about the slave centre, tilted and warped, flipped:
-      the clip polygon is an octagon of edge-edge intersections. */
+  /** Master rotated by 30 degrees about the slave centre, tilted and warped,
+     flipped: the clip polygon is an octagon of edge-edge intersections. */
   Face
   octagon_master()
   {
@@ -476,7 +520,8 @@ TEST(MortarSegment, ADAgainstFiniteDifferences)
 {
   for (const bool octagon : {false, true})
     {
-      const Face            s = warped_slave(), m = octagon ? octagon_master() : tilted_master();
+      const Face s = warped_slave(),
+                 m = octagon ? octagon_master() : tilted_master();
       std::array<double, 24> X;
       for (unsigned int a = 0; a < 4; ++a)
         for (unsigned int d = 0; d < 3; ++d)
@@ -484,12 +529,14 @@ TEST(MortarSegment, ADAgainstFiniteDifferences)
             X[3 * a + d]      = s.x[a][d];
             X[12 + 3 * a + d] = m.x[a][d];
           }
-      // generic: the clip polygon has vertices of both faces and intersections (first case), or
-      // 8 intersections (second case); with the 6-point rule, 6 points per fan triangle
+      // generic: the clip polygon has vertices of both faces and intersections
+      // (first case), or 8 intersections (second case); with the 6-point rule,
+      // 6 points per fan triangle
       {
         const auto pts = segment_integration_points(s, m, 4);
-        std::cout << "  " << (octagon ? "octagon" : "tilted") << " master: clip polygon with "
-                  << pts.size() / 6 << " vertices" << std::endl;
+        std::cout << "  " << (octagon ? "octagon" : "tilted")
+                  << " master: clip polygon with " << pts.size() / 6
+                  << " vertices" << std::endl;
         if (octagon)
           EXPECT_EQ(pts.size(), 8u * 6u);
         else
@@ -503,7 +550,7 @@ TEST(MortarSegment, ADAgainstFiniteDifferences)
           const AD J = functional(Xad, degree);
           EXPECT_NEAR(J.val(), functional(X, degree), 1e-14);
 
-          const double h = 1e-6;
+          const double h    = 1e-6;
           double       gmax = 0;
           for (unsigned int i = 0; i < 24; ++i)
             gmax = std::max(gmax, std::abs(J.dx(i)));
@@ -513,37 +560,46 @@ TEST(MortarSegment, ADAgainstFiniteDifferences)
               auto Xp = X, Xm = X;
               Xp[i] += h;
               Xm[i] -= h;
-              const double fd  = (functional(Xp, degree) - functional(Xm, degree)) / (2 * h);
+              const double fd =
+                (functional(Xp, degree) - functional(Xm, degree)) / (2 * h);
               const double ad  = J.dx(i);
               const double dif = std::abs(fd - ad);
               max_abs          = std::max(max_abs, dif);
-              max_rel          = std::max(max_rel, dif / std::max(std::abs(ad), 1e-3 * gmax));
+              max_rel =
+                std::max(max_rel, dif / std::max(std::abs(ad), 1e-3 * gmax));
               EXPECT_LE(dif, 1e-6 * std::max(std::abs(ad), 1e-2 * gmax))
                 << "coordinate " << i << " AD " << ad << " FD " << fd;
             }
-          std::cout << "  degree " << degree << ": J = " << J.val() << ", max |dJ| = " << gmax
-                    << ", max |AD - FD| = " << max_abs << ", max relative " << max_rel
-                    << std::endl;
+          std::cout << "  degree " << degree << ": J = " << J.val()
+                    << ", max |dJ| = " << gmax
+                    << ", max |AD - FD| = " << max_abs << ", max relative "
+                    << max_rel << std::endl;
         }
     }
 }
 
-// 6. Partition of unity: four non-matching, non-planar master faces tiling a region that
-// covers the slave (a parallelogram, so that N_a^s is polynomial in the plane).
+// 6. Partition of unity: four non-matching, non-planar master faces tiling a
+// region that covers the slave (a parallelogram, so that N_a^s is polynomial in
+// the plane).
 TEST(MortarSegment, PartitionOfUnity)
 {
-  const Face slave = face(v3(0, 0, 0), v3(1.1, 0.1, 0), v3(0.2, 0.9, 0), v3(1.3, 1.0, 0));
-  // 3 x 3 master nodes; shared edges are identical, so the projections tile the plane.
+  const Face slave =
+    face(v3(0, 0, 0), v3(1.1, 0.1, 0), v3(0.2, 0.9, 0), v3(1.3, 1.0, 0));
+  // 3 x 3 master nodes; shared edges are identical, so the projections tile the
+  // plane.
   std::array<std::array<V3, 3>, 3> node;
   const double xs[3] = {-0.3, 0.47, 1.6}, ys[3] = {-0.25, 0.58, 1.4};
   for (unsigned int i = 0; i < 3; ++i)
     for (unsigned int j = 0; j < 3; ++j)
-      node[i][j] = v3(xs[i] + 0.07 * j - 0.03 * i * j, ys[j] + 0.05 * i,
+      node[i][j] = v3(xs[i] + 0.07 * j - 0.03 * i * j,
+                      ys[j] + 0.05 * i,
                       0.05 + 0.02 * std::sin(1.0 + i + 2. * j));
   std::vector<Face> masters;
   for (unsigned int i = 0; i < 2; ++i)
-    for (unsigned int j = 0; j < 2; ++j) // flipped orientation: vertex 1 along j
-      masters.push_back(face(node[i][j], node[i][j + 1], node[i + 1][j], node[i + 1][j + 1]));
+    for (unsigned int j = 0; j < 2;
+         ++j) // flipped orientation: vertex 1 along j
+      masters.push_back(
+        face(node[i][j], node[i][j + 1], node[i + 1][j], node[i + 1][j + 1]));
 
   double                area = 0;
   std::array<double, 4> sumM{}, D{};
@@ -554,7 +610,8 @@ TEST(MortarSegment, PartitionOfUnity)
       for (const auto &p : pts)
         {
           area += p.weight;
-          const auto Ns = Face::shape_values(p.slave_xi), Nm = Face::shape_values(p.master_xi);
+          const auto Ns = Face::shape_values(p.slave_xi),
+                     Nm = Face::shape_values(p.master_xi);
           for (unsigned int a = 0; a < 4; ++a)
             for (unsigned int b = 0; b < 4; ++b)
               sumM[a] += p.weight * Ns[a] * Nm[b];
@@ -572,9 +629,9 @@ TEST(MortarSegment, PartitionOfUnity)
   double err = 0;
   for (unsigned int a = 0; a < 4; ++a)
     err = std::max(err, std::abs(sumM[a] - D[a]));
-  std::cout << "  sum of weights " << std::setprecision(17) << area << " (slave area " << J
-            << ", difference " << area - J << "), max_a |sum_b M_ab - D_a| = " << err
-            << std::endl;
+  std::cout << "  sum of weights " << std::setprecision(17) << area
+            << " (slave area " << J << ", difference " << area - J
+            << "), max_a |sum_b M_ab - D_a| = " << err << std::endl;
   EXPECT_NEAR(area, J, 1e-13);
   EXPECT_LT(err, 1e-13);
 }
@@ -583,19 +640,28 @@ TEST(MortarSegment, PartitionOfUnity)
 TEST(MortarSegment, NoOverlap)
 {
   const Face slave = square();
-  EXPECT_TRUE(segment_integration_points(slave, square_flipped(2.0, 0.3, 0.1)).empty());
-  EXPECT_TRUE(segment_integration_points(slave, square_flipped(1.0, 0.3, 0.1)).empty());
-  EXPECT_TRUE(segment_integration_points(slave, square_flipped(1.0, 1.0, 0.0)).empty());
-  EXPECT_TRUE(segment_integration_points(slave, rotated_square(M_PI / 4, 1.0 + std::sqrt(0.5) + 1e-9, 0.5)).empty());
+  EXPECT_TRUE(
+    segment_integration_points(slave, square_flipped(2.0, 0.3, 0.1)).empty());
+  EXPECT_TRUE(
+    segment_integration_points(slave, square_flipped(1.0, 0.3, 0.1)).empty());
+  EXPECT_TRUE(
+    segment_integration_points(slave, square_flipped(1.0, 1.0, 0.0)).empty());
+  EXPECT_TRUE(
+    segment_integration_points(
+      slave, rotated_square(M_PI / 4, 1.0 + std::sqrt(0.5) + 1e-9, 0.5))
+      .empty());
   // tiny overlap above the threshold is not dropped
-  EXPECT_NEAR(sum_weights(segment_integration_points(slave, square_flipped(0.999, 0.0, 0.1))),
-              0.001, 1e-14);
+  EXPECT_NEAR(sum_weights(segment_integration_points(
+                slave, square_flipped(0.999, 0.0, 0.1))),
+              0.001,
+              1e-14);
 }
 
-// BilinearFace basics: shape functions, tangents, normal orientation, projection.
+// BilinearFace basics: shape functions, tangents, normal orientation,
+// projection.
 TEST(MortarSegment, BilinearFace)
 {
-  const Face f = warped_slave();
+  const Face f  = warped_slave();
   const V2   xi = v2(0.3, 0.7);
   const auto N  = Face::shape_values(xi);
   EXPECT_NEAR(N[0] + N[1] + N[2] + N[3], 1., 1e-15);
@@ -604,7 +670,8 @@ TEST(MortarSegment, BilinearFace)
       V2 xp = xi, xm = xi;
       xp[k] += 1e-6;
       xm[k] -= 1e-6;
-      EXPECT_LT((f.tangent(xi, k) - (f.point(xp) - f.point(xm)) / 2e-6).norm(), 1e-9);
+      EXPECT_LT((f.tangent(xi, k) - (f.point(xp) - f.point(xm)) / 2e-6).norm(),
+                1e-9);
     }
   EXPECT_GT(f.unit_normal(xi)[2], 0.9);
   EXPECT_NEAR(f.unit_normal(xi).norm(), 1., 1e-15);
@@ -620,14 +687,15 @@ TEST(MortarSegment, BilinearFace)
   EXPECT_FALSE(square().project_along(v3(0.5, 0.5, 1.0), v3(1, 0, 0), xi2, s));
 }
 
-// Invariance: a rigid motion of both faces and a renumbering of the master that flips its
-// orientation change neither the overlap area nor the mortar matrix.
+// Invariance: a rigid motion of both faces and a renumbering of the master that
+// flips its orientation change neither the overlap area nor the mortar matrix.
 TEST(MortarSegment, RigidMotionAndMasterNumbering)
 {
   const Face s = warped_slave(), m = tilted_master();
-  // rotation about the axis (1, 2, 2)/3 by 50 degrees, translation (0.4, -1.2, 2.5)
-  const V3     k = v3(1. / 3., 2. / 3., 2. / 3.);
-  const double t = 50. * M_PI / 180.;
+  // rotation about the axis (1, 2, 2)/3 by 50 degrees, translation (0.4,
+  // -1.2, 2.5)
+  const V3     k      = v3(1. / 3., 2. / 3., 2. / 3.);
+  const double t      = 50. * M_PI / 180.;
   const auto   motion = [&](const V3 &x) {
     return std::cos(t) * x + std::sin(t) * cross_product_3d(k, x) +
            (1. - std::cos(t)) * (k * x) * k + v3(0.4, -1.2, 2.5);
@@ -641,21 +709,25 @@ TEST(MortarSegment, RigidMotionAndMasterNumbering)
   // m3: vertices 1 and 2 swapped (opposite orientation, xi_m3 = (xi_1, xi_0))
   std::swap(m3.x[1], m3.x[2]);
 
-  const auto mortar = [](const std::vector<MortarPoint<double>> &pts, const bool swap_m) {
+  const auto mortar = [](const std::vector<MortarPoint<double>> &pts,
+                         const bool                              swap_m) {
     FullMatrix<double> M(4, 4);
     for (const auto &p : pts)
       {
-        const V2   xm = swap_m ? v2(p.master_xi[1], p.master_xi[0]) : p.master_xi;
-        const auto Ns = Face::shape_values(p.slave_xi), Nm = Face::shape_values(xm);
+        const V2 xm = swap_m ? v2(p.master_xi[1], p.master_xi[0]) : p.master_xi;
+        const auto Ns = Face::shape_values(p.slave_xi),
+                   Nm = Face::shape_values(xm);
         for (unsigned int a = 0; a < 4; ++a)
           for (unsigned int b = 0; b < 4; ++b)
             M(a, b) += p.weight * Ns[a] * Nm[b];
       }
     return M;
   };
-  const auto p1 = segment_integration_points(s, m, 6), p2 = segment_integration_points(s2, m2, 6),
-             p3 = segment_integration_points(s, m3, 6);
-  const FullMatrix<double> M1 = mortar(p1, false), M2 = mortar(p2, false), M3 = mortar(p3, true);
+  const auto p1               = segment_integration_points(s, m, 6),
+             p2               = segment_integration_points(s2, m2, 6),
+             p3               = segment_integration_points(s, m3, 6);
+  const FullMatrix<double> M1 = mortar(p1, false), M2 = mortar(p2, false),
+                           M3 = mortar(p3, true);
   double e2 = 0, e3 = 0;
   for (unsigned int a = 0; a < 4; ++a)
     for (unsigned int b = 0; b < 4; ++b)
@@ -663,8 +735,8 @@ TEST(MortarSegment, RigidMotionAndMasterNumbering)
         e2 = std::max(e2, std::abs(M1(a, b) - M2(a, b)));
         e3 = std::max(e3, std::abs(M1(a, b) - M3(a, b)));
       }
-  std::cout << "  max |M - M(rigid motion)| = " << e2 << ", max |M - M(renumbered master)| = " << e3
-            << std::endl;
+  std::cout << "  max |M - M(rigid motion)| = " << e2
+            << ", max |M - M(renumbered master)| = " << e3 << std::endl;
   EXPECT_NEAR(sum_weights(p1), sum_weights(p2), 1e-14);
   EXPECT_NEAR(sum_weights(p1), sum_weights(p3), 1e-14);
   EXPECT_LT(e2, 1e-14);

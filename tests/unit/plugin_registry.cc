@@ -5,16 +5,15 @@
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
-
 #include <modules/core/material_field_provider.h>
 #include <modules/solver/simulation.h>
-
-#include "../plugins/plugin_log.h"
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "../plugins/plugin_log.h"
 
 using namespace dealii;
 using namespace evar;
@@ -32,7 +31,8 @@ namespace
     "subsection Stage rest\n set Type = equilibrium\n set End time = 2\nend\n"
     "subsection Step observer test top displacement\n set File name = top.csv\nend\n";
 
-  /** Whitespace collapsed, comment marks removed: text as it reads, not as it is wrapped. */
+  /** Whitespace collapsed, comment marks removed: text as it reads, not as it
+   * is wrapped. */
   std::string
   collapse(const std::string &text)
   {
@@ -78,7 +78,8 @@ TEST(PluginRegistry, StageAndObserverFromTestsRunFromAParameterFile)
   sim.run();
 
   std::string header;
-  const auto  rows = read_top_displacement("plugin_registry_out/top.csv", header);
+  const auto  rows =
+    read_top_displacement("plugin_registry_out/top.csv", header);
   EXPECT_EQ(header, "stage,step,xi,max_uz");
   ASSERT_EQ(rows.size(), 5u);
   // The stage's parameter and its constraints act: u_z(top) = xi x 0.2 mm
@@ -93,12 +94,23 @@ TEST(PluginRegistry, StageAndObserverFromTestsRunFromAParameterFile)
   EXPECT_EQ(std::get<0>(rows[4]), "rest");
   EXPECT_LT(std::abs(std::get<2>(rows[4])), 1e-10);
 
-  // Hooks in order: observer set-up, stage start, per step before/after/observer, stage end.
-  const std::vector<std::string> expected = {"observer initialize", "start pull",     "before 0.250000",
-                                             "after 0.250000",      "observer step 1", "before 0.500000",
-                                             "after 0.500000",      "observer step 2", "before 0.750000",
-                                             "after 0.750000",      "observer step 3", "before 1.000000",
-                                             "after 1.000000",      "observer step 4", "end pull",
+  // Hooks in order: observer set-up, stage start, per step
+  // before/after/observer, stage end.
+  const std::vector<std::string> expected = {"observer initialize",
+                                             "start pull",
+                                             "before 0.250000",
+                                             "after 0.250000",
+                                             "observer step 1",
+                                             "before 0.500000",
+                                             "after 0.500000",
+                                             "observer step 2",
+                                             "before 0.750000",
+                                             "after 0.750000",
+                                             "observer step 3",
+                                             "before 1.000000",
+                                             "after 1.000000",
+                                             "observer step 4",
+                                             "end pull",
                                              "observer step 1"};
   EXPECT_EQ(test_plugins::log(), expected);
 }
@@ -116,24 +128,38 @@ TEST(PluginRegistry, DuplicateNamesAreRefusedWithTheName)
       }
     return std::string("no exception");
   };
-  const auto none = [](ParameterHandler &) {};
-  std::string m   = message([&]() { StageList::register_plugin("equilibrium", "again", none, {}); });
+  const auto  none = [](ParameterHandler &) {};
+  std::string m    = message(
+    [&]() { StageList::register_plugin("equilibrium", "again", none, {}); });
   EXPECT_NE(m.find("'equilibrium'"), std::string::npos) << m;
   EXPECT_NE(m.find("stage"), std::string::npos) << m;
-  m = message([&]() { StepObserverList::register_plugin("test top displacement", "again", none, {}); });
+  m = message([&]() {
+    StepObserverList::register_plugin("test top displacement",
+                                      "again",
+                                      none,
+                                      {});
+  });
   EXPECT_NE(m.find("'test top displacement'"), std::string::npos) << m;
-  m = message([&]() { CellKernelList::register_plugin("EAS", "again", none, {}); });
+  m = message(
+    [&]() { CellKernelList::register_plugin("EAS", "again", none, {}); });
   EXPECT_NE(m.find("'EAS'"), std::string::npos) << m;
-  m = message([&]() { MaterialLawList::register_plugin("neo-Hooke", "again", none, {}); });
+  m = message([&]() {
+    MaterialLawList::register_plugin("neo-Hooke", "again", none, {});
+  });
   EXPECT_NE(m.find("'neo-Hooke'"), std::string::npos) << m;
-  m = message([&]() { CouplingList::register_plugin("mortar contact", "again", none, {}); });
+  m = message([&]() {
+    CouplingList::register_plugin("mortar contact", "again", none, {});
+  });
   EXPECT_NE(m.find("'mortar contact'"), std::string::npos) << m;
-  m = message([&]() { MaterialFieldProviderList::register_plugin("csv", "again", none, {}); });
+  m = message([&]() {
+    MaterialFieldProviderList::register_plugin("csv", "again", none, {});
+  });
   EXPECT_NE(m.find("'csv'"), std::string::npos) << m;
   // The registries are unchanged and still sorted.
   const auto names = StageList::names();
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
-  EXPECT_EQ(StageList::get("equilibrium").description.find("again"), std::string::npos);
+  EXPECT_EQ(StageList::get("equilibrium").description.find("again"),
+            std::string::npos);
 }
 
 TEST(PluginRegistry, PrintedParametersShowEveryDescription)
@@ -142,8 +168,8 @@ TEST(PluginRegistry, PrintedParametersShowEveryDescription)
   Simulation::declare_parameters(prm, ParameterLists::examples());
   std::ostringstream out;
   prm.print_parameters(out, ParameterHandler::PRM);
-  const std::string text = collapse(out.str());
-  unsigned int      n    = 0;
+  const std::string text  = collapse(out.str());
+  unsigned int      n     = 0;
   const auto        check = [&](const auto &names, const auto &get) {
     for (const auto &name : names)
       {
@@ -151,13 +177,22 @@ TEST(PluginRegistry, PrintedParametersShowEveryDescription)
         ++n;
       }
   };
-  check(StageList::names(), [](const std::string &s) { return StageList::get(s).description; });
-  check(StepObserverList::names(), [](const std::string &s) { return StepObserverList::get(s).description; });
-  check(CouplingList::names(), [](const std::string &s) { return CouplingList::get(s).description; });
-  check(CellKernelList::names(), [](const std::string &s) { return CellKernelList::get(s).description; });
-  check(MaterialLawList::names(), [](const std::string &s) { return MaterialLawList::get(s).description; });
-  check(MaterialFieldProviderList::names(),
-        [](const std::string &s) { return MaterialFieldProviderList::get(s).description; });
+  check(StageList::names(),
+        [](const std::string &s) { return StageList::get(s).description; });
+  check(StepObserverList::names(), [](const std::string &s) {
+    return StepObserverList::get(s).description;
+  });
+  check(CouplingList::names(),
+        [](const std::string &s) { return CouplingList::get(s).description; });
+  check(CellKernelList::names(), [](const std::string &s) {
+    return CellKernelList::get(s).description;
+  });
+  check(MaterialLawList::names(), [](const std::string &s) {
+    return MaterialLawList::get(s).description;
+  });
+  check(MaterialFieldProviderList::names(), [](const std::string &s) {
+    return MaterialFieldProviderList::get(s).description;
+  });
   // equilibrium, prestress, the test stage, history, solution, the test
   // observer, two couplings, four kernels, seven laws, two providers.
   EXPECT_GE(n, 21u);
@@ -174,17 +209,22 @@ TEST(PluginRegistry, ReleasedReactionsRampDownAsDeadForces)
 {
   std::string text = case_text;
   text.replace(text.find("set Stretch = 0.2"), 17, "set Stretch = 0.002");
-  text.replace(text.find("set Type = equilibrium"), 22, "set Type = test release\n set Number of steps = 4");
+  text.replace(text.find("set Type = equilibrium"),
+               22,
+               "set Type = test release\n set Number of steps = 4");
   Simulation sim(MPI_COMM_SELF, text, true);
   sim.run();
-  std::string                            header;
-  std::vector<std::pair<double, double>> rest; // (xi, max u_z) of the release stage
-  for (const auto &r : read_top_displacement("plugin_registry_out/top.csv", header))
+  std::string header;
+  std::vector<std::pair<double, double>>
+    rest; // (xi, max u_z) of the release stage
+  for (const auto &r :
+       read_top_displacement("plugin_registry_out/top.csv", header))
     if (std::get<0>(r) == "rest")
       rest.emplace_back(std::get<1>(r), std::get<2>(r));
   ASSERT_EQ(rest.size(), 4u);
   for (const auto &r : rest)
-    EXPECT_NEAR(r.second, (1. - r.first) * 0.002, 0.002 * 0.01) << "xi = " << r.first;
+    EXPECT_NEAR(r.second, (1. - r.first) * 0.002, 0.002 * 0.01)
+      << "xi = " << r.first;
   EXPECT_NEAR(rest.back().second, 0., 1e-12);
   // The first release step started in equilibrium: its Newton iterations are
   // those of a load increment of a quarter of the force, not of a jump.

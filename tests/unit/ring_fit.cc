@@ -9,7 +9,6 @@
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
-
 #include <modules/core/ring_fit.h>
 
 #include <cmath>
@@ -37,8 +36,12 @@ namespace
   }
 
   std::vector<Point<3>>
-  ellipse(const Point<3> &c, const Frame &f, const double a, const double b, const unsigned int N,
-          const double phase = 0.)
+  ellipse(const Point<3>    &c,
+          const Frame       &f,
+          const double       a,
+          const double       b,
+          const unsigned int N,
+          const double       phase = 0.)
   {
     std::vector<Point<3>> p;
     for (unsigned int i = 0; i < N; ++i)
@@ -54,11 +57,14 @@ TEST(RingFit, CircleInATiltedPlaneHasNoDeviation)
 {
   const Frame    f = tilted_frame();
   const Point<3> c(10., -20., 35.);
-  const double   R   = 12.5;
-  const auto     fit = fit_rings({ellipse(c, f, R, R, 84, 0.1)}, {}, MPI_COMM_SELF)[0];
-  std::cout << "circle: R = " << fit.radius << ", deviation " << fit.max_deviation << ", ovality " << fit.ovality()
-            << ", |centre - c| = " << (fit.centre - c).norm() << ", |n x n_exact| = "
-            << cross_product_3d(fit.normal, f.n).norm() << '\n';
+  const double   R = 12.5;
+  const auto     fit =
+    fit_rings({ellipse(c, f, R, R, 84, 0.1)}, {}, MPI_COMM_SELF)[0];
+  std::cout << "circle: R = " << fit.radius << ", deviation "
+            << fit.max_deviation << ", ovality " << fit.ovality()
+            << ", |centre - c| = " << (fit.centre - c).norm()
+            << ", |n x n_exact| = " << cross_product_3d(fit.normal, f.n).norm()
+            << '\n';
   // Round-off of coordinates of size ~40 mm: 1e-12 mm is ~1e4 ulp.
   EXPECT_NEAR(fit.radius, R, 1e-12 * R);
   EXPECT_NEAR(fit.mean_diameter(), 2. * R, 1e-12 * R);
@@ -77,11 +83,12 @@ TEST(RingFit, EllipseGivesItsClosedForm)
   const double   a = 13., b = 10.;
   const double   k = std::sqrt(1. - b * b / (a * a));
   const double   R = 2. / M_PI * a * std::comp_ellint_2(k);
-  const auto     fit = fit_rings({ellipse(c, f, a, b, 96)}, {}, MPI_COMM_SELF)[0];
-  const double   deviation = std::max(a - R, R - b);
-  std::cout << "ellipse a = " << a << ", b = " << b << ": R = " << fit.radius << " (closed form " << R
-            << "), deviation " << fit.max_deviation << " (closed form " << deviation << "), ovality "
-            << fit.ovality() << " (closed form " << (a - b) / R << ")\n";
+  const auto   fit = fit_rings({ellipse(c, f, a, b, 96)}, {}, MPI_COMM_SELF)[0];
+  const double deviation = std::max(a - R, R - b);
+  std::cout << "ellipse a = " << a << ", b = " << b << ": R = " << fit.radius
+            << " (closed form " << R << "), deviation " << fit.max_deviation
+            << " (closed form " << deviation << "), ovality " << fit.ovality()
+            << " (closed form " << (a - b) / R << ")\n";
   // The discrete mean over 96 samples equals the integral to round-off
   // (Fourier coefficients of r(t) decay like ((a-b)/(a+b))^n, 0.13^48).
   EXPECT_NEAR(fit.radius, R, 1e-12 * a);
@@ -98,14 +105,15 @@ TEST(RingFit, GivenNormalProjectsAZigZagRing)
 {
   // A zig-zag (stent-like) ring on a cylinder of radius R about the axis n:
   // projected along n it is a circle of radius R whatever its axial wave.
-  const Frame    f = tilted_frame();
-  const Point<3> c(1., 2., 3.);
-  const double   R = 12.5, A = 5.;
+  const Frame           f = tilted_frame();
+  const Point<3>        c(1., 2., 3.);
+  const double          R = 12.5, A = 5.;
   std::vector<Point<3>> p;
   for (unsigned int i = 0; i < 160; ++i)
     {
       const double t = 2. * M_PI * i / 160; // 8 t hits the crests
-      p.push_back(c + R * std::cos(t) * f.e1 + R * std::sin(t) * f.e2 + A * std::sin(8 * t) * f.n);
+      p.push_back(c + R * std::cos(t) * f.e1 + R * std::sin(t) * f.e2 +
+                  A * std::sin(8 * t) * f.n);
     }
   const auto fit = fit_rings({p}, {f.n}, MPI_COMM_SELF)[0];
   EXPECT_NEAR(fit.radius, R, 1e-12 * R);
@@ -116,7 +124,10 @@ TEST(RingFit, GivenNormalProjectsAZigZagRing)
 
 TEST(RingFit, EmptyRingIsReportedEmpty)
 {
-  const auto fits = fit_rings({{}, ellipse(Point<3>(), tilted_frame(), 1., 1., 8)}, {}, MPI_COMM_SELF);
+  const auto fits =
+    fit_rings({{}, ellipse(Point<3>(), tilted_frame(), 1., 1., 8)},
+              {},
+              MPI_COMM_SELF);
   EXPECT_EQ(fits[0].n_points, 0u);
   EXPECT_EQ(fits[0].mean_radius, 0.);
   EXPECT_NEAR(fits[1].radius, 1., 1e-13);

@@ -17,11 +17,8 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 
-#include <modules/solver/simulation.h>
-
-#include "../test_utilities.h"
-
 #include <gtest/gtest.h>
+#include <modules/solver/simulation.h>
 
 #include <algorithm>
 #include <cmath>
@@ -30,6 +27,8 @@
 #include <iostream>
 #include <sstream>
 #include <vector>
+
+#include "../test_utilities.h"
 
 using namespace dealii;
 using namespace evar;
@@ -47,7 +46,7 @@ namespace
 
   struct Tip
   {
-    double                          w = 0., u = 0.;
+    double                           w = 0., u = 0.;
     std::vector<std::vector<double>> residuals; // per load step
     std::vector<unsigned int>        newton_iterations;
   };
@@ -55,30 +54,37 @@ namespace
   // skew > 0: trapezoidal elements (interior vertex planes x = i l_e tilted
   // by shifting their top and bottom vertices by -+ skew l_e, alternating).
   Tip
-  tip_displacement(const double h, const double width, const unsigned int n_length, const double P,
-                   const std::string &kernel, const unsigned int n_steps = 1, const double skew = 0.)
+  tip_displacement(const double       h,
+                   const double       width,
+                   const unsigned int n_length,
+                   const double       P,
+                   const std::string &kernel,
+                   const unsigned int n_steps = 1,
+                   const double       skew    = 0.)
   {
     std::ostringstream traction;
     traction << std::setprecision(17) << P / (width * h) << "*t";
     std::ostringstream text;
-    text << std::setprecision(17)
-         << "set Bodies = beam\nset Loads = shear\nset Stages = load\nset Output interval = 0\n"
-            "set Verbose = false\nset Output directory = solid_shell_cantilever_out\n"
-            "subsection Body beam\n set Element technology = "
-         << kernel << "\n subsection neo-Hooke\n  set c = " << c << "\n  set beta = " << beta
-         << "\n end\nend\n"
-            "subsection Load shear\n set Type = traction\n set Boundary ids = 1\n"
-            " set Direction = 0, 0, 1\n set Value = "
-         << traction.str()
-         << "\nend\n"
-            "subsection Dirichlet boundary conditions\n set Fixed components = 0: xyz\nend\n"
-            "subsection Linear solver\n set Type = direct\nend\n"
-            "subsection Stage load\n set Number of steps = "
-         << n_steps << "\nend\n";
+    text
+      << std::setprecision(17)
+      << "set Bodies = beam\nset Loads = shear\nset Stages = load\nset Output interval = 0\n"
+         "set Verbose = false\nset Output directory = solid_shell_cantilever_out\n"
+         "subsection Body beam\n set Element technology = "
+      << kernel << "\n subsection neo-Hooke\n  set c = " << c
+      << "\n  set beta = " << beta
+      << "\n end\nend\n"
+         "subsection Load shear\n set Type = traction\n set Boundary ids = 1\n"
+         " set Direction = 0, 0, 1\n set Value = "
+      << traction.str()
+      << "\nend\n"
+         "subsection Dirichlet boundary conditions\n set Fixed components = 0: xyz\nend\n"
+         "subsection Linear solver\n set Type = direct\nend\n"
+         "subsection Stage load\n set Number of steps = "
+      << n_steps << "\nend\n";
     Simulation sim(MPI_COMM_SELF, text.str(), true);
     sim.mesh_builder = [=](Triangulation<3> &tria) {
-      GridGenerator::subdivided_hyper_rectangle(tria, {n_length, 1, 1}, Point<3>(),
-                                                Point<3>(length, width, h), true);
+      GridGenerator::subdivided_hyper_rectangle(
+        tria, {n_length, 1, 1}, Point<3>(), Point<3>(length, width, h), true);
       const double l_e = length / n_length;
       if (skew != 0.)
         GridTools::transform(
@@ -86,7 +92,8 @@ namespace
             const long i = std::lround(p[0] / l_e);
             if (i == 0 || i == long(n_length))
               return p;
-            const double s = (i % 2 ? 1. : -1.) * skew * l_e * (p[2] > 0.5 * h ? 1. : -1.);
+            const double s =
+              (i % 2 ? 1. : -1.) * skew * l_e * (p[2] > 0.5 * h ? 1. : -1.);
             return Point<3>(p[0] + s, p[1], p[2]);
           },
           tria);
@@ -119,24 +126,33 @@ TEST(SolidShellCantilever, ThinBeamBendingMatchesEulerBernoulli)
 {
   const double       width    = 2.;
   const unsigned int n_length = 5;
-  std::cout << "Cantilever L = 10 mm, b = 2 mm, 5 x 1 x 1 elements (one through the thickness), "
-               "nu ~ 0, tip load; tip deflection / Euler-Bernoulli\n"
-               "  L/h   l_e/h   w_EB (mm)     Q1 w/w_EB   EAS w/w_EB  solid-shell w/w_EB\n";
+  std::cout
+    << "Cantilever L = 10 mm, b = 2 mm, 5 x 1 x 1 elements (one through the thickness), "
+       "nu ~ 0, tip load; tip deflection / Euler-Bernoulli\n"
+       "  L/h   l_e/h   w_EB (mm)     Q1 w/w_EB   EAS w/w_EB  solid-shell w/w_EB\n";
   for (const double h : {1., 0.2, 0.1})
     {
-      const double I     = width * h * h * h / 12.;
-      const double P     = 3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
-      const double w_eb  = P * length * length * length / (3. * youngs_modulus() * I);
-      const double q1    = tip_displacement(h, width, n_length, P, "displacement").w / w_eb;
-      const double eas   = tip_displacement(h, width, n_length, P, "EAS").w / w_eb;
-      const double ss    = tip_displacement(h, width, n_length, P, "solid-shell").w / w_eb;
+      const double I = width * h * h * h / 12.;
+      const double P =
+        3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
+      const double w_eb =
+        P * length * length * length / (3. * youngs_modulus() * I);
+      const double q1 =
+        tip_displacement(h, width, n_length, P, "displacement").w / w_eb;
+      const double eas =
+        tip_displacement(h, width, n_length, P, "EAS").w / w_eb;
+      const double ss =
+        tip_displacement(h, width, n_length, P, "solid-shell").w / w_eb;
       const double ratio = length / h;
-      std::cout << std::setw(5) << ratio << std::setw(8) << (length / n_length) / h << std::setw(12)
-                << w_eb << std::setw(14) << q1 << std::setw(13) << eas << std::setw(16) << ss << '\n';
+      std::cout << std::setw(5) << ratio << std::setw(8)
+                << (length / n_length) / h << std::setw(12) << w_eb
+                << std::setw(14) << q1 << std::setw(13) << eas << std::setw(16)
+                << ss << '\n';
       // Issue 7: within 5 % of beam theory at every slenderness (Timoshenko
       // shear <= 0.6 %, 5 linear elements along a cubic deflection).
       EXPECT_NEAR(ss, 1., 0.05) << "L/h = " << ratio;
-      // Plain Q1 locks (> 50 % too stiff at L/h = 50): the mesh is a locking test.
+      // Plain Q1 locks (> 50 % too stiff at L/h = 50): the mesh is a locking
+      // test.
       if (std::abs(ratio - 50.) < 1e-9)
         EXPECT_LT(q1, 1. / 1.5);
     }
@@ -149,14 +165,19 @@ TEST(SolidShellCantilever, ThicknessModeOnlyBendsLikeEulerBernoulli)
 {
   const double       width    = 2.;
   const unsigned int n_length = 5;
-  const std::string  kernel   = "solid-shell\n subsection solid-shell\n  set Membrane enhanced modes = false\n end";
+  const std::string  kernel =
+    "solid-shell\n subsection solid-shell\n  set Membrane enhanced modes = false\n end";
   for (const double h : {1., 0.2, 0.1})
     {
-      const double I    = width * h * h * h / 12.;
-      const double P    = 3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
-      const double w_eb = P * length * length * length / (3. * youngs_modulus() * I);
-      const double ss   = tip_displacement(h, width, n_length, P, kernel).w / w_eb;
-      std::cout << "thickness mode only, L/h = " << length / h << ": w/w_EB = " << ss << '\n';
+      const double I = width * h * h * h / 12.;
+      const double P =
+        3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
+      const double w_eb =
+        P * length * length * length / (3. * youngs_modulus() * I);
+      const double ss =
+        tip_displacement(h, width, n_length, P, kernel).w / w_eb;
+      std::cout << "thickness mode only, L/h = " << length / h
+                << ": w/w_EB = " << ss << '\n';
       EXPECT_NEAR(ss, 1., 0.05) << "L/h = " << length / h;
     }
 }
@@ -170,16 +191,24 @@ TEST(SolidShellCantilever, MembraneModesRemoveInPlaneBendingLocking)
 {
   const double       thin = 0.1, depth = 2.;
   const unsigned int n_length = 5;
-  const double       I    = thin * depth * depth * depth / 12.;
-  const double       P    = 3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
-  const double       w_eb = P * length * length * length / (3. * youngs_modulus() * I);
-  const double       with = tip_displacement(depth, thin, n_length, P, "solid-shell").w / w_eb;
-  const double       without =
-    tip_displacement(depth, thin, n_length, P,
-                     "solid-shell\n subsection solid-shell\n  set Membrane enhanced modes = false\n end")
+  const double       I        = thin * depth * depth * depth / 12.;
+  const double       P =
+    3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
+  const double w_eb =
+    P * length * length * length / (3. * youngs_modulus() * I);
+  const double with =
+    tip_displacement(depth, thin, n_length, P, "solid-shell").w / w_eb;
+  const double without =
+    tip_displacement(
+      depth,
+      thin,
+      n_length,
+      P,
+      "solid-shell\n subsection solid-shell\n  set Membrane enhanced modes = false\n end")
       .w /
     w_eb;
-  std::cout << "in-plane bending, w/w_EB: all modes " << with << ", thickness mode only " << without << '\n';
+  std::cout << "in-plane bending, w/w_EB: all modes " << with
+            << ", thickness mode only " << without << '\n';
   EXPECT_NEAR(with, 1., 0.05);
   EXPECT_LT(without, 0.8);
 }
@@ -193,18 +222,26 @@ TEST(SolidShellCantilever, TrapezoidalElements)
 {
   const double       width = 1., h = 0.2;
   const unsigned int n_length = 10;
-  std::cout << "Trapezoidal cantilever L/h = 50, 10 x 1 x 1 elements 1 x 1 x 0.2, edge planes "
-               "tilted by atan(2 skew l_e/h); w/w_EB\n  skew   Q1          EAS         solid-shell\n";
+  std::cout
+    << "Trapezoidal cantilever L/h = 50, 10 x 1 x 1 elements 1 x 1 x 0.2, edge planes "
+       "tilted by atan(2 skew l_e/h); w/w_EB\n  skew   Q1          EAS         solid-shell\n";
   for (const double skew : {0.01, 0.05})
     {
-      const double I    = width * h * h * h / 12.;
-      const double P    = 3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
-      const double w_eb = P * length * length * length / (3. * youngs_modulus() * I);
-      const double q1   = tip_displacement(h, width, n_length, P, "displacement", 1, skew).w / w_eb;
-      const double eas  = tip_displacement(h, width, n_length, P, "EAS", 1, skew).w / w_eb;
-      const double ss   = tip_displacement(h, width, n_length, P, "solid-shell", 1, skew).w / w_eb;
-      std::cout << std::setw(6) << skew << std::setw(12) << q1 << std::setw(12) << eas << std::setw(12)
-                << ss << '\n';
+      const double I = width * h * h * h / 12.;
+      const double P =
+        3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
+      const double w_eb =
+        P * length * length * length / (3. * youngs_modulus() * I);
+      const double q1 =
+        tip_displacement(h, width, n_length, P, "displacement", 1, skew).w /
+        w_eb;
+      const double eas =
+        tip_displacement(h, width, n_length, P, "EAS", 1, skew).w / w_eb;
+      const double ss =
+        tip_displacement(h, width, n_length, P, "solid-shell", 1, skew).w /
+        w_eb;
+      std::cout << std::setw(6) << skew << std::setw(12) << q1 << std::setw(12)
+                << eas << std::setw(12) << ss << '\n';
       EXPECT_GT(ss, eas) << "skew = " << skew;
     }
 }
@@ -231,11 +268,14 @@ TEST(SolidShellCantilever, LargeDeflectionElasticaWithQuadraticNewton)
   const double       h = 0.2, width = 1., I = width * h * h * h / 12.;
   const double       P       = youngs_modulus() * I / (length * length);
   const unsigned int n_steps = 5;
-  const std::string  kernel  = std::getenv("EVAR_KERNEL") ? std::getenv("EVAR_KERNEL") : "solid-shell";
-  const Tip          tip     = tip_displacement(h, width, 10, P, kernel, n_steps);
-  std::cout << "Elastica P L^2/EI = 1, L/h = 50, " << kernel << " 10 x 1 x 1: w/L = " << tip.w / length
+  const std::string  kernel =
+    std::getenv("EVAR_KERNEL") ? std::getenv("EVAR_KERNEL") : "solid-shell";
+  const Tip tip = tip_displacement(h, width, 10, P, kernel, n_steps);
+  std::cout << "Elastica P L^2/EI = 1, L/h = 50, " << kernel
+            << " 10 x 1 x 1: w/L = " << tip.w / length
             << " (0.30172), -u/L = " << -tip.u / length << " (0.05643)\n";
-  ASSERT_EQ(tip.residuals.size(), n_steps) << "no cutbacks: every step converges";
+  ASSERT_EQ(tip.residuals.size(), n_steps)
+    << "no cutbacks: every step converges";
   for (unsigned int s = 0; s < tip.residuals.size(); ++s)
     {
       const auto &r = tip.residuals[s];
@@ -245,11 +285,14 @@ TEST(SolidShellCantilever, LargeDeflectionElasticaWithQuadraticNewton)
       const double order = test_tools::best_newton_order(r);
       std::cout << std::defaultfloat << "   observed order " << order << '\n';
       if (s > 0)
-        EXPECT_GT(order, 1.8) << "step " << s + 1; // exact tangent: 2; 1.8 for noise
+        EXPECT_GT(order, 1.8)
+          << "step " << s + 1; // exact tangent: 2; 1.8 for noise
       else
         {
-          const auto peak = std::max_element(r.begin(), r.end());
-          const auto below = std::find_if(peak, r.end(), [&](const double x) { return x < 1e-12 * *peak; });
+          const auto peak  = std::max_element(r.begin(), r.end());
+          const auto below = std::find_if(peak, r.end(), [&](const double x) {
+            return x < 1e-12 * *peak;
+          });
           ASSERT_NE(below, r.end()) << "step 1 reaches round-off";
           EXPECT_LE(below - peak, 5) << "step 1";
         }
@@ -267,26 +310,33 @@ TEST(SolidShellCantilever, LargeDeflectionElasticaWithQuadraticNewton)
 TEST(SolidShellCantilever, MULFPrestressKeepsImagedGeometry)
 {
   const double h = 0.2, width = 2., I = width * h * h * h / 12.;
-  const double P = 3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
+  const double P =
+    3. * youngs_modulus() * I * 1e-3 * length / (length * length * length);
   std::ostringstream text;
-  text << std::setprecision(17)
-       << "set Bodies = beam\nset Loads = shear\nset Stages = prestress, check\nset Output interval = 0\n"
-          "set Verbose = false\nset Output directory = solid_shell_mulf_out\n"
-          "subsection Body beam\n set Element technology = solid-shell\n subsection neo-Hooke\n"
-          "  set c = " << c << "\n  set beta = 0.3\n end\nend\n"
-          "subsection Load shear\n set Type = traction\n set Boundary ids = 1\n"
-          " set Direction = 0, 0, 1\n set Value = " << P / (width * h) << "*min(t, 1)\nend\n"
-          "subsection Dirichlet boundary conditions\n set Fixed components = 0: xyz\nend\n"
-          "subsection Nonlinear solver\n set Relative residual tolerance = 1e-11\n"
-          " set Relative increment tolerance = 1e-11\n set Absolute residual tolerance = 1e-16\nend\n"
-          "subsection Linear solver\n set Type = direct\nend\n"
-          "subsection Stage prestress\n set Type = prestress\n set Prestressed bodies = beam\n"
-          " set End time = 1\n set Number of steps = 2\n set Maximum hold steps = 40\n"
-          " set Prestress displacement tolerance = 1e-12\nend\n"
-          "subsection Stage check\n set End time = 2\n set Number of steps = 1\nend\n";
+  text
+    << std::setprecision(17)
+    << "set Bodies = beam\nset Loads = shear\nset Stages = prestress, check\nset Output interval = 0\n"
+       "set Verbose = false\nset Output directory = solid_shell_mulf_out\n"
+       "subsection Body beam\n set Element technology = solid-shell\n subsection neo-Hooke\n"
+       "  set c = "
+    << c
+    << "\n  set beta = 0.3\n end\nend\n"
+       "subsection Load shear\n set Type = traction\n set Boundary ids = 1\n"
+       " set Direction = 0, 0, 1\n set Value = "
+    << P / (width * h)
+    << "*min(t, 1)\nend\n"
+       "subsection Dirichlet boundary conditions\n set Fixed components = 0: xyz\nend\n"
+       "subsection Nonlinear solver\n set Relative residual tolerance = 1e-11\n"
+       " set Relative increment tolerance = 1e-11\n set Absolute residual tolerance = 1e-16\nend\n"
+       "subsection Linear solver\n set Type = direct\nend\n"
+       "subsection Stage prestress\n set Type = prestress\n set Prestressed bodies = beam\n"
+       " set End time = 1\n set Number of steps = 2\n set Maximum hold steps = 40\n"
+       " set Prestress displacement tolerance = 1e-12\nend\n"
+       "subsection Stage check\n set End time = 2\n set Number of steps = 1\nend\n";
   Simulation sim(MPI_COMM_SELF, text.str(), true);
   sim.mesh_builder = [=](Triangulation<3> &tria) {
-    GridGenerator::subdivided_hyper_rectangle(tria, {5, 1, 1}, Point<3>(), Point<3>(length, width, h), true);
+    GridGenerator::subdivided_hyper_rectangle(
+      tria, {5, 1, 1}, Point<3>(), Point<3>(length, width, h), true);
     for (const auto &cell : tria.active_cell_iterators())
       cell->set_material_id(0);
   };
@@ -299,10 +349,12 @@ TEST(SolidShellCantilever, MULFPrestressKeepsImagedGeometry)
   const double u_max    = sim.system().max_displacement();
   const double r_imaged = sim.history().back().residual_history.front();
   const double r_load   = sim.history().front().residual_history.front();
-  std::cout << "solid-shell MULF: " << holds << " hold steps; max |u| of the check stage " << u_max
-            << " mm (tip deflection of the load 1e-2 mm); residual of the imaged geometry / first "
-               "load residual "
-            << r_imaged / r_load << '\n';
+  std::cout
+    << "solid-shell MULF: " << holds
+    << " hold steps; max |u| of the check stage " << u_max
+    << " mm (tip deflection of the load 1e-2 mm); residual of the imaged geometry / first "
+       "load residual "
+    << r_imaged / r_load << '\n';
   // The hold tolerance is 1e-12 mm: the check stage must not move the
   // imaged geometry by more than 1e-8 of the 1e-2 mm deflection (1e-10 mm).
   EXPECT_LE(u_max, 1e-10);

@@ -12,12 +12,9 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 
-#include <modules/solver/simulation.h>
-#include <modules/elements/solid_shell_kernel.h>
-
-#include "../test_utilities.h"
-
 #include <gtest/gtest.h>
+#include <modules/elements/solid_shell_kernel.h>
+#include <modules/solver/simulation.h>
 
 #include <cmath>
 #include <iomanip>
@@ -27,27 +24,31 @@
 #include <string>
 #include <vector>
 
+#include "../test_utilities.h"
+
 using namespace dealii;
 using namespace evar;
 
 namespace
 {
-  const double A[3][3] = {{0.10, 0.05, -0.02}, {0.03, -0.08, 0.04}, {0.02, 0.06, 0.12}};
+  const double     A[3][3]   = {{0.10, 0.05, -0.02},
+                                {0.03, -0.08, 0.04},
+                                {0.02, 0.06, 0.12}};
   constexpr double thickness = 0.1;
 
   struct PatchResult
   {
-    double       max_node_error = 0., max_stress_deviation = 0., stress_scale = 0.;
-    double       max_stress_error = 0.; // against the Cauchy stress of F = I + A
+    double max_node_error = 0., max_stress_deviation = 0., stress_scale = 0.;
+    double max_stress_error = 0.; // against the Cauchy stress of F = I + A
     std::vector<std::vector<double>> residuals; // Newton |R| per load step
-    unsigned int n_interior = 0;
+    unsigned int                     n_interior = 0;
   };
 
   bool
   interior(const Point<3> &X)
   {
-    return X[0] > 1e-9 && X[0] < 1. - 1e-9 && X[1] > 1e-9 && X[1] < 1. - 1e-9 && X[2] > 1e-9 &&
-           X[2] < thickness - 1e-9;
+    return X[0] > 1e-9 && X[0] < 1. - 1e-9 && X[1] > 1e-9 && X[1] < 1. - 1e-9 &&
+           X[2] > 1e-9 && X[2] < thickness - 1e-9;
   }
 
   // warp = 0: in-plane distortion of whole vertex lines (prismatic cells);
@@ -60,32 +61,39 @@ namespace
   {
     std::string u_expr;
     for (unsigned int a = 0; a < 3; ++a)
-      u_expr += (a ? "; " : "") + std::string("t*(") + std::to_string(A[a][0]) + "*x + " +
-                std::to_string(A[a][1]) + "*y + " + std::to_string(A[a][2]) + "*z)";
+      u_expr += (a ? "; " : "") + std::string("t*(") + std::to_string(A[a][0]) +
+                "*x + " + std::to_string(A[a][1]) + "*y + " +
+                std::to_string(A[a][2]) + "*z)";
     const std::string text =
       "set Bodies = plate\nset Stages = load\nset Output interval = 0\n"
       "set Verbose = false\nset Output directory = solid_shell_patch_out\n"
-      "subsection Body plate\n set Element technology = " + kernel +
+      "subsection Body plate\n set Element technology = " +
+      kernel +
       "\n subsection neo-Hooke\n  set c = 1.0\n  set beta = 0.8\n end\nend\n"
       "subsection Dirichlet boundary conditions\n set Prescribed boundary ids = 0, 1, 2, 3, 4, 5\n"
-      " set Prescribed displacement = " + u_expr + "\nend\n"
+      " set Prescribed displacement = " +
+      u_expr +
+      "\nend\n"
       "subsection Nonlinear solver\n set Relative residual tolerance = 1e-13\n"
       " set Relative increment tolerance = 1e-13\nend\n"
       "subsection Linear solver\n set Type = direct\nend\n"
       "subsection Stage load\n set Number of steps = 2\nend\n";
     Simulation sim(MPI_COMM_SELF, text, true);
     sim.mesh_builder = [warp](Triangulation<3> &tria) {
-      GridGenerator::subdivided_hyper_rectangle(tria, {4, 4, 2}, Point<3>(),
-                                                Point<3>(1., 1., thickness), true);
+      GridGenerator::subdivided_hyper_rectangle(
+        tria, {4, 4, 2}, Point<3>(), Point<3>(1., 1., thickness), true);
       GridTools::transform(
         [warp](const Point<3> &p) {
-          const bool in_plane_interior = p[0] > 1e-9 && p[0] < 1. - 1e-9 && p[1] > 1e-9 && p[1] < 1. - 1e-9;
+          const bool in_plane_interior =
+            p[0] > 1e-9 && p[0] < 1. - 1e-9 && p[1] > 1e-9 && p[1] < 1. - 1e-9;
           if (!in_plane_interior)
             return p;
           Point<3> q(p[0] + 0.07 * std::sin(11. * p[1] + 3. * p[0]),
-                     p[1] + 0.06 * std::cos(7. * p[0] + 5. * p[1]), p[2]);
+                     p[1] + 0.06 * std::cos(7. * p[0] + 5. * p[1]),
+                     p[2]);
           if (p[2] > 1e-9 && p[2] < thickness - 1e-9)
-            q += warp * Point<3>(0.03 * std::cos(5. * p[1]), -0.02 * std::sin(3. * p[0]),
+            q += warp * Point<3>(0.03 * std::cos(5. * p[1]),
+                                 -0.02 * std::sin(3. * p[0]),
                                  0.01 * std::sin(9. * p[0] + 13. * p[1]));
           return q;
         },
@@ -107,8 +115,11 @@ namespace
         ++r.n_interior;
         for (unsigned int a = 0; a < 3; ++a)
           {
-            const double exact = A[a][0] * X[0] + A[a][1] * X[1] + A[a][2] * X[2];
-            r.max_node_error   = std::max(r.max_node_error, std::abs(s.solution[node.dofs[a]] - exact));
+            const double exact =
+              A[a][0] * X[0] + A[a][1] * X[1] + A[a][2] * X[2];
+            r.max_node_error =
+              std::max(r.max_node_error,
+                       std::abs(s.solution[node.dofs[a]] - exact));
           }
       }
     Tensor<2, 3> F;
@@ -116,26 +127,34 @@ namespace
       for (unsigned int b = 0; b < 3; ++b)
         F[a][b] = (a == b ? 1. : 0.) + A[a][b];
     const SymmetricTensor<2, 3> exact =
-      point_result(*sim.system().body(0).law, F, MaterialPointFields<3>()).cauchy_stress;
+      point_result(*sim.system().body(0).law, F, MaterialPointFields<3>())
+        .cauchy_stress;
     SymmetricTensor<2, 3> first;
     bool                  have_first = false;
-    test_tools::for_each_point(sim.system(), [&](const SymmetricTensor<2, 3> &sigma, const Point<3> &) {
-      if (!have_first)
-        first = sigma, have_first = true, r.stress_scale = sigma.norm();
-      r.max_stress_deviation = std::max(r.max_stress_deviation, (sigma - first).norm());
-      r.max_stress_error     = std::max(r.max_stress_error, (sigma - exact).norm() / exact.norm());
-    });
+    test_tools::for_each_point(
+      sim.system(), [&](const SymmetricTensor<2, 3> &sigma, const Point<3> &) {
+        if (!have_first)
+          first = sigma, have_first = true, r.stress_scale = sigma.norm();
+        r.max_stress_deviation =
+          std::max(r.max_stress_deviation, (sigma - first).norm());
+        r.max_stress_error =
+          std::max(r.max_stress_error, (sigma - exact).norm() / exact.norm());
+      });
     return r;
   }
 } // namespace
 
-TEST(SolidShellPatchTest, DistortedPrismaticMeshReproducesHomogeneousDeformation)
+TEST(SolidShellPatchTest,
+     DistortedPrismaticMeshReproducesHomogeneousDeformation)
 {
   const auto r = run_patch("solid-shell", 0.);
-  std::cout << "solid-shell patch test (in-plane distorted prisms): " << r.n_interior
+  std::cout << "solid-shell patch test (in-plane distorted prisms): "
+            << r.n_interior
             << " interior nodes, max |u - A X| = " << r.max_node_error
-            << " mm, max |sigma - sigma_0| / |sigma_0| = " << r.max_stress_deviation / r.stress_scale
-            << ", max |sigma - sigma(I + A)| / |sigma(I + A)| = " << r.max_stress_error << '\n';
+            << " mm, max |sigma - sigma_0| / |sigma_0| = "
+            << r.max_stress_deviation / r.stress_scale
+            << ", max |sigma - sigma(I + A)| / |sigma(I + A)| = "
+            << r.max_stress_error << '\n';
   ASSERT_EQ(r.n_interior, 9u);
   // Newton to a relative residual of 1e-13 on u ~ 0.1 mm: round-off; the
   // issue's bound 1e-10 mm leaves orders of margin. A wrong ANS sampling
@@ -154,15 +173,16 @@ TEST(SolidShellPatchTest, DistortedPrismaticMeshReproducesHomogeneousDeformation
 // linearly; the plain Q1 element on the same meshes is exact.
 TEST(SolidShellPatchTest, WarpedCellsConvergeWithTheWarp)
 {
-  std::cout << "patch with cells warped through the thickness: max |u - A X| (mm)\n"
-               "  warp    displacement   solid-shell\n";
+  std::cout
+    << "patch with cells warped through the thickness: max |u - A X| (mm)\n"
+       "  warp    displacement   solid-shell\n";
   std::vector<double> errors;
   for (const double warp : {1., 0.5, 0.25})
     {
       const auto ss = run_patch("solid-shell", warp);
       const auto q1 = run_patch("displacement", warp);
-      std::cout << std::setw(6) << warp << std::setw(15) << q1.max_node_error << std::setw(14)
-                << ss.max_node_error << '\n';
+      std::cout << std::setw(6) << warp << std::setw(15) << q1.max_node_error
+                << std::setw(14) << ss.max_node_error << '\n';
       EXPECT_LT(q1.max_node_error, 1e-10); // the set-up is right
       errors.push_back(ss.max_node_error);
       if (warp == 1.)
@@ -192,7 +212,9 @@ TEST(SolidShellKernel, ThickCellIsRejectedWithClearMessage)
   for (unsigned int v = 0; v < 8; ++v)
     {
       cube[v]  = Point<3>(v & 1 ? 1. : 0., v & 2 ? 1. : 0., v & 4 ? 1. : 0.);
-      plate[v] = Point<3>(v & 1 ? 1. : 0., v & 2 ? 0.1 : 0., v & 4 ? 1.2 : 0.); // thin in y
+      plate[v] = Point<3>(v & 1 ? 1. : 0.,
+                          v & 2 ? 0.1 : 0.,
+                          v & 4 ? 1.2 : 0.); // thin in y
     }
   EXPECT_EQ(solid_shell_thickness_axis(plate), 1u);
   try
@@ -204,7 +226,8 @@ TEST(SolidShellKernel, ThickCellIsRejectedWithClearMessage)
     {
       const std::string what = e.what();
       std::cout << "message for a cube cell:\n" << what << '\n';
-      EXPECT_NE(what.find("(0.5 0.5 0.5)"), std::string::npos) << "names the cell centre";
+      EXPECT_NE(what.find("(0.5 0.5 0.5)"), std::string::npos)
+        << "names the cell centre";
       EXPECT_NE(what.find("thin cell"), std::string::npos);
     }
 }
@@ -212,7 +235,10 @@ TEST(SolidShellKernel, ThickCellIsRejectedWithClearMessage)
 TEST(SolidShellKernel, OnlyQ1)
 {
   SolidSystem<3> s(MPI_COMM_SELF, 2);
-  GridGenerator::subdivided_hyper_rectangle(s.triangulation, {1, 1, 1}, Point<3>(), Point<3>(1., 1., 0.1));
+  GridGenerator::subdivided_hyper_rectangle(s.triangulation,
+                                            {1, 1, 1},
+                                            Point<3>(),
+                                            Point<3>(1., 1., 0.1));
   ParameterHandler prm;
   MaterialLawFactory<3>::declare_parameters(prm);
   Body<3> b;
@@ -227,7 +253,9 @@ TEST(SolidShellKernel, OnlyQ1)
     }
   catch (const std::exception &e)
     {
-      EXPECT_NE(std::string(e.what()).find("Finite element degree = 1"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("Finite element degree = 1"),
+                std::string::npos)
+        << e.what();
     }
 }
 
@@ -244,7 +272,9 @@ TEST(SolidShellKernel, UsesTheStressFreeReferenceConfiguration)
   for (const std::string kernel : {"displacement", "solid-shell"})
     {
       SolidSystem<3> s(MPI_COMM_SELF, 1);
-      GridGenerator::subdivided_hyper_rectangle(s.triangulation, {3, 2, 1}, Point<3>(),
+      GridGenerator::subdivided_hyper_rectangle(s.triangulation,
+                                                {3, 2, 1},
+                                                Point<3>(),
                                                 Point<3>(1., 1., 0.1));
       ParameterHandler prm;
       MaterialLawFactory<3>::declare_parameters(prm);
@@ -259,7 +289,9 @@ TEST(SolidShellKernel, UsesTheStressFreeReferenceConfiguration)
       s.add_body(std::move(b));
       s.setup();
       s.change_reference_configuration(0, [](const Point<3> &X) {
-        return Point<3>(1.2 * X[0] + 0.3 * X[2], 0.9 * X[1] - 0.2 * X[2], 1.1 * X[2]);
+        return Point<3>(1.2 * X[0] + 0.3 * X[2],
+                        0.9 * X[1] - 0.2 * X[2],
+                        1.1 * X[2]);
       });
       TrilinosWrappers::MPI::Vector u(s.locally_owned_dofs, MPI_COMM_SELF);
       for (const auto &node : s.nodes)
@@ -279,12 +311,16 @@ TEST(SolidShellKernel, UsesTheStressFreeReferenceConfiguration)
   double diff = 0., scale = 0.;
   for (unsigned int i = 0; i < residuals["displacement"].size(); ++i)
     {
-      diff  = std::max(diff, std::abs(residuals["solid-shell"][i] - residuals["displacement"][i]));
+      diff  = std::max(diff,
+                      std::abs(residuals["solid-shell"][i] -
+                               residuals["displacement"][i]));
       scale = std::max(scale, std::abs(residuals["displacement"][i]));
     }
-  std::cout << "changed reference configuration, homogeneous state: max |R_ss - R_Q1| / max |R_Q1| = "
-            << diff / scale << '\n';
-  // Same stress, same nodal forces up to round-off (1e-16 x a few hundred operations).
+  std::cout
+    << "changed reference configuration, homogeneous state: max |R_ss - R_Q1| / max |R_Q1| = "
+    << diff / scale << '\n';
+  // Same stress, same nodal forces up to round-off (1e-16 x a few hundred
+  // operations).
   EXPECT_LT(diff / scale, 1e-12);
 }
 
@@ -292,9 +328,13 @@ TEST(SolidShellKernel, UsesTheStressFreeReferenceConfiguration)
 // held at zero by R_alpha = alpha): still passes the patch test exactly.
 TEST(SolidShellPatchTest, ThicknessModeOnlyReproducesHomogeneousDeformation)
 {
-  const auto r = run_patch("solid-shell\n subsection solid-shell\n  set Membrane enhanced modes = false\n end", 0.);
-  std::cout << "solid-shell, thickness EAS mode only: max |u - A X| = " << r.max_node_error
-            << " mm, max |sigma - sigma(I + A)| / |sigma(I + A)| = " << r.max_stress_error << '\n';
+  const auto r = run_patch(
+    "solid-shell\n subsection solid-shell\n  set Membrane enhanced modes = false\n end",
+    0.);
+  std::cout << "solid-shell, thickness EAS mode only: max |u - A X| = "
+            << r.max_node_error
+            << " mm, max |sigma - sigma(I + A)| / |sigma(I + A)| = "
+            << r.max_stress_error << '\n';
   ASSERT_EQ(r.n_interior, 9u);
   EXPECT_LT(r.max_node_error, 1e-10);
   EXPECT_LT(r.max_stress_error, 1e-9);

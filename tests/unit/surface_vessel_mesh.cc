@@ -435,7 +435,9 @@ namespace
 {
   /** @p surface with every vertex scaled by @p f about the origin. */
   void
-  write_scaled_stl(const std::string &from, const std::string &to, const double f)
+  write_scaled_stl(const std::string &from,
+                   const std::string &to,
+                   const double       f)
   {
     TriangleSurface s = read_stl(from, "test");
     for (Point<3> &v : s.vertices)
@@ -448,7 +450,8 @@ namespace
   build_message(const std::map<std::string, std::string> &overrides)
   {
     return message_of([&] {
-      mesh_testing::make_builder(mesh_testing::preset("demo"), overrides).build();
+      mesh_testing::make_builder(mesh_testing::preset("demo"), overrides)
+        .build();
     });
   }
 } // namespace
@@ -506,7 +509,8 @@ TEST(SurfaceVessel, CentrelineInOtherUnits)
   const std::string msg                          = build_message(overrides);
   EXPECT_NE(msg.find("mismatched units"), std::string::npos) << msg;
   EXPECT_NE(msg.find(bad + "/outer.stl"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("surfaces look like they are in centimetres"), std::string::npos)
+  EXPECT_NE(msg.find("surfaces look like they are in centimetres"),
+            std::string::npos)
     << msg;
 }
 
@@ -539,12 +543,14 @@ TEST(SurfaceVessel, VolumeInAnotherFormat)
   std::filesystem::create_directories(dir);
   {
     std::ofstream out(dir + "/volume.vti");
-    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"0.1\">\n"
-           "<ImageData WholeExtent=\"0 1 0 1 0 1\" Origin=\"0 0 0\" Spacing=\"1 1 1\" "
-           "Direction=\"0 -1 0 1 0 0 0 0 1\">\n</ImageData>\n</VTKFile>\n";
+    out
+      << "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"0.1\">\n"
+         "<ImageData WholeExtent=\"0 1 0 1 0 1\" Origin=\"0 0 0\" Spacing=\"1 1 1\" "
+         "Direction=\"0 -1 0 1 0 0 0 0 1\">\n</ImageData>\n</VTKFile>\n";
   }
-  const std::string msg = message_of(
-    [&] { ImageHounsfieldField f(dir + "/volume.vti", "Hounsfield volume file"); });
+  const std::string msg = message_of([&] {
+    ImageHounsfieldField f(dir + "/volume.vti", "Hounsfield volume file");
+  });
   EXPECT_NE(msg.find(dir + "/volume.vti"), std::string::npos) << msg;
   EXPECT_NE(msg.find("VTK XML"), std::string::npos) << msg;
   EXPECT_NE(msg.find("axis-aligned"), std::string::npos) << msg;

@@ -4,10 +4,9 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 
-#include <modules/solver/simulation.h>
-#include <modules/core/solid_system.h>
-
 #include <gtest/gtest.h>
+#include <modules/core/solid_system.h>
+#include <modules/solver/simulation.h>
 
 #include <iostream>
 #include <random>
@@ -24,7 +23,9 @@ namespace
   };
 
   Assembled
-  assemble(SolidSystem<3> &s, const std::vector<BoundaryLoad> &loads, const Vector<double> &u)
+  assemble(SolidSystem<3>                  &s,
+           const std::vector<BoundaryLoad> &loads,
+           const Vector<double>            &u)
   {
     TrilinosWrappers::MPI::Vector v(s.locally_owned_dofs, MPI_COMM_SELF);
     for (unsigned int i = 0; i < u.size(); ++i)
@@ -53,16 +54,21 @@ namespace
   double
   tangent_error(const std::vector<BoundaryLoad> &loads,
                 const bool                       subtract_cell,
-                const std::string &              kernel    = "displacement",
+                const std::string               &kernel    = "displacement",
                 const double                     thickness = 1.2)
   {
     SolidSystem<3> s(MPI_COMM_SELF, 1);
-    GridGenerator::subdivided_hyper_rectangle(s.triangulation, {1, 1, 1}, Point<3>(),
-                                              Point<3>(1., 0.8, thickness), true);
+    GridGenerator::subdivided_hyper_rectangle(s.triangulation,
+                                              {1, 1, 1},
+                                              Point<3>(),
+                                              Point<3>(1., 0.8, thickness),
+                                              true);
     // Distort the cell so no shape-function symmetry hides an error.
     GridTools::transform(
       [](const Point<3> &p) {
-        return Point<3>(p[0] + 0.15 * p[1] * p[2], p[1] + 0.1 * p[0] * p[0], p[2] - 0.12 * p[0] * p[1]);
+        return Point<3>(p[0] + 0.15 * p[1] * p[2],
+                        p[1] + 0.1 * p[0] * p[0],
+                        p[2] - 0.12 * p[0] * p[1]);
       },
       s.triangulation);
     for (const auto &cell : s.triangulation.active_cell_iterators())
@@ -81,17 +87,17 @@ namespace
     s.add_body(std::move(b));
     s.setup();
 
-    std::mt19937                           gen(7);
+    std::mt19937 gen(7);
     // Random displacements up to 0.15 (1/8 of the thickness of a thin cell).
-    const double                           amplitude = std::min(0.15, 0.125 * thickness);
+    const double amplitude = std::min(0.15, 0.125 * thickness);
     std::uniform_real_distribution<double> dist(-amplitude, amplitude);
     const unsigned int                     n = s.dof_handler.n_dofs();
     Vector<double>                         u(n);
     for (auto &x : u)
       x = dist(gen);
 
-    const auto full  = assemble(s, loads, u);
-    const auto plain = assemble(s, {}, u);
+    const auto         full  = assemble(s, loads, u);
+    const auto         plain = assemble(s, {}, u);
     FullMatrix<double> K(n, n);
     K = full.K;
     if (subtract_cell)
@@ -110,13 +116,17 @@ namespace
             rm.add(-1., assemble(s, {}, um).R);
           }
         for (unsigned int i = 0; i < n; ++i)
-          error = std::max(error, std::abs(K(i, j) - (rp[i] - rm[i]) / (2. * h)));
+          error =
+            std::max(error, std::abs(K(i, j) - (rp[i] - rm[i]) / (2. * h)));
       }
-    return error / K.linfty_norm() * n; // linfty_norm is a row sum: back to the entry scale
+    return error / K.linfty_norm() *
+           n; // linfty_norm is a row sum: back to the entry scale
   }
 
   BoundaryLoad
-  make_load(const std::string &type, const std::string &ids, const std::string &value,
+  make_load(const std::string &type,
+            const std::string &ids,
+            const std::string &value,
             const std::string &unit)
   {
     ParameterHandler prm;
@@ -148,7 +158,8 @@ TEST(TangentFiniteDifferences, FBarKernel)
 TEST(TangentFiniteDifferences, EASKernel)
 {
   const double error = tangent_error({}, false, "EAS");
-  std::cout << "EAS condensed tangent vs central differences: " << error << '\n';
+  std::cout << "EAS condensed tangent vs central differences: " << error
+            << '\n';
   EXPECT_LT(error, 1e-6);
 }
 
@@ -157,17 +168,22 @@ TEST(TangentFiniteDifferences, EASKernel)
 TEST(TangentFiniteDifferences, SolidShellKernel)
 {
   const double error = tangent_error({}, false, "solid-shell", 0.2);
-  std::cout << "solid-shell condensed tangent vs central differences: " << error << '\n';
+  std::cout << "solid-shell condensed tangent vs central differences: " << error
+            << '\n';
   EXPECT_LT(error, 1e-6);
 }
 
 TEST(TangentFiniteDifferences, FollowerPressure)
 {
   // Pressure on two faces (x = 0 and y = ly) so edge couplings are covered.
-  EXPECT_LT(tangent_error({make_load("follower pressure", "0, 3", "0.4", "MPa")}, true), 1e-6);
+  EXPECT_LT(
+    tangent_error({make_load("follower pressure", "0, 3", "0.4", "MPa")}, true),
+    1e-6);
 }
 
 TEST(TangentFiniteDifferences, RobinSpring)
 {
-  EXPECT_LT(tangent_error({make_load("robin spring", "1, 4", "2.0", "MPa/mm")}, true), 1e-6);
+  EXPECT_LT(tangent_error({make_load("robin spring", "1, 4", "2.0", "MPa/mm")},
+                          true),
+            1e-6);
 }
