@@ -324,7 +324,21 @@ namespace evar
       "are in results.csv (stabilisation_force, stabilisation_work) and "
       "should stay small against the force level f_e. Choose c against the stiffness per "
       "volume of the stabilised body, E / R^2 for a tube of radius R (doc/method.md 4.5). "
-      "0: off. Units: MPa/mm. Range: >= 0.");
+      "0: off. Units: MPa/mm with 'Stabilisation scaling' = volume, none with "
+      "stiffness. Range: >= 0.");
+    prm.declare_entry(
+      "Stabilisation scaling",
+      "volume",
+      Patterns::Selection("volume|stiffness"),
+      "What the damping of the 'Stabilisation factor' c scales with. 'volume': "
+      "(c / dxi) M_L, M_L the lumped volume of the dof's node (c in MPa/mm). "
+      "'stiffness': (c / dxi) |K_ii|, K_ii the diagonal of the tangent at the step "
+      "start (c dimensionless, e.g. 0.01): every stabilised dof is damped in "
+      "proportion to its own stiffness, so a stiff thin body (a 40 GPa stent wire, "
+      "whose nodes have a lumped volume of about 0.05 mm^3) is held as much as a "
+      "soft thick one, and the damping does not depend on the units or the mesh "
+      "size (pseudo-transient continuation with a diagonal scaling). The EVAR "
+      "demo deploys with 'stiffness' and c = 0.01 (README).");
     prm.declare_entry(
       "Stabilised bodies",
       "",
@@ -380,9 +394,10 @@ namespace evar
                                load + "' is set twice."));
         load_values[load] = Utilities::trim(pair.substr(colon + 1));
       }
-    held_bodies          = get_names(prm, "Held bodies");
-    stabilisation_factor = prm.get_double("Stabilisation factor");
-    stabilised_bodies    = get_names(prm, "Stabilised bodies");
+    held_bodies           = get_names(prm, "Held bodies");
+    stabilisation_factor  = prm.get_double("Stabilisation factor");
+    stabilised_bodies     = get_names(prm, "Stabilised bodies");
+    stabilisation_scaling = prm.get("Stabilisation scaling");
     stabilisation_relaxation_steps =
       prm.get_integer("Stabilisation relaxation steps");
     stabilisation_relaxation_tolerance =
@@ -830,6 +845,27 @@ namespace evar
         SolidSystem<3>::Stabilisation stab;
         stab.damping = stabilisation_volume;
         stab.damping *= 1. / dxi;
+        // 'Stabilisation scaling = stiffness': (c / dxi) |K_ii| of the
+        // tangent at the step start instead of (c / dxi) M_L (one extra
+        // assembly per step; the loads and constraints of the step, no
+        // stabilisation).
+        if (stage.settings().stabilisation_scaling == "stiffness")
+          {
+            AffineConstraints<double> zero(solid->locally_relevant_dofs);
+            for (const auto &c : targets)
+              zero.add_line(c.first);
+            zero.close();
+            solid->stabilisation.reset();
+            const auto saved_forces = solid->nodal_forces;
+            solid->assemble(loads, values, zero, zero, true);
+            solid->nodal_forces = saved_forces;
+            for (const auto i : solid->locally_owned_dofs)
+              if (stab.damping[i] != 0.)
+                stab.damping[i] =
+                  stage.settings().stabilisation_factor / dxi *
+                  std::abs(solid->system_matrix.diag_element(i));
+            stab.damping.compress(VectorOperation::insert);
+          }
         stab.origin.reinit(solid->locally_owned_dofs, mpi_communicator);
         stab.origin          = solid->solution;
         solid->stabilisation = std::move(stab);

@@ -49,6 +49,9 @@ namespace evar
     double stabilisation_factor = 0.;
     /** Bodies the stabilisation acts on; empty: every body. */
     std::vector<std::string> stabilised_bodies;
+    /** "volume": damping (c / dxi) M_L; "stiffness": (c / dxi) |K_ii| of the
+     * tangent at the step start (c dimensionless). */
+    std::string stabilisation_scaling = "volume";
     /** Stabilised hold steps at the stage end before the equilibrium step, at
      * most; and their stop criterion. */
     unsigned int stabilisation_relaxation_steps     = 0;

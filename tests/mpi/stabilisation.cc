@@ -19,8 +19,10 @@
 #include <modules/solver/simulation.h>
 
 #include <cmath>
+#include <iomanip>
 #include <iostream>
 #include <numeric>
+#include <sstream>
 
 #include "../test_utilities.h"
 
@@ -51,6 +53,35 @@ namespace
            "subsection Stage press\n set End time = 1\n set Number of steps = 2\n"
            " set Load values = top: 0.2*xi\n set Stabilisation factor = " +
            std::to_string(factor) + "\nend\n";
+  }
+
+  /**
+   * The block with its moduli, springs and load all multiplied by @p m, and
+   * the stabilisation with 'Stabilisation scaling' = @p scaling.
+   */
+  std::string
+  scaled_block_case(const double       factor,
+                    const std::string &scaling,
+                    const double       m,
+                    const std::string &out)
+  {
+    const auto num = [](const double x) {
+      std::ostringstream o;
+      o << std::setprecision(17) << x;
+      return o.str();
+    };
+    std::string text    = block_case(factor, out);
+    const auto  replace = [&](const std::string &a, const std::string &b) {
+      const auto i = text.find(a);
+      ASSERT_NE(i, std::string::npos) << a;
+      text.replace(i, a.size(), b);
+    };
+    replace("set c = 0.5", "set c = " + num(0.5 * m));
+    replace("set Value = 0.5", "set Value = " + num(0.5 * m));
+    replace("top: 0.2*xi", "top: " + num(0.2 * m) + "*xi");
+    text += "subsection Stage press\n set Stabilisation scaling = " + scaling +
+            "\nend\n";
+    return text;
   }
 
   /** Lumped volume of the node at @p x of the uniform block: product of h/2 (ends) or h (inside). */
@@ -217,5 +248,80 @@ TEST(Stabilisation, RelaxationStepsCreepToTheEquilibrium)
               << " -> " << previous << " N; equilibrium step "
               << h.back().newton_iterations
               << " Newton iterations; against the plain run " << diff << '\n';
+  EXPECT_LT(diff, 1e-9);
+}
+
+TEST(Stabilisation, StiffnessScalingDampsInProportionToTheStiffness)
+{
+  // 'Stabilisation scaling = stiffness': damping (c / dxi) |K_ii| of the
+  // tangent at the step start. The same block with every modulus, spring and
+  // load doubled has twice the tangent and twice the forces: its stabilised
+  // steps must move exactly as the original's (the damping doubles with the
+  // stiffness) and carry twice the force, while the volume-scaled damping
+  // (which does not double) moves it differently. The closing step without
+  // stabilisation ends in the plain run's state.
+  const auto first_steps = [](const std::string &text) {
+    Simulation sim(MPI_COMM_WORLD, text, true);
+    sim.setup();
+    std::vector<std::pair<double, double>> steps; // max|u|, |f_s|
+    sim.step_callbacks.push_back([&](const StepRecord &r) {
+      if (r.stage == "press")
+        steps.emplace_back(sim.system().max_displacement(),
+                           r.stabilisation_force);
+    });
+    sim.run();
+    return steps;
+  };
+  const auto a = first_steps(
+    scaled_block_case(0.05, "stiffness", 1., "stabilisation_stiff1_out"));
+  const auto b = first_steps(
+    scaled_block_case(0.05, "stiffness", 2., "stabilisation_stiff2_out"));
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), a.size());
+  for (unsigned int k = 0; k < a.size(); ++k)
+    {
+      EXPECT_GT(a[k].second, 0.);
+      EXPECT_NEAR(b[k].first, a[k].first, 1e-8 * a[k].first) << "step " << k;
+      EXPECT_NEAR(b[k].second, 2. * a[k].second, 1e-7 * a[k].second)
+        << "step " << k;
+    }
+  const auto va =
+    first_steps(scaled_block_case(2., "volume", 1., "stabilisation_vol1_out"));
+  const auto vb =
+    first_steps(scaled_block_case(2., "volume", 2., "stabilisation_vol2_out"));
+  ASSERT_EQ(va.size(), vb.size());
+  const double volume_change =
+    std::abs(vb[0].first - va[0].first) / va[0].first;
+  EXPECT_GT(volume_change, 1e-3)
+    << "the test would not tell the scalings apart";
+
+  // Damped, then the plain equilibrium.
+  Simulation plain(MPI_COMM_WORLD,
+                   block_case(0., "stabilisation_plain3_out"),
+                   true);
+  plain.setup();
+  double plain_first = 0.;
+  plain.step_callbacks.push_back([&](const StepRecord &r) {
+    if (r.step == 1)
+      plain_first = plain.system().max_displacement();
+  });
+  plain.run();
+  Simulation sim(
+    MPI_COMM_WORLD,
+    scaled_block_case(0.05, "stiffness", 1., "stabilisation_stiff_out"),
+    true);
+  sim.setup();
+  sim.run();
+  EXPECT_LT(a[0].first, plain_first);
+  EXPECT_EQ(sim.history().back().stage, "press equilibrium");
+  const double diff = test_tools::relative_difference(sim.system(),
+                                                      plain.system(),
+                                                      MPI_COMM_WORLD);
+  if (root())
+    std::cout << "stiffness scaling: max|u| of the first step " << a[0].first
+              << " (doubled case " << b[0].first << ", plain " << plain_first
+              << "), |f_s| " << a[0].second << " / " << b[0].second
+              << " N; volume scaling changes the first step by "
+              << volume_change << "; against the plain run " << diff << '\n';
   EXPECT_LT(diff, 1e-9);
 }
