@@ -61,6 +61,14 @@ namespace evar
         Patterns::List(Patterns::Double(0.), 2, 2),
         "Proximal and distal lengths (mm) of the SG where it is meant to touch the vessel; the "
         "sac check applies between them.");
+      prm.declare_entry(
+        "Sac contact",
+        "stop",
+        Patterns::Selection("stop|report"),
+        "What the stage does when the final graft would reach the lumen (the sac wall or the ILT) "
+        "between the landing zones: 'stop' before the first step, naming 'Final oversizing', or "
+        "'report' where and go on (frictional contact then holds the graft there as in a landing "
+        "zone).");
       stent_graft::declare_morpher_parameters(prm);
     }
 
@@ -73,7 +81,8 @@ namespace evar
       vessel_diameter  = prm.get_double("Vessel diameter");
       const auto l     = Utilities::string_to_double(
         Utilities::split_string_list(prm.get("Landing zone lengths")));
-      landing_zones = {{l[0], l[1]}};
+      landing_zones       = {{l[0], l[1]}};
+      stop_at_sac_contact = prm.get("Sac contact") == "stop";
       stent_graft::parse_morpher_parameters(prm, morpher_parameters);
     }
 
@@ -117,6 +126,13 @@ namespace evar
       D_pc_g = (1. + final_oversizing) * D_ao;
       D_pc_s = D_pc_g * D_pre / D;
 
+      // No curve of this stage moves: smoothing it (the guard)
+      // would shift a reference that lies along the bent C_X sideways, so
+      // the maps only check that no slab folds (MorpherParameters::
+      // smooth_curve), and that up front for the final oversizing.
+      MorpherParameters fixed_curve = morpher_parameters;
+      fixed_curve.smooth_curve      = false;
+
       // The final graft must not cut the lumen between the landing zones (the
       // sac, the ILT).
       const auto         *placement  = find_last_stage<PlacementStage>(before);
@@ -126,31 +142,58 @@ namespace evar
       MorphingOperator probe(get_system(),
                              {graft},
                              MorphingOperator::Positions::current,
-                             morpher_parameters,
+                             fixed_curve,
                              c_t,
                              c_t,
                              MorphingSchedule());
-      const auto       r_graft = probe.morpher().max_radius();
+      const auto       r_graft = probe.morpher().guard_radius();
       const auto       r_lumen =
         stent_graft::lumen_radius_along(get_system(),
                                         c_t,
                                         parse_surfaces("vessel lumen", name));
       const double growth = 0.5 * (D_pc_g - D);
+      // Slabs outside the landing zones where the final graft reaches the
+      // lumen (spans of arc length of the SG).
+      std::vector<std::pair<double, double>> spans;
+      unsigned int worst = numbers::invalid_unsigned_int;
       for (unsigned int j = 0; j < c_t.n_points(); ++j)
         {
           const double s = c_t.arc_length(j);
           if (s <= landing_zones[0] || s >= c_t.length() - landing_zones[1] ||
-              r_graft[j] <= 0.)
+              r_graft[j] <= 0. || r_graft[j] + growth < r_lumen[j])
             continue;
+          if (spans.empty() || j == 0 ||
+              spans.back().second < c_t.arc_length(j - 1))
+            spans.emplace_back(s, s);
+          spans.back().second = s;
+          if (worst == numbers::invalid_unsigned_int ||
+              r_graft[j] - r_lumen[j] > r_graft[worst] - r_lumen[worst])
+            worst = j;
+        }
+      if (!spans.empty())
+        {
+          std::ostringstream where;
+          where << std::setprecision(4);
+          for (const auto &sp : spans)
+            where << (&sp == &spans.front() ? "" : ", ") << sp.first << "-"
+                  << sp.second;
           std::ostringstream msg;
-          msg
-            << std::setprecision(6) << name
-            << "/Final oversizing = " << final_oversizing
-            << ": the graft would cut the sac lumen or the ILT at arc length "
-            << s << " mm of the SG (graft radius " << r_graft[j] << " + "
-            << growth << " mm against a lumen radius of " << r_lumen[j]
-            << " mm outside the landing zones); choose a smaller final oversizing.";
-          AssertThrow(r_graft[j] + growth < r_lumen[j], ExcMessage(msg.str()));
+          msg << std::setprecision(6) << name
+              << "/Final oversizing = " << final_oversizing
+              << ": the graft would cut the sac lumen or the ILT outside the "
+                 "landing zones, at arc lengths "
+              << where.str() << " mm of the SG (worst at "
+              << c_t.arc_length(worst) << " mm: graft radius " << r_graft[worst]
+              << " + " << growth << " mm against a lumen radius of "
+              << r_lumen[worst] << " mm)";
+          AssertThrow(!stop_at_sac_contact,
+                      ExcMessage(msg.str() +
+                                 "; choose a smaller final oversizing (or "
+                                 "'Sac contact = report' to let contact hold "
+                                 "it there)."));
+          get_pcout() << "  continuation: " << msg.str()
+                      << "; contact holds it there ('Sac contact = report')."
+                      << std::endl;
         }
 
       // About the curve each reference lies along: C_I, or C_X for a
@@ -166,7 +209,7 @@ namespace evar
         get_system(),
         std::set<types::material_id>{stent},
         MorphingOperator::Positions::reference,
-        morpher_parameters,
+        fixed_curve,
         c_stent,
         c_stent,
         schedule(0.5 * (D_pc_s - D_pre)));
@@ -174,10 +217,30 @@ namespace evar
         get_system(),
         std::set<types::material_id>{graft},
         MorphingOperator::Positions::reference,
-        morpher_parameters,
+        fixed_curve,
         c_graft,
         c_graft,
         schedule(growth));
+      for (auto *m : {stent_morphing.get(), graft_morphing.get()})
+        {
+          const Morpher::State at_start = m->morpher().state();
+          try
+            {
+              m->morpher().advance_to(1.);
+            }
+          catch (const std::exception &e)
+            {
+              std::ostringstream msg;
+              msg << std::setprecision(6) << name
+                  << "/Final oversizing = " << final_oversizing
+                  << ": the final diameter does not fit the bend the SG's "
+                     "reference lies along; choose a smaller final "
+                     "oversizing. "
+                  << e.what();
+              AssertThrow(false, ExcMessage(msg.str()));
+            }
+          m->morpher().restore(at_start);
+        }
       get_pcout() << "  continuation: graft D = " << D << " -> " << D_pc_g
                   << " mm, stent D_Pre = " << D_pre << " -> " << D_pc_s
                   << " mm (oversizing " << nominal << " -> " << final_oversizing
@@ -231,6 +294,7 @@ namespace evar
     std::string           stent_name, graft_name;
     double                final_oversizing = 0.3, vessel_diameter = 0.;
     std::array<double, 2> landing_zones{{20., 20.}};
+    bool                  stop_at_sac_contact = true;
     MorpherParameters     morpher_parameters;
     double D = 0., D_pre = 0., D_ao = 0., D_pc_g = 0., D_pc_s = 0.;
     std::unique_ptr<MorphingOperator> stent_morphing, graft_morphing;

@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 
 namespace evar
 {
@@ -218,7 +220,7 @@ namespace evar
 
     // Guard C_T once (see MorpherParameters::guard_target_curve) with the
     // largest radius the schedule reaches (on 101 pseudo-times).
-    if (parameters_.guard_target_curve)
+    if (parameters_.guard_target_curve && parameters_.smooth_curve)
       {
         double dr_max = 0.;
         for (unsigned int k = 0; k <= 100; ++k)
@@ -272,6 +274,30 @@ namespace evar
     for (unsigned int j = 0; j < n_C; ++j)
       if (guard_radius_[j] > 0. && !schedule_.is_released(j, n_C, xi))
         radius[j] = std::max(0., guard_radius_[j] + dr);
+    if (!parameters_.smooth_curve)
+      {
+        // No smoothing: only check that no slab folds (eps_r = 1).
+        const auto ratio = self_intersection_ratios(x, radius);
+        report           = SelfIntersectionGuardResult();
+        report.min_ratio = std::numeric_limits<double>::infinity();
+        for (unsigned int j = 0; j < n_C; ++j)
+          {
+            report.min_ratio = std::min(report.min_ratio, ratio[j]);
+            if (!(ratio[j] > 1.))
+              {
+                std::ostringstream msg;
+                msg << std::setprecision(6) << "Morpher: at xi = " << xi
+                    << " the curve's curvature radius at point " << j << " of "
+                    << n_C << " (" << ratio[j] * radius[j]
+                    << " mm) is not larger than the body's radius there ("
+                    << radius[j]
+                    << " mm): the map would fold the body on the inside of "
+                       "the bend (the curve of this map is not smoothed).";
+                AssertThrow(false, ExcMessage(msg.str()));
+              }
+          }
+        return x;
+      }
     report =
       apply_self_intersection_guard(x,
                                     radius,

@@ -43,6 +43,16 @@ namespace evar
      * in steps), the path of a pre-guarded C_T is smooth.
      */
     bool guard_target_curve = true;
+    /**
+     * Smooth a curve that violates (E11) (the guard, E12). False for a map
+     * whose curve does not move (C_I = C_T, e.g. the continuation of a
+     * reference that lies along a bent curve): smoothing would move the
+     * body's reference sideways where it is bent. Such a map only must not
+     * fold a slab, so every evaluation checks r_kappa^j > r_max^j + dr (the
+     * guard's condition with eps_r = 1) and throws naming the curve point
+     * otherwise; guard_target_curve is then ignored.
+     */
+    bool smooth_curve = true;
 
     MorpherParameters();
 

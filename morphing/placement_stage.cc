@@ -139,14 +139,16 @@ namespace evar
 
     // Largest SG radius about C_I per curve point (at the stage start), and the
     // lumen about C_T.
-    MorphingOperator          probe(get_system(),
+    MorphingOperator probe(get_system(),
                            bodies,
                            MorphingOperator::Positions::current,
                            morpher_parameters,
                            c_i,
                            c_i,
                            MorphingSchedule());
-    const std::vector<double> r_sg = probe.morpher().max_radius();
+    // Largest SG radius per slab, slabs between node layers of the SG
+    // filled from their neighbours (guard_radius()).
+    const std::vector<double> r_sg = probe.morpher().guard_radius();
     const std::vector<double> r_lumen =
       stent_graft::lumen_radius_along(get_system(),
                                       c_t,

@@ -155,6 +155,18 @@ namespace evar
                 }
       std::vector<double> r_min(n);
       Utilities::MPI::min(r, system.mpi_communicator, r_min);
+      // Slabs are thinner than the lumen's node rings: interpolate linearly
+      // between the nearest slabs that hold lumen nodes.
+      unsigned int last = numbers::invalid_unsigned_int;
+      for (unsigned int j = 0; j < n; ++j)
+        if (std::isfinite(r_min[j]))
+          {
+            if (last != numbers::invalid_unsigned_int)
+              for (unsigned int k = last + 1; k < j; ++k)
+                r_min[k] = r_min[last] + (r_min[j] - r_min[last]) *
+                                           double(k - last) / double(j - last);
+            last = j;
+          }
       return r_min;
     }
 

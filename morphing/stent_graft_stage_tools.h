@@ -53,8 +53,10 @@ namespace evar
      * Smallest distance (mm) from each point x_C^j of @p curve to the vessel
      * lumen (nodes of faces with ids @p lumen_ids, current positions) in the
      * slab of j (between the planes normal to t^j halfway to its
-     * neighbours), over all ranks; +inf where no lumen node lies in the slab.
-     * Collective.
+     * neighbours), over all ranks; slabs without a lumen node between two
+     * that have one take the linear interpolation of those (the slabs of a
+     * fine control curve are thinner than the lumen's node rings), slabs
+     * beyond the lumen's first and last node +inf. Collective.
      */
     std::vector<double>
     lumen_radius_along(const SolidSystem<3>               &system,

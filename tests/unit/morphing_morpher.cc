@@ -43,6 +43,18 @@ namespace
       b.ids[i] = 1000 + 7 * i; // any unique ids, not 0..n-1
   }
 
+  /** A quarter circle of radius @p radius from the origin, tangent z, bent
+   * towards x. */
+  ArcLineCurve
+  quarter_circle(const double radius)
+  {
+    ArcLineCurve arc(Point<3>(),
+                     Tensor<1, 3>({0., 0., 1.}),
+                     Tensor<1, 3>({1., 0., 0.}));
+    arc.add_arc(radius * numbers::PI / 2., numbers::PI / 2., 0.);
+    return arc;
+  }
+
   double
   node_radius(const Point<3> &p)
   {
@@ -374,10 +386,7 @@ TEST(MorpherTest, RejectsABodyGivenAlongACurveViolatingTheGuard)
   // a quarter circle of radius 0.06 < 1.5 x 0.05.
   Body b;
   make_body(b, 0.06 * numbers::PI / 2., 20);
-  ArcLineCurve arc(Point<3>(),
-                   Tensor<1, 3>({0., 0., 1.}),
-                   Tensor<1, 3>({1., 0., 0.}));
-  arc.add_arc(0.06 * numbers::PI / 2., numbers::PI / 2., 0.);
+  const ArcLineCurve arc = quarter_circle(0.06);
   EXPECT_ANY_THROW(Morpher(MorpherParameters(),
                            straight(arc.length(), 41),
                            arc.sample(41),
@@ -436,4 +445,61 @@ TEST(MorpherTest, SlabPositionsGiveEveryNodeOneRigidMotion)
       split += (slab != slab_other);
     }
   EXPECT_GT(split, b.x.size() / 5);
+}
+
+// A map whose curve does not move, about a bent curve (the continuation of
+// a 'Bend-free body', MorpherParameters::smooth_curve = false): a tube of
+// radius 0.05 given along a quarter circle of radius 0.06 violates the guard
+// (E11, eps_r = 1.5) but does not fold. Without smoothing the curve stays as
+// it is and every node moves radially by dr in its slab's frame; a radius
+// change that reaches the curvature radius (0.05 + 0.015 > 0.06) throws.
+TEST(MorpherTest, FixedCurveIsNotSmoothedAndRefusesToFold)
+{
+  Body b;
+  make_body(b, 0.06 * numbers::PI / 2., 20);
+  const ArcLineCurve arc = quarter_circle(0.06);
+  const unsigned int n_C = 81;
+  const ControlCurve c_t = arc.sample(n_C);
+  MorpherParameters  fixed;
+  fixed.smooth_curve = false;
+  // The tube bent onto the arc (no smoothing on the way either).
+  Morpher bend(fixed,
+               straight(arc.length(), n_C),
+               c_t,
+               MorphingSchedule("xi", "0", "0"),
+               b.ids,
+               b.x);
+  bend.advance_to(1.);
+  std::vector<Point<3>> bent(b.x.size());
+  for (unsigned int i = 0; i < b.x.size(); ++i)
+    bent[i] = bend.target_position(b.ids[i]);
+
+  // The guard refuses a body given along this curve ...
+  EXPECT_ANY_THROW(Morpher(MorpherParameters(),
+                           c_t,
+                           c_t,
+                           MorphingSchedule("0", "xi*0.005", "0"),
+                           b.ids,
+                           bent));
+  // ... a fixed curve takes it and grows it radially.
+  const double dr = 0.005;
+  Morpher      grow(
+    fixed, c_t, c_t, MorphingSchedule("0", "xi*0.005", "0"), b.ids, bent);
+  grow.advance_to(1.);
+  for (unsigned int j = 0; j < n_C; ++j)
+    EXPECT_EQ(grow.curve().point(j).distance(c_t.point(j)), 0.);
+  for (unsigned int i = 0; i < b.x.size(); ++i)
+    {
+      const auto        &c = grow.local_coordinates(b.ids[i]);
+      const Point<3>     x = grow.target_position(b.ids[i]);
+      const auto        &f = grow.frames()[c.curve_point];
+      const Tensor<1, 3> q = x - grow.curve().point(c.curve_point);
+      EXPECT_NEAR(q * f.tangent, c.z, 1e-12);
+      EXPECT_NEAR(std::hypot(q * f.normal, q * f.binormal), c.r + dr, 1e-12);
+      EXPECT_NEAR(x.distance(bent[i]), dr, 1e-12);
+    }
+  Morpher fold(
+    fixed, c_t, c_t, MorphingSchedule("0", "xi*0.015", "0"), b.ids, bent);
+  EXPECT_NO_THROW(fold.advance_to(0.2));
+  EXPECT_ANY_THROW(fold.advance_to(1.));
 }
