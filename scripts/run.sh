@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Set-up, build, then run a case with MPI on all cores:
-#   scripts/run.sh [case.prm]     (default: prm/sg_in_tube.prm, the six-stage EVAR pipeline)
+#   scripts/run.sh [case.prm]     (default: prm/evar_demo.prm, the six-stage EVAR run on the synthetic AAA)
 # Output goes to the "Output directory" of the case (relative to the current
 # directory; default output/<case name>).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-prm="${1:-$here/prm/sg_in_tube.prm}"
+prm="${1:-$here/prm/evar_demo.prm}"
 "$here/scripts/setup.sh"
 "$here/scripts/build.sh"
 build="${EVAR_BUILD_DIR:-$here/build}"
