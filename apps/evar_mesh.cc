@@ -24,6 +24,7 @@
 #include <deal.II/numerics/data_postprocessor.h>
 
 #include <modules/core/geometry_ids.h>
+#include <modules/core/parameter_tools.h>
 #include <modules/geometry/model_geometry.h>
 #include <modules/geometry/vessel_surface_export.h>
 
@@ -110,7 +111,9 @@ main(int argc, char **argv)
         "Where the mesh output and mesh_stats.csv go (relative to the current "
         "directory).");
       ModelGeometryBuilder::declare_parameters(prm);
-      prm.parse_input(prm_file);
+      // Any evar case: the entries of its bodies, stages and solvers are
+      // not the mesh's and are skipped.
+      parse_input_file(prm, prm_file, true);
       if (parse_only)
         {
           ModelGeometryBuilder check;

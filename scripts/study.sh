@@ -20,7 +20,8 @@
 #
 # Each run is a generated parameter file <out>/<study>/<run>/case.prm that
 # includes the base (absolute path), then prm/studies/observers.prm and the
-# study's prm/studies/<study>_*.prm, then sets what this run changes (the SG's
+# study's prm/studies/<study>_*.prm (or the base's own version of such a file,
+# prm/studies/<base name>/<file>, where there is one), then sets what this run changes (the SG's
 # nominal diameter D = (1 + oversizing) D_Ao, the final oversizing,
 # the predeformation). It runs as
 #   cd <out>/<study> && evar <run>/case.prm      (Output directory = <run>)
@@ -193,7 +194,16 @@ run_case() {
     else
       echo "include $base"
     fi
-    for f in "${includes[@]}"; do echo "include $studies_prm/$f"; done
+    for f in "${includes[@]}"; do
+      # A base may bring its own version of a study file:
+      # prm/studies/<base name>/<file> (e.g. the demo's direct runs keep its
+      # deployment settings, tuned for the AAA, where the tube's need others).
+      if [ -f "$studies_prm/$(basename "$base" .prm)/$f" ]; then
+        echo "include $studies_prm/$(basename "$base" .prm)/$f"
+      else
+        echo "include $studies_prm/$f"
+      fi
+    done
     echo "set Output directory = $name"
     [ -n "$landing_block" ] && printf '%s\n' "$landing_block"
     [ -n "$extra" ] && printf '%s\n' "$extra"

@@ -220,12 +220,19 @@ set_tests_properties(report_sg_in_tube PROPERTIES LABELS "report" ENVIRONMENT "$
   TIMEOUT 900)
 
 # prm/patient_example.prm end to end (issue 16): its input files written from
-# the synthetic reference case, then meshed from them by evar_mesh on 2 ranks.
+# the synthetic reference case, then meshed from them by evar_mesh on 2 ranks
+# and the pipeline case checked by evar --parse-only.
 add_test(NAME patient_example_mesh.mpirun=2
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_patient_example.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/tests/patient_example_mesh ${MPIEXEC_EXECUTABLE})
 set_tests_properties(patient_example_mesh.mpirun=2 PROPERTIES LABELS "regression;mpi" ENVIRONMENT "${EVAR_MPI_ENV}"
   PROCESSORS 2 TIMEOUT 600)
+# The six stages on the vessel from those files (heavy: about 6 minutes).
+add_test(NAME patient_example_pipeline.mpirun=2
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_patient_example.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/tests/patient_example_pipeline ${MPIEXEC_EXECUTABLE} pipeline)
+set_tests_properties(patient_example_pipeline.mpirun=2 PROPERTIES LABELS "heavy;mpi;patient" ENVIRONMENT "${EVAR_MPI_ENV}"
+  PROCESSORS 2 TIMEOUT 3600)
 
 # An exception on one rank of two ends the job (message once, non-zero exit,
 # no hang); on every rank it ends cleanly (modules/core/fatal_error.h).

@@ -6,6 +6,7 @@
 #include <modules/core/parameter_tools.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -115,13 +116,55 @@ namespace evar
     }
   } // namespace
 
+  std::string
+  read_parameter_file(const std::string &filename)
+  {
+    check_readable(filename);
+    std::ifstream     in(filename);
+    const std::string directory = std::filesystem::path(filename).parent_path();
+    std::ostringstream text;
+    std::string        line;
+    while (std::getline(in, line))
+      {
+        const auto first = line.find_first_not_of(" \t");
+        if (first != std::string::npos &&
+            line.compare(first, 8, "include ") == 0)
+          {
+            std::string file = line.substr(first + 8);
+            file             = file.substr(0, file.find('#'));
+            file             = Utilities::trim(file);
+            if (!file.empty() && file[0] != '/' && !directory.empty() &&
+                !std::ifstream(file).good())
+              line =
+                line.substr(0, first) + "include " + directory + "/" + file;
+          }
+        text << line << '\n';
+      }
+    return text.str();
+  }
+
+  void
+  parse_input_file(ParameterHandler  &prm,
+                   const std::string &filename,
+                   const bool         skip_undefined)
+  {
+    const auto extension = std::filesystem::path(filename).extension();
+    if (extension == ".json" || extension == ".xml")
+      {
+        prm.parse_input(filename, "", skip_undefined, false);
+        return;
+      }
+    std::istringstream in(read_parameter_file(filename));
+    prm.parse_input(in, filename, "", skip_undefined);
+  }
+
   void
   parse_parameter_file(ParameterHandler &prm, const std::string &filename)
   {
     check_readable(filename);
     try
       {
-        prm.parse_input(filename, "", false, false);
+        parse_input_file(prm, filename, false);
       }
     catch (const ExceptionBase &e)
       {
@@ -147,7 +190,7 @@ namespace evar
     declare(prm);
     try
       {
-        prm.parse_input(filename, "", true, false);
+        parse_input_file(prm, filename, true);
       }
     catch (const ExceptionBase &e)
       {

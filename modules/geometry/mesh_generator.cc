@@ -242,7 +242,8 @@ namespace evar
   }
 
   void
-  MeshGenerator::parse_parameters(ParameterHandler &prm)
+  MeshGenerator::parse_parameters(ParameterHandler  &prm,
+                                  const std::string &input_directory)
   {
     prm.enter_subsection("Mesh");
     type              = prm.get("Type");
@@ -306,7 +307,7 @@ namespace evar
     if (type == "EVAR model")
       {
         ModelGeometryBuilder builder;
-        builder.parse_parameters(prm, "");
+        builder.parse_parameters(prm, input_directory);
         std::string  origin;
         const double cells = model_coarse_cells(prm, origin);
         if (cells > 0.)

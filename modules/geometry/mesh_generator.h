@@ -36,8 +36,12 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm);
 
+    /** @p input_directory: the parameter file's directory, against which
+     * the relative file names of the EVAR model's inputs are resolved (empty:
+     * the current directory). */
     void
-    parse_parameters(ParameterHandler &prm);
+    parse_parameters(ParameterHandler  &prm,
+                     const std::string &input_directory = "");
 
     void
     create(Triangulation<3> &tria) const;

@@ -68,7 +68,7 @@ namespace evar
                 ExcMessage(
                   "Cannot open the parameter file '" + source +
                   "': check the path (relative to the current directory)."));
-              prm.parse_input(source, "", true, false);
+              parse_input_file(prm, source, true);
             }
           else
             parse_parameter_file(prm, source);
@@ -425,7 +425,11 @@ namespace evar
 
     output.parse_parameters(prm);
     checkpoint_parameters.parse_parameters(prm, output.directory);
-    mesh.parse_parameters(prm);
+    // Input files named in the case are relative to its directory.
+    mesh.parse_parameters(
+      prm,
+      is_text ? std::string() :
+                std::filesystem::path(source).parent_path().string());
     dirichlet.parse_parameters(prm);
     linear_solver.parse_parameters(prm);
     newton_parameters.parse_parameters(prm);
