@@ -101,21 +101,29 @@ namespace
   {
     return Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   }
+
+  /** Sets up and runs @p sim; returns max|u| after its first step. */
+  double
+  run_recording_first_step(Simulation &sim)
+  {
+    sim.setup();
+    double first = 0.;
+    sim.step_callbacks.push_back([&](const StepRecord &r) {
+      if (r.step == 1)
+        first = sim.system().max_displacement();
+    });
+    sim.run();
+    return first;
+  }
 } // namespace
 
 TEST(Stabilisation, ReportedForceWorkTangentAndEquilibrium)
 {
   // The run without stabilisation: the reference state and step.
-  Simulation plain(MPI_COMM_WORLD,
+  Simulation   plain(MPI_COMM_WORLD,
                    block_case(0., "stabilisation_plain_out"),
                    true);
-  plain.setup();
-  double plain_first_step = 0.;
-  plain.step_callbacks.push_back([&](const StepRecord &r) {
-    if (r.step == 1)
-      plain_first_step = plain.system().max_displacement();
-  });
-  plain.run();
+  const double plain_first_step = run_recording_first_step(plain);
   ASSERT_EQ(plain.history().size(), 2u)
     << "no equilibrium step without stabilisation";
 
@@ -296,17 +304,11 @@ TEST(Stabilisation, StiffnessScalingDampsInProportionToTheStiffness)
     << "the test would not tell the scalings apart";
 
   // Damped, then the plain equilibrium.
-  Simulation plain(MPI_COMM_WORLD,
+  Simulation   plain(MPI_COMM_WORLD,
                    block_case(0., "stabilisation_plain3_out"),
                    true);
-  plain.setup();
-  double plain_first = 0.;
-  plain.step_callbacks.push_back([&](const StepRecord &r) {
-    if (r.step == 1)
-      plain_first = plain.system().max_displacement();
-  });
-  plain.run();
-  Simulation sim(
+  const double plain_first = run_recording_first_step(plain);
+  Simulation   sim(
     MPI_COMM_WORLD,
     scaled_block_case(0.05, "stiffness", 1., "stabilisation_stiff_out"),
     true);
