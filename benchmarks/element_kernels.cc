@@ -20,11 +20,13 @@ namespace
   std::unique_ptr<SolidSystem<3>>
   make_system(const std::string &kernel, const double thickness)
   {
-    auto s = std::make_unique<SolidSystem<3>>(MPI_COMM_SELF, 1);
-    GridGenerator::subdivided_hyper_rectangle(s->triangulation,
+    auto             s = std::make_unique<SolidSystem<3>>(MPI_COMM_SELF, 1);
+    Triangulation<3> mesh;
+    GridGenerator::subdivided_hyper_rectangle(mesh,
                                               {8, 8, 8},
                                               Point<3>(),
                                               Point<3>(1, 1, thickness));
+    s->create_triangulation(mesh);
     ParameterHandler prm;
     MaterialLawFactory<3>::declare_parameters(prm);
     Body<3> b;

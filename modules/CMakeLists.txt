@@ -48,6 +48,7 @@ evar_add_library(modules
   solver/results_observer.cc
   solver/simulation.cc
   solver/simulation_checkpoint.cc
+  solver/step_timing.cc
   solver/solution_observer.cc
   solver/stent_graft_rings_observer.cc
   solver/vessel_slices_observer.cc

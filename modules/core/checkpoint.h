@@ -47,8 +47,9 @@ namespace evar
 
   /** The format of the checkpoint files; a restart refuses any other. */
   constexpr unsigned int checkpoint_format_version =
-    2; // 2: the mortar couplings split (contact history after the interface
-       // state)
+    3; // 2: the mortar couplings split (contact history after the interface
+       // state); 3: cell ids of the fully distributed triangulation (the
+       // serial mesh's coarse cells, not p4est's tree order)
 
   /** Exit code of a run stopped by SIGTERM/SIGINT after writing a checkpoint.
    */

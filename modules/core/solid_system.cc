@@ -1,4 +1,5 @@
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
 
 #include <deal.II/dofs/dof_tools.h>
 
@@ -6,12 +7,15 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 
+#include <deal.II/grid/tria_description.h>
+
 #include <deal.II/lac/sparsity_tools.h>
 
 #include <modules/core/checkpoint.h>
 #include <modules/core/solid_system.h>
 
 #include <algorithm>
+#include <chrono>
 #include <iostream>
 #include <sstream>
 #include <unordered_map>
@@ -56,6 +60,63 @@ namespace evar
                 ExcMessage("Two bodies have material id " +
                            std::to_string(b.id) + "."));
     bodies.emplace(b.id, std::move(b));
+  }
+
+  template <int dim>
+  void
+  SolidSystem<dim>::create_triangulation(Triangulation<dim> &serial)
+  {
+    const unsigned int n_ranks =
+      Utilities::MPI::n_mpi_processes(mpi_communicator);
+    // One Hilbert curve through the centres of all cells, so that the parts
+    // of bodies that overlap (stent and graft) tend to fall on the same rank.
+    std::vector<Point<dim>> centres;
+    for (const auto &cell : serial.active_cell_iterators())
+      centres.push_back(cell->center());
+    const auto hilbert =
+      Utilities::inverse_Hilbert_space_filling_curve(centres, 21);
+    std::map<types::material_id, std::vector<unsigned int>> by_body;
+    for (const auto &cell : serial.active_cell_iterators())
+      by_body[cell->material_id()].push_back(cell->active_cell_index());
+    std::vector<unsigned int> owner(serial.n_active_cells(), 0);
+    for (auto &b : by_body)
+      {
+        auto &cells = b.second;
+        std::stable_sort(cells.begin(),
+                         cells.end(),
+                         [&](const unsigned int a, const unsigned int c) {
+                           return hilbert[a] < hilbert[c];
+                         });
+        for (unsigned int k = 0; k < cells.size(); ++k)
+          owner[cells[k]] = static_cast<unsigned int>(
+            (static_cast<std::uint64_t>(k) * n_ranks) / cells.size());
+      }
+    for (const auto &cell : serial.active_cell_iterators())
+      cell->set_subdomain_id(owner[cell->active_cell_index()]);
+    triangulation.create_triangulation(
+      TriangulationDescription::Utilities::
+        create_description_from_triangulation(serial, mpi_communicator));
+    // A face of a ghost cell at the edge of this rank's piece is a boundary
+    // face here, with the default boundary id 0: it gets
+    // ghost_layer_boundary_id unless it is a boundary face of the mesh (the
+    // serial cell's face with the same centre).
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_ghost())
+        {
+          const auto serial_cell = serial.create_cell_iterator(cell->id());
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary())
+              {
+                const Point<dim> c           = cell->face(f)->center();
+                bool             of_the_mesh = false;
+                for (const auto g : serial_cell->face_indices())
+                  if (serial_cell->face(g)->center().distance(c) <
+                      1e-10 * cell->diameter())
+                    of_the_mesh = serial_cell->face(g)->at_boundary();
+                if (!of_the_mesh)
+                  cell->face(f)->set_boundary_id(ghost_layer_boundary_id);
+              }
+        }
   }
 
   template <int dim>
@@ -143,6 +204,7 @@ namespace evar
         c->add_sparsity_entries(*this, sp);
     sp.compress();
     system_matrix.reinit(sp);
+    ++pattern_generation;
     system_rhs.reinit(locally_owned_dofs, coupled_dofs, mpi_communicator, true);
     residual.reinit(locally_owned_dofs, coupled_dofs, mpi_communicator, true);
   }
@@ -452,6 +514,12 @@ namespace evar
                              const AffineConstraints<double> &zero_constraints,
                              const bool                       assemble_matrix)
   {
+    using Clock             = std::chrono::steady_clock;
+    const auto seconds_from = [](const Clock::time_point &t0) {
+      return std::chrono::duration<double>(Clock::now() - t0).count();
+    };
+    const auto assembly_start = Clock::now();
+    ++assembly_times.assemblies;
     if (assemble_matrix)
       system_matrix = 0.;
     // A coupling that throws on one rank (e.g. a contact projection that
@@ -477,16 +545,26 @@ namespace evar
     bool pattern_changed = false;
     for (const auto &c : couplings)
       if (c->active)
-        try
-          {
-            pattern_changed = c->prepare(*this, constraints) || pattern_changed;
-          }
-        catch (const std::exception &e)
-          {
-            report_coupling_failure(c->name, e);
-          }
+        {
+          const auto t0 = Clock::now();
+          try
+            {
+              pattern_changed =
+                c->prepare(*this, constraints) || pattern_changed;
+            }
+          catch (const std::exception &e)
+            {
+              report_coupling_failure(c->name, e);
+            }
+          assembly_times.couplings[c->name + " prepare"] += seconds_from(t0);
+        }
     if (Utilities::MPI::logical_or(pattern_changed, mpi_communicator))
-      rebuild_pattern();
+      {
+        const auto t0 = Clock::now();
+        rebuild_pattern();
+        assembly_times.pattern += seconds_from(t0);
+        ++assembly_times.pattern_rebuilds;
+      }
 
     system_rhs                    = 0.;
     residual                      = 0.;
@@ -510,6 +588,12 @@ namespace evar
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
+          const auto cell_start = Clock::now();
+          double    &cell_time  = assembly_times.cells[cell->material_id()];
+          // Ends this cell's time however the cell leaves the loop.
+          const auto add_cell_time = [&]() {
+            cell_time += seconds_from(cell_start);
+          };
           cell_matrix   = 0.;
           cell_residual = 0.;
           cell->get_dof_indices(dofs);
@@ -546,12 +630,14 @@ namespace evar
                                ": " + short_message(e));
               kernel_failed = true;
               ok            = false;
+              add_cell_time();
               continue;
             }
           if (!cell_ok)
             {
               ok = false;
               inverted_bodies_.insert(cell->material_id());
+              add_cell_time();
               continue;
             }
           element_forces_squared += cell_residual.norm_sqr();
@@ -600,24 +686,29 @@ namespace evar
           zero_constraints.distribute_local_to_global(cell_residual,
                                                       dofs,
                                                       residual);
+          add_cell_time();
         }
 
     for (const auto &c : couplings)
       if (c->active && !coupling_failed)
-        try
-          {
-            if (!c->assemble(*this,
-                             constraints,
-                             zero_constraints,
-                             assemble_matrix ? &system_matrix : nullptr,
-                             system_rhs,
-                             residual))
-              ok = false;
-          }
-        catch (const std::exception &e)
-          {
-            report_coupling_failure(c->name, e);
-          }
+        {
+          const auto t0 = Clock::now();
+          try
+            {
+              if (!c->assemble(*this,
+                               constraints,
+                               zero_constraints,
+                               assemble_matrix ? &system_matrix : nullptr,
+                               system_rhs,
+                               residual))
+                ok = false;
+            }
+          catch (const std::exception &e)
+            {
+              report_coupling_failure(c->name, e);
+            }
+          assembly_times.couplings[c->name] += seconds_from(t0);
+        }
     if (coupling_failed)
       ok = false;
 
@@ -679,6 +770,7 @@ namespace evar
           if (all[b])
             inverted_bodies_.insert(b);
       }
+    assembly_times.total += seconds_from(assembly_start);
     return all_ok;
   }
 
@@ -724,7 +816,8 @@ namespace evar
   template <int dim>
   void
   SolidSystem<dim>::fold_prestress(
-    const std::set<types::material_id> &prestressed)
+    const std::set<types::material_id> &prestressed,
+    const double                        relaxation)
   {
     FEValues<dim>  fe_values(*mapping, fe, quadrature, update_gradients);
     Vector<double> local_u(fe.dofs_per_cell);
@@ -733,6 +826,7 @@ namespace evar
         {
           fe_values.reinit(cell);
           cell->get_dof_values(solution, local_u);
+          local_u *= relaxation;
           const auto states = quadrature_point_states.get_data(cell);
           // The F_u the body's kernel evaluates the law with (F-bar: the
           // barred one), so that the fold leaves the stress as it is.
@@ -773,8 +867,8 @@ namespace evar
           {
             // Assignments only, values from the ghosted vectors (see
             // change_reference_configuration()).
-            offset[node.dofs[d]] =
-              prestress_displacement[node.dofs[d]] + solution[node.dofs[d]];
+            offset[node.dofs[d]] = prestress_displacement[node.dofs[d]] +
+                                   relaxation * solution[node.dofs[d]];
             u[node.dofs[d]] = 0.;
           }
     u.compress(VectorOperation::insert);

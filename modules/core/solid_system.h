@@ -3,7 +3,7 @@
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/quadrature_point_data.h>
 
-#include <deal.II/distributed/tria.h>
+#include <deal.II/distributed/fully_distributed_tria.h>
 
 #include <deal.II/dofs/dof_handler.h>
 
@@ -70,8 +70,9 @@ namespace evar
   };
 
   /**
-   * The discretised multibody system: one parallel::distributed
-   * triangulation holding every body, one vector-valued DoFHandler, the
+   * The discretised multibody system: one parallel::fullydistributed
+   * triangulation holding every body (each body split over all ranks,
+   * create_triangulation()), one vector-valued DoFHandler, the
    * reference-configuration mapping, quadrature-point states, Trilinos
    * matrix and vectors, and the assembly of R(u) and dR/du from the body
    * kernels, boundary loads and couplings.
@@ -89,6 +90,33 @@ namespace evar
     /** Register a body before setup(). */
     void
     add_body(Body<dim> body);
+
+    /**
+     * Distribute @p serial (the whole mesh, the same on every rank; it is
+     * left partitioned) over the ranks: the cells of each body (material
+     * id) in the order of a Hilbert curve through their centres, cut into
+     * one part per rank of equal size. Each rank so holds a compact piece of
+     * every body and does its share of every body's work: of the element
+     * kernels of each technology and of the coupling surfaces (contact and
+     * tying on the stent-graft). p4est or METIS over the whole mesh kept
+     * the bodies in few ranks' pieces (p4est: whole bodies in tree order),
+     * and the rank with the stent-graft did all the contact. Collective;
+     * call once, before setup(). The cell ids do not depend on the number
+     * of ranks (restarts on other rank counts).
+     */
+    void
+    create_triangulation(Triangulation<dim> &serial);
+
+    /**
+     * Boundary id of the faces of ghost cells that face cells this rank does
+     * not hold: they are boundary faces of the rank's piece of the mesh
+     * (a fully distributed triangulation holds its cells and one layer of
+     * ghosts only), not of the mesh. create_triangulation() gives them this
+     * id, so that nothing that looks for a surface's boundary id on ghost
+     * cells (Dirichlet values, coupling surfaces) mistakes them for it.
+     */
+    static constexpr types::boundary_id ghost_layer_boundary_id =
+      numbers::internal_face_boundary_id - 1;
 
     /** Distribute dofs, build node table, vectors, sparsity and states. */
     void
@@ -109,10 +137,13 @@ namespace evar
 
     /**
      * MULF (METHOD 4.1): F_p <- (I + Grad u) F_p on @p bodies, the springs'
-     * prestress displacement += u there, then u = 0 there.
+     * prestress displacement += u there, then u = 0 there. With
+     * @p relaxation w the fold moves w u instead (F_u of w u; the MULF hold's
+     * Aitken acceleration).
      */
     void
-    fold_prestress(const std::set<types::material_id> &bodies);
+    fold_prestress(const std::set<types::material_id> &bodies,
+                   const double                        relaxation = 1.);
 
     /**
      * Change the stress-free reference configuration of @p body by the map
@@ -149,6 +180,9 @@ namespace evar
      */
     void
     rebuild_pattern();
+    /** Incremented by every rebuild_pattern(): a matrix with the same value
+     * has the same sparsity pattern (the direct solver reuses its analysis). */
+    unsigned int pattern_generation = 0;
 
     /** Every active coupling's commit_step() (after a converged step). */
     void
@@ -270,12 +304,12 @@ namespace evar
     const Body<dim> &
     body(const types::material_id id) const;
 
-    MPI_Comm                                  mpi_communicator;
-    parallel::distributed::Triangulation<dim> triangulation;
-    FESystem<dim>                             fe;
-    DoFHandler<dim>                           dof_handler;
-    QGauss<dim>                               quadrature;
-    QGauss<dim - 1>                           face_quadrature;
+    MPI_Comm                                       mpi_communicator;
+    parallel::fullydistributed::Triangulation<dim> triangulation;
+    FESystem<dim>                                  fe;
+    DoFHandler<dim>                                dof_handler;
+    QGauss<dim>                                    quadrature;
+    QGauss<dim - 1>                                face_quadrature;
     IndexSet locally_owned_dofs, locally_relevant_dofs;
     /** locally_relevant_dofs and every dof a coupling reads or writes. */
     IndexSet coupled_dofs;
@@ -390,6 +424,26 @@ namespace evar
     CellDataStorage<typename Triangulation<dim>::cell_iterator,
                     QuadraturePointState<dim>>
       quadrature_point_states;
+
+    /**
+     * This rank's wall time in assemble() so far (s), by part, cumulative
+     * (differences over a step give the step's split): the cells of each body
+     * (element kernel and boundary loads, by material id), each coupling:
+     * its assemble() by name and its prepare() (e.g. the contact search and
+     * the exchange of surfaces between ranks) as "<name> prepare", the
+     * sparsity pattern rebuilds, and all of assemble() (the rest is the
+     * global assembly, stabilisation and compress).
+     */
+    struct AssemblyTimes
+    {
+      std::map<types::material_id, double> cells;
+      std::map<std::string, double>        couplings;
+      double                               pattern          = 0.;
+      unsigned int                         pattern_rebuilds = 0;
+      double                               total            = 0.;
+      unsigned int                         assemblies       = 0;
+    };
+    AssemblyTimes assembly_times;
 
     std::vector<std::unique_ptr<Coupling<dim>>> couplings;
 

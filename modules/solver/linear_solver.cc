@@ -63,6 +63,15 @@ namespace evar
       "MUMPS ICNTL(14): percent of work space added to MUMPS' own estimate (its "
       "default 20 runs out, INFOG(1) = -9, on the contact matrices of the EVAR cases). "
       "Type = direct only. Range: 0..10000.");
+    prm.declare_entry(
+      "Reuse direct solver analysis",
+      "true",
+      Patterns::Bool(),
+      "Type = direct: keep MUMPS' analysis (fill-reducing ordering, symbolic "
+      "factorisation) while the sparsity pattern stays (until a new contact pair "
+      "or coupling changes it), and refactorise only numerically in each Newton "
+      "iteration; a numerical factorisation that fails on the old analysis is "
+      "repeated with a new one.");
     prm.leave_subsection();
   }
 
@@ -78,6 +87,7 @@ namespace evar
     smoother_sweeps       = prm.get_integer("AMG smoother sweeps");
     use_rigid_body_modes  = prm.get_bool("Use rigid body modes");
     work_space_margin     = prm.get_integer("Direct solver work space margin");
+    reuse_analysis        = prm.get_bool("Reuse direct solver analysis");
     prm.leave_subsection();
   }
 
@@ -132,14 +142,49 @@ namespace evar
     return modes;
   }
 
+  LinearSolver::DirectState::~DirectState()
+  {
+    if (problem && placeholder)
+      problem->SetOperator(placeholder.get());
+    solver.reset();
+  }
+
   LinearSolveInfo
   LinearSolver::solve(const SolidSystem<3>                 &system,
                       const TrilinosWrappers::SparseMatrix &matrix,
                       TrilinosWrappers::MPI::Vector        &du,
                       const TrilinosWrappers::MPI::Vector  &rhs)
   {
+    // The totals count a solve that throws too (its time up to the throw).
     LinearSolveInfo info;
     Timer           timer;
+    const auto      add_to_totals = [&]() {
+      totals.iterations += info.iterations;
+      totals.setup_seconds += info.setup_seconds;
+      totals.solve_seconds +=
+        timer.wall_time() - info.setup_seconds; // the rest of this call
+    };
+    try
+      {
+        solve_once(system, matrix, du, rhs, info);
+      }
+    catch (...)
+      {
+        add_to_totals();
+        throw;
+      }
+    add_to_totals();
+    return info;
+  }
+
+  LinearSolveInfo
+  LinearSolver::solve_once(const SolidSystem<3>                 &system,
+                           const TrilinosWrappers::SparseMatrix &matrix,
+                           TrilinosWrappers::MPI::Vector        &du,
+                           const TrilinosWrappers::MPI::Vector  &rhs,
+                           LinearSolveInfo                      &info)
+  {
+    Timer timer;
     if (type == "direct")
       {
         // Amesos_Mumps directly (deal.II 9.4's SolverDirect takes no
@@ -147,27 +192,83 @@ namespace evar
         // estimate, raised from 20 % to 'Direct solver work space margin':
         // penalty contact and tying make the matrix ill-conditioned, and the
         // delayed pivots outgrow the default estimate (INFOG(1) = -9).
-        Epetra_LinearProblem problem(
-          const_cast<Epetra_CrsMatrix *>(&matrix.trilinos_matrix()),
-          &du.trilinos_vector(),
+        // The analysis (ordering, symbolic factorisation) depends on the
+        // sparsity pattern only: while the system's pattern is the same, each
+        // Newton iteration refactorises numerically. A numerical
+        // factorisation that fails on the old analysis (pivots delayed beyond
+        // its work space) is retried with a new one.
+        const Epetra_CrsMatrix *A = &matrix.trilinos_matrix();
+        const bool              same_pattern =
+          reuse_analysis && direct && &matrix == &system.system_matrix &&
+          direct->matrix == A &&
+          direct->generation == system.pattern_generation;
+        bool analysed = false;
+        if (!same_pattern)
+          {
+            direct = std::make_shared<DirectState>();
+            direct->placeholder_map =
+              std::make_unique<Epetra_Map>(0, 0, A->Comm());
+            direct->placeholder =
+              std::make_unique<Epetra_CrsMatrix>(Copy,
+                                                 *direct->placeholder_map,
+                                                 0);
+            direct->problem = std::make_unique<Epetra_LinearProblem>();
+            direct->problem->SetOperator(const_cast<Epetra_CrsMatrix *>(A));
+            direct->problem->SetLHS(&du.trilinos_vector());
+            direct->problem->SetRHS(
+              const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
+            Amesos factory;
+            direct->solver.reset(
+              factory.Create("Amesos_Mumps", *direct->problem));
+            AssertThrow(direct->solver != nullptr,
+                        ExcMessage("Linear solver/Type = direct: Trilinos has "
+                                   "no Amesos_Mumps."));
+            static_cast<Amesos_Mumps *>(direct->solver.get())
+              ->SetICNTL(14, work_space_margin);
+            direct->matrix     = A;
+            direct->generation = system.pattern_generation;
+            const int err      = direct->solver->SymbolicFactorization();
+            if (err != 0)
+              direct.reset();
+            AssertThrow(err == 0,
+                        ExcMessage("Linear solver/Type = direct: the MUMPS "
+                                   "analysis failed."));
+            analysed = true;
+          }
+        direct->problem->SetLHS(&du.trilinos_vector());
+        direct->problem->SetRHS(
           const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
-        Amesos                             factory;
-        std::unique_ptr<Amesos_BaseSolver> solver(
-          factory.Create("Amesos_Mumps", problem));
+        int err = direct->solver->NumericFactorization();
+        if (err != 0 && !analysed)
+          {
+            // Once more with a new analysis of this matrix.
+            const bool reuse = reuse_analysis;
+            direct.reset();
+            reuse_analysis = false;
+            try
+              {
+                solve_once(system, matrix, du, rhs, info);
+              }
+            catch (...)
+              {
+                reuse_analysis = reuse;
+                throw;
+              }
+            reuse_analysis = reuse;
+            return info;
+          }
+        if (err != 0)
+          direct.reset();
         AssertThrow(
-          solver != nullptr,
-          ExcMessage(
-            "Linear solver/Type = direct: Trilinos has no Amesos_Mumps."));
-        static_cast<Amesos_Mumps *>(solver.get())
-          ->SetICNTL(14, work_space_margin);
-        AssertThrow(
-          solver->SymbolicFactorization() == 0 &&
-            solver->NumericFactorization() == 0,
+          err == 0,
           ExcMessage(
             "Linear solver/Type = direct: the MUMPS factorization failed."));
         info.setup_seconds = timer.wall_time();
         timer.restart();
-        AssertThrow(solver->Solve() == 0,
+        err = direct->solver->Solve();
+        if (err != 0)
+          direct.reset();
+        AssertThrow(err == 0,
                     ExcMessage(
                       "Linear solver/Type = direct: the MUMPS solve failed."));
         info.solve_seconds = timer.wall_time();

@@ -6,6 +6,10 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <Amesos_BaseSolver.h>
+#include <Epetra_CrsMatrix.h>
+#include <Epetra_LinearProblem.h>
+#include <Epetra_Map.h>
 #include <Epetra_MultiVector.h>
 
 #include <memory>
@@ -51,7 +55,41 @@ namespace evar
 
     std::string type = "AMG-GMRES";
 
+    /** This rank's totals over all solves so far (failed ones included):
+     * iterations, preconditioner or factorisation set-up and solve seconds. */
+    LinearSolveInfo totals;
+
+    /** Whether the direct solver reuses MUMPS' analysis (ordering and
+     * symbolic factorisation) while the sparsity pattern does not change. */
+    bool reuse_analysis = true;
+
   private:
+    /** The direct solver of the last solve and what it factorised: the
+     * matrix and the system's pattern_generation at its analysis. */
+    struct DirectState
+    {
+      /** Amesos' destructor asks the problem's matrix for its communicator,
+       * and the system's matrix may be gone by then (a new pattern, the end
+       * of the run): the problem points to @p placeholder (an empty matrix
+       * on the same communicator) before the solver is destroyed. */
+      ~DirectState();
+
+      std::unique_ptr<Epetra_LinearProblem> problem;
+      std::unique_ptr<Amesos_BaseSolver>    solver;
+      std::unique_ptr<Epetra_Map>           placeholder_map;
+      std::unique_ptr<Epetra_CrsMatrix>     placeholder;
+      const Epetra_CrsMatrix               *matrix     = nullptr;
+      unsigned int                          generation = 0;
+    };
+    std::shared_ptr<DirectState> direct;
+
+    LinearSolveInfo
+    solve_once(const SolidSystem<3>                 &system,
+               const TrilinosWrappers::SparseMatrix &matrix,
+               TrilinosWrappers::MPI::Vector        &du,
+               const TrilinosWrappers::MPI::Vector  &rhs,
+               LinearSolveInfo                      &info);
+
     double       relative_tolerance    = 1e-10;
     unsigned int max_iterations        = 1000;
     unsigned int restart               = 200;

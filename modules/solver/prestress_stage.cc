@@ -4,6 +4,9 @@
 #include <modules/core/parameter_tools.h>
 #include <modules/solver/stage.h>
 
+#include <algorithm>
+#include <limits>
+
 namespace evar
 {
   /**
@@ -35,15 +38,37 @@ namespace evar
         "Prestress displacement tolerance",
         "1e-10",
         Patterns::Double(0.),
-        "Stop holding when max |u| of a hold step is below this. Units: mm. Range: >= 0.");
+        "Stop holding when max |u| of a hold step is below this or below the "
+        "relative tolerance times the smallest cell size. Units: mm. Range: >= 0.");
+      prm.declare_entry(
+        "Prestress relative tolerance",
+        "0",
+        Patterns::Double(0.),
+        "Stop holding when max |u| of a hold step is below this times the "
+        "smallest vertex distance of the prestressed bodies' cells (their "
+        "geometry is then the imaged one to that fraction of the mesh "
+        "resolution; e.g. 1e-4), or below the displacement tolerance. 0: the "
+        "displacement tolerance only. Range: >= 0.");
+      prm.declare_entry(
+        "Hold acceleration",
+        "Aitken",
+        Patterns::Selection("none|Aitken"),
+        "'none': each hold step folds its displacement u (plain MULF: max |u| "
+        "falls by the same factor per step, slowly on soft, thick walls). "
+        "'Aitken': the fold of hold step k moves w_k u_k, w_k by Aitken's "
+        "delta-squared rule on the hold displacements (Irons and Tuck 1969; "
+        "Kuettler and Wall 2008), w_1 = 1, w_k in [0.2, 10]: the same fixed "
+        "point (u = 0 under the held load), in fewer steps.");
     }
 
     void
     parse_parameters(ParameterHandler &prm) override
     {
-      body_names     = get_names(prm, "Prestressed bodies");
-      max_hold_steps = prm.get_integer("Maximum hold steps");
-      tolerance      = prm.get_double("Prestress displacement tolerance");
+      body_names         = get_names(prm, "Prestressed bodies");
+      max_hold_steps     = prm.get_integer("Maximum hold steps");
+      tolerance          = prm.get_double("Prestress displacement tolerance");
+      relative_tolerance = prm.get_double("Prestress relative tolerance");
+      aitken             = prm.get("Hold acceleration") == "Aitken";
       AssertThrow(
         !body_names.empty(),
         ExcMessage("Stage " + settings().name +
@@ -63,25 +88,43 @@ namespace evar
                                  "' is not one of the 'Bodies'."));
           bodies.insert(get_body_id(b));
         }
+      // The smallest vertex distance of the prestressed bodies' cells.
+      const SolidSystem<3> &s = get_system();
+      double                h = std::numeric_limits<double>::max();
+      for (const auto &cell : s.triangulation.active_cell_iterators())
+        if (cell->is_locally_owned() && bodies.count(cell->material_id()))
+          h = std::min(h, cell->minimum_vertex_distance());
+      smallest_cell = Utilities::MPI::min(h, get_mpi_communicator());
+      holding       = false;
+      previous_u.clear();
     }
 
     void
     after_step(const double) override
     {
-      fold_prestress(bodies);
+      const double w = holding && aitken ? aitken_relaxation() : 1.;
+      if (holding && aitken && w != 1.)
+        get_pcout() << "  MULF hold: Aitken relaxation " << w << std::endl;
+      fold_prestress(bodies, w);
     }
 
     void
     end() override
     {
+      const double limit =
+        std::max(tolerance, relative_tolerance * smallest_cell);
+      holding = true;
       for (unsigned int h = 0; h < max_hold_steps; ++h)
         {
           const StepRecord r = solve_held_step(settings().name + " hold");
           get_pcout() << "  MULF hold " << h + 1
                       << ": max |u| = " << r.max_displacement << " mm"
                       << std::endl;
-          if (r.max_displacement <= tolerance)
-            return;
+          if (r.max_displacement <= limit)
+            {
+              holding = false;
+              return;
+            }
           AssertThrow(
             h + 1 < max_hold_steps,
             ExcMessage(
@@ -93,10 +136,55 @@ namespace evar
     }
 
   private:
+    /**
+     * w_k of the fold after hold step k: with r_k the hold displacement u_k
+     * on the prestressed bodies' owned dofs, dr = r_k - r_{k-1},
+     * w_k = -w_{k-1} (r_{k-1} . dr) / (dr . dr) (vector Aitken), w_1 = 1,
+     * clipped to [0.2, 10]. For a fold that contracts u by rho per step
+     * (r_k = rho r_{k-1}) it is w_{k-1} / (1 - rho): the whole remaining
+     * geometric series in one fold.
+     */
+    double
+    aitken_relaxation()
+    {
+      const SolidSystem<3> &s = get_system();
+      std::vector<double>   u;
+      for (const auto &node : s.nodes)
+        if (node.owned && bodies.count(node.body))
+          for (unsigned int d = 0; d < 3; ++d)
+            u.push_back(s.solution[node.dofs[d]]);
+      double w = 1.;
+      if (!previous_u.empty() && previous_u.size() == u.size())
+        {
+          double rd = 0., dd = 0.;
+          for (unsigned int i = 0; i < u.size(); ++i)
+            {
+              const double du = u[i] - previous_u[i];
+              rd += previous_u[i] * du;
+              dd += du * du;
+            }
+          rd = Utilities::MPI::sum(rd, get_mpi_communicator());
+          dd = Utilities::MPI::sum(dd, get_mpi_communicator());
+          if (dd > 0.)
+            w = std::clamp(-previous_w * rd / dd, 0.2, 10.);
+        }
+      previous_u = std::move(u);
+      previous_w = w;
+      return w;
+    }
+
     std::vector<std::string>     body_names;
     std::set<types::material_id> bodies;
-    unsigned int                 max_hold_steps = 20;
-    double                       tolerance      = 1e-10;
+    unsigned int                 max_hold_steps     = 20;
+    double                       tolerance          = 1e-10;
+    double                       relative_tolerance = 0.;
+    bool                         aitken             = true;
+    double                       smallest_cell      = 0.;
+    /** In the hold steps (end()); the hold displacement and w of the last
+     * hold step. */
+    bool                holding = false;
+    std::vector<double> previous_u;
+    double              previous_w = 1.;
   };
 
   EVAR_REGISTER_STAGE(

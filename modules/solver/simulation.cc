@@ -634,10 +634,16 @@ namespace evar
     const unsigned int degree = prm.get_integer("Finite element degree");
     solid = std::make_unique<SolidSystem<3>>(mpi_communicator, degree);
     solid->print_failures = output.verbose;
-    if (mesh_builder)
-      mesh_builder(solid->triangulation);
-    else
-      mesh.create(solid->triangulation);
+    {
+      // The whole mesh on every rank, then each rank keeps its piece of
+      // every body (SolidSystem::create_triangulation()).
+      Triangulation<3> serial;
+      if (mesh_builder)
+        mesh_builder(serial);
+      else
+        mesh.create(serial);
+      solid->create_triangulation(serial);
+    }
     check_mesh_against_parameters();
     for (const auto &name : lists.bodies)
       {
@@ -716,7 +722,56 @@ namespace evar
         if (setup_starts_observers())
           o->initialize();
       }
+    {
+      std::vector<std::string> parts = {"assembly"};
+      for (const auto &b : body_ids)
+        parts.push_back("cells " + b.first);
+      for (const auto &c : solid->couplings)
+        {
+          parts.push_back("coupling " + c->name + " prepare");
+          parts.push_back("coupling " + c->name);
+        }
+      for (const std::string p :
+           {"pattern", "linear setup", "linear solve", "output"})
+        parts.push_back(p);
+      step_timing =
+        std::make_unique<StepTiming>(mpi_communicator,
+                                     output.directory + "/timing.csv",
+                                     parts,
+                                     !setup_starts_observers());
+      // The set-up (mesh, fields, sparsity, observers) as a row of its own;
+      // after a restart its time goes into the first step's row.
+      if (setup_starts_observers())
+        {
+          StepRecord r;
+          r.stage = "setup";
+          step_timing->write_row("setup", r, timing_counters());
+        }
+      else
+        step_timing->mark(timing_counters());
+    }
     is_set_up = true;
+  }
+
+  StepTiming::Counters
+  Simulation::timing_counters() const
+  {
+    StepTiming::Counters c;
+    c.wall              = wall_time_offset + wall_timer.wall_time();
+    const auto &a       = solid->assembly_times;
+    c.parts["assembly"] = a.total;
+    for (const auto &b : body_ids)
+      {
+        const auto it               = a.cells.find(b.second);
+        c.parts["cells " + b.first] = it == a.cells.end() ? 0. : it->second;
+      }
+    for (const auto &t : a.couplings)
+      c.parts["coupling " + t.first] = t.second;
+    c.parts["pattern"]      = a.pattern;
+    c.parts["linear setup"] = linear_solver.totals.setup_seconds;
+    c.parts["linear solve"] = linear_solver.totals.solve_seconds;
+    c.parts["output"]       = output_seconds;
+    return c;
   }
 
   void
@@ -949,10 +1004,13 @@ namespace evar
             pcout << "    " << c->name << ": " << line << std::endl;
         }
     stage.after_step(xi);
+    Timer output_timer;
     for (const auto &o : observers)
       o->after_step(r);
     for (const auto &callback : step_callbacks)
       callback(r);
+    output_seconds += output_timer.wall_time();
+    step_timing->write_row(stage.settings().name, r, timing_counters());
   }
 
   void
@@ -1147,6 +1205,7 @@ namespace evar
           }
       }
     stage.end();
+    step_timing->print_stage_summary(set.name, pcout);
     // Loads this stage set hold their final value from now on.
     for (unsigned int l = 0; l < loads.size(); ++l)
       if (stage_load_functions[l].count(index))
@@ -1398,10 +1457,10 @@ namespace evar
   }
 
   void
-  SimulatorAccess::fold_prestress(
-    const std::set<types::material_id> &bodies) const
+  SimulatorAccess::fold_prestress(const std::set<types::material_id> &bodies,
+                                  const double relaxation) const
   {
-    simulation->solid->fold_prestress(bodies);
+    simulation->solid->fold_prestress(bodies, relaxation);
     simulation->solid
       ->commit_couplings(); // the fold moved the prestressed bodies back
   }

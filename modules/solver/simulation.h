@@ -14,6 +14,7 @@
 #include <modules/solver/stage.h>
 #include <modules/solver/step_observer.h>
 #include <modules/solver/step_record.h>
+#include <modules/solver/step_timing.h>
 
 #include <functional>
 #include <map>
@@ -328,5 +329,13 @@ namespace evar
     std::vector<StepRecord>       records;
     Timer                         wall_timer;
     bool                          is_set_up = false;
+    /** timing.csv and the stage summaries; this rank's time in the step
+     * observers so far (s). */
+    std::unique_ptr<StepTiming> step_timing;
+    double                      output_seconds = 0.;
+    /** This rank's cumulative time counters (assembly parts, linear solver,
+     * output, wall). */
+    StepTiming::Counters
+    timing_counters() const;
   };
 } // namespace evar

@@ -133,9 +133,11 @@ namespace evar
       const std::function<Tensor<1, 3>(const Node<3> &, const Point<3> &)>
         &displacement) const;
 
-    /** MULF fold on @p bodies (SolidSystem::fold_prestress), then commit the couplings. */
+    /** MULF fold on @p bodies (SolidSystem::fold_prestress; of
+     * @p relaxation times u), then commit the couplings. */
     void
-    fold_prestress(const std::set<types::material_id> &bodies) const;
+    fold_prestress(const std::set<types::material_id> &bodies,
+                   const double                        relaxation = 1.) const;
 
     /**
      * Solve one more step at the current pseudo-time (loads held), record it

@@ -248,12 +248,15 @@ namespace evar
                       const unsigned int a = loop[e], b = loop[(e + 1) % 4];
                       if ((d[a] >= 0.) == (d[b] >= 0.))
                         continue;
-                      Cut &cut      = seg.ends[n_cut++];
-                      cut.a         = a;
-                      cut.b         = b;
-                      cut.lambda    = d[a] / (d[a] - d[b]);
-                      const auto ia = face->vertex_index(a),
-                                 ib = face->vertex_index(b);
+                      Cut &cut   = seg.ends[n_cut++];
+                      cut.a      = a;
+                      cut.b      = b;
+                      cut.lambda = d[a] / (d[a] - d[b]);
+                      // Global keys (the vertex's first dof): vertex
+                      // indices are the rank's own in a fully distributed
+                      // mesh.
+                      const auto ia = face->vertex_dof_index(a, 0),
+                                 ib = face->vertex_dof_index(b, 0);
                       cut.key       = {{std::min(ia, ib), std::max(ia, ib)}};
                     }
                   if (n_cut == 2)
@@ -270,9 +273,10 @@ namespace evar
   private:
     struct Cut
     {
-      unsigned int a = 0, b = 0;         // face vertices of the cut edge
-      double       lambda = 0.;          // x = (1 - lambda) x_a + lambda x_b
-      std::array<unsigned int, 2> key{}; // the edge's vertex indices, sorted
+      unsigned int a = 0, b = 0; // face vertices of the cut edge
+      double       lambda = 0.;  // x = (1 - lambda) x_a + lambda x_b
+      std::array<types::global_dof_index, 2>
+        key{}; // the edge's vertices (their first dofs), sorted
     };
     struct Segment
     {
@@ -347,8 +351,8 @@ namespace evar
     {
       struct End
       {
-        std::array<unsigned int, 2> key;
-        Point<3>                    x, X;
+        std::array<types::global_dof_index, 2> key;
+        Point<3>                               x, X;
       };
       struct Seg
       {
@@ -364,8 +368,8 @@ namespace evar
             for (unsigned int k = 0; k < 2; ++k)
               {
                 const double *p = &buffer[i + 8 * k];
-                s.ends[k].key   = {{static_cast<unsigned int>(p[0]),
-                                    static_cast<unsigned int>(p[1])}};
+                s.ends[k].key   = {{static_cast<types::global_dof_index>(p[0]),
+                                    static_cast<types::global_dof_index>(p[1])}};
                 s.ends[k].x     = Point<3>(p[2], p[3], p[4]);
                 s.ends[k].X     = Point<3>(p[5], p[6], p[7]);
               }
@@ -375,7 +379,7 @@ namespace evar
             segs.push_back(s);
           }
       // Loops: walk from segment to segment through shared cut edges.
-      std::map<std::pair<int, std::array<unsigned int, 2>>,
+      std::map<std::pair<int, std::array<types::global_dof_index, 2>>,
                std::vector<unsigned int>>
         at;
       for (unsigned int i = 0; i < segs.size(); ++i)

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <map>
 
 #include "../test_utilities.h"
 
@@ -89,6 +90,54 @@ TEST(Prestress, MULFKeepsImagedGeometryAndBuildsLameHoopStress)
   // (Q1 stresses converge at first order); the Lame distribution itself is the
   // small-strain one, the wall strain at 80 mmHg here is about 3 %.
   EXPECT_LT(worst, 0.02);
+}
+
+// The Aitken-accelerated MULF hold (the default) reaches the fixed point of
+// the plain hold (u = 0 under the held load) in fewer hold steps, with the
+// same prestressed state: the Cauchy stress at every quadrature point agrees
+// to far below the discretisation error (measured: see the output).
+TEST(Prestress, AitkenHoldReachesThePlainHoldsStateInFewerSteps)
+{
+  std::map<std::string, std::vector<SymmetricTensor<2, 3>>> stress;
+  std::map<std::string, unsigned int>                       holds;
+  for (const std::string acceleration : {"none", "Aitken"})
+    {
+      std::string text = vessel_tube;
+      text.replace(text.find(" set Maximum hold steps = 40\n"),
+                   std::string(" set Maximum hold steps = 40\n").size(),
+                   " set Maximum hold steps = 40\n set Hold acceleration = " +
+                     acceleration + "\n");
+      Simulation sim(MPI_COMM_WORLD, text, true);
+      sim.setup();
+      sim.run_stage(0);
+      unsigned int n = 0;
+      for (const auto &r : sim.history())
+        n += r.hold;
+      holds[acceleration] = n;
+      test_tools::for_each_point(sim.system(),
+                                 [&](const SymmetricTensor<2, 3> &sigma,
+                                     const Point<3> &) {
+                                   stress[acceleration].push_back(sigma);
+                                 });
+      EXPECT_LE(sim.system().max_displacement(), 1e-11);
+    }
+  ASSERT_EQ(stress["none"].size(), stress["Aitken"].size());
+  double difference = 0., scale = 0.;
+  for (unsigned int q = 0; q < stress["none"].size(); ++q)
+    {
+      difference =
+        std::max(difference, (stress["none"][q] - stress["Aitken"][q]).norm());
+      scale = std::max(scale, stress["none"][q].norm());
+    }
+  difference = Utilities::MPI::max(difference, MPI_COMM_WORLD);
+  scale      = Utilities::MPI::max(scale, MPI_COMM_WORLD);
+  if (root())
+    std::cout << "MULF hold steps: plain " << holds["none"] << ", Aitken "
+              << holds["Aitken"]
+              << "; largest stress difference / largest stress "
+              << difference / scale << '\n';
+  EXPECT_LT(holds["Aitken"], holds["none"]);
+  EXPECT_LT(difference / scale, 1e-6);
 }
 
 TEST(Prestress, MULFWithTissueSpringsConverges)

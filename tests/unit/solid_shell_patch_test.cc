@@ -234,11 +234,13 @@ TEST(SolidShellKernel, ThickCellIsRejectedWithClearMessage)
 
 TEST(SolidShellKernel, OnlyQ1)
 {
-  SolidSystem<3> s(MPI_COMM_SELF, 2);
-  GridGenerator::subdivided_hyper_rectangle(s.triangulation,
+  SolidSystem<3>   s(MPI_COMM_SELF, 2);
+  Triangulation<3> mesh;
+  GridGenerator::subdivided_hyper_rectangle(mesh,
                                             {1, 1, 1},
                                             Point<3>(),
                                             Point<3>(1., 1., 0.1));
+  s.create_triangulation(mesh);
   ParameterHandler prm;
   MaterialLawFactory<3>::declare_parameters(prm);
   Body<3> b;
@@ -271,11 +273,13 @@ TEST(SolidShellKernel, UsesTheStressFreeReferenceConfiguration)
   std::map<std::string, std::vector<double>> residuals;
   for (const std::string kernel : {"displacement", "solid-shell"})
     {
-      SolidSystem<3> s(MPI_COMM_SELF, 1);
-      GridGenerator::subdivided_hyper_rectangle(s.triangulation,
+      SolidSystem<3>   s(MPI_COMM_SELF, 1);
+      Triangulation<3> mesh;
+      GridGenerator::subdivided_hyper_rectangle(mesh,
                                                 {3, 2, 1},
                                                 Point<3>(),
                                                 Point<3>(1., 1., 0.1));
+      s.create_triangulation(mesh);
       ParameterHandler prm;
       MaterialLawFactory<3>::declare_parameters(prm);
       prm.enter_subsection("neo-Hooke");

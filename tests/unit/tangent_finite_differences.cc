@@ -57,12 +57,10 @@ namespace
                 const std::string               &kernel    = "displacement",
                 const double                     thickness = 1.2)
   {
-    SolidSystem<3> s(MPI_COMM_SELF, 1);
-    GridGenerator::subdivided_hyper_rectangle(s.triangulation,
-                                              {1, 1, 1},
-                                              Point<3>(),
-                                              Point<3>(1., 0.8, thickness),
-                                              true);
+    SolidSystem<3>   s(MPI_COMM_SELF, 1);
+    Triangulation<3> mesh;
+    GridGenerator::subdivided_hyper_rectangle(
+      mesh, {1, 1, 1}, Point<3>(), Point<3>(1., 0.8, thickness), true);
     // Distort the cell so no shape-function symmetry hides an error.
     GridTools::transform(
       [](const Point<3> &p) {
@@ -70,9 +68,10 @@ namespace
                         p[1] + 0.1 * p[0] * p[0],
                         p[2] - 0.12 * p[0] * p[1]);
       },
-      s.triangulation);
-    for (const auto &cell : s.triangulation.active_cell_iterators())
+      mesh);
+    for (const auto &cell : mesh.active_cell_iterators())
       cell->set_material_id(0); // colorize also sets material ids
+    s.create_triangulation(mesh);
     ParameterHandler prm;
     MaterialLawFactory<3>::declare_parameters(prm);
     prm.enter_subsection("neo-Hooke");
