@@ -96,6 +96,7 @@ namespace evar
           h = std::min(h, cell->minimum_vertex_distance());
       smallest_cell = Utilities::MPI::min(h, get_mpi_communicator());
       holding       = false;
+      has_previous  = false;
       previous_u.clear();
     }
 
@@ -154,8 +155,11 @@ namespace evar
           for (unsigned int d = 0; d < 3; ++d)
             u.push_back(s.solution[node.dofs[d]]);
       double w = 1.;
-      if (!previous_u.empty() && previous_u.size() == u.size())
+      // The same on every rank (a rank may own no prestressed node): the
+      // reductions below are collective.
+      if (has_previous)
         {
+          AssertThrow(previous_u.size() == u.size(), ExcInternalError());
           double rd = 0., dd = 0.;
           for (unsigned int i = 0; i < u.size(); ++i)
             {
@@ -168,8 +172,9 @@ namespace evar
           if (dd > 0.)
             w = std::clamp(-previous_w * rd / dd, 0.2, 10.);
         }
-      previous_u = std::move(u);
-      previous_w = w;
+      previous_u   = std::move(u);
+      has_previous = true;
+      previous_w   = w;
       return w;
     }
 
@@ -184,7 +189,8 @@ namespace evar
      * hold step. */
     bool                holding = false;
     std::vector<double> previous_u;
-    double              previous_w = 1.;
+    bool                has_previous = false;
+    double              previous_w   = 1.;
   };
 
   EVAR_REGISTER_STAGE(
