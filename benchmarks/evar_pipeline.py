@@ -78,8 +78,9 @@ def run_case(prm, np, build, work, sets):
     command = ["mpirun", "-np", str(np), "--oversubscribe", os.path.join(build, "bin", "evar"), case]
     start = time.time()
     with open(os.path.join(work, "evar.log"), "w") as log:
-        rc = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, env=env,
-                            cwd=os.path.dirname(os.path.abspath(prm))).returncode
+        # From the caller's directory, like scripts/run.sh (input files named
+        # relative to it).
+        rc = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, env=env).returncode
     elapsed = time.time() - start
     if rc != 0:
         sys.stdout.write(open(os.path.join(work, "evar.log")).read()[-4000:])
