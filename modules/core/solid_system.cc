@@ -600,6 +600,25 @@ namespace evar
           cell->get_dof_values(solution, local_u);
           const auto states =
             std::as_const(quadrature_point_states).get_data(cell);
+          // A cell whose every dof is prescribed (a held body, a body placed
+          // by the morphing operator) adds nothing to the matrix but the
+          // diagonal of its own rows, which distribute_local_to_global()
+          // writes for a constrained row without it: its tangent is not
+          // computed, only the residual (the reactions, the force level).
+          bool cell_matrix_needed = assemble_matrix;
+          if (cell_matrix_needed)
+            {
+              cell_matrix_needed = false;
+              for (const auto i : dofs)
+                {
+                  const auto *entries = constraints.get_constraint_entries(i);
+                  if (entries == nullptr || !entries->empty())
+                    {
+                      cell_matrix_needed = true;
+                      break;
+                    }
+                }
+            }
 
           Body<dim>       &b = bodies.at(cell->material_id());
           CellContext<dim> ctx;
@@ -617,7 +636,7 @@ namespace evar
             {
               cell_ok =
                 b.kernel->assemble(ctx,
-                                   assemble_matrix ? &cell_matrix : nullptr,
+                                   cell_matrix_needed ? &cell_matrix : nullptr,
                                    cell_residual);
             }
           catch (const std::exception &e)
@@ -653,7 +672,7 @@ namespace evar
                       assemble_follower_pressure(fe_face_values,
                                                  local_u,
                                                  load_values[l],
-                                                 assemble_matrix ?
+                                                 cell_matrix_needed ?
                                                    &cell_matrix :
                                                    nullptr,
                                                  cell_residual);
@@ -665,8 +684,9 @@ namespace evar
                         assemble_robin_spring(fe_face_values,
                                               local_spring_u,
                                               load_values[l],
-                                              assemble_matrix ? &cell_matrix :
-                                                                nullptr,
+                                              cell_matrix_needed ?
+                                                &cell_matrix :
+                                                nullptr,
                                               cell_residual);
                       }
                     else
