@@ -34,6 +34,23 @@ namespace evar
       "GMRES stops when |r| <= tol |rhs|. Dimensionless. Range: (0, 1). Tight "
       "enough that Newton keeps its quadratic rate down to the nonlinear tolerance.");
     prm.declare_entry(
+      "Tolerance control",
+      "fixed",
+      Patterns::Selection("fixed|Eisenstat-Walker"),
+      "AMG-GMRES: 'fixed': every solve to 'Relative tolerance'. 'Eisenstat-Walker': "
+      "inexact Newton, the tolerance of a solve follows the Newton residual's rate of "
+      "decrease (Eisenstat and Walker 1996, choice 2, gamma 0.9, alpha 2), at most "
+      "'Maximum forcing term', no tighter than half the Newton tolerance over the "
+      "current residual nor than 'Relative tolerance': far fewer Krylov iterations "
+      "in the first Newton iterations of a step, where the residual is far from "
+      "converged, at the cost of a superlinear instead of quadratic Newton rate there.");
+    prm.declare_entry(
+      "Maximum forcing term",
+      "0.1",
+      Patterns::Double(0., 1.),
+      "Tolerance control = Eisenstat-Walker: the loosest relative tolerance of a solve "
+      "(that of the first Newton iteration of a step). Dimensionless. Range: (0, 1).");
+    prm.declare_entry(
       "Maximum iterations",
       "1000",
       Patterns::Integer(1),
@@ -81,6 +98,8 @@ namespace evar
     prm.enter_subsection("Linear solver");
     type                  = prm.get("Type");
     relative_tolerance    = prm.get_double("Relative tolerance");
+    tolerance_control     = prm.get("Tolerance control");
+    max_forcing           = prm.get_double("Maximum forcing term");
     max_iterations        = prm.get_integer("Maximum iterations");
     restart               = prm.get_integer("GMRES restart");
     aggregation_threshold = prm.get_double("AMG aggregation threshold");
@@ -149,11 +168,36 @@ namespace evar
     solver.reset();
   }
 
+  double
+  LinearSolver::forcing(const unsigned int it,
+                        const double       residual,
+                        const double       previous,
+                        const double       target)
+  {
+    if (tolerance_control == "fixed" || type == "direct")
+      return relative_tolerance;
+    double eta = max_forcing;
+    if (it > 0 && previous > 0.)
+      {
+        const double ratio     = residual / previous;
+        eta                    = 0.9 * ratio * ratio;
+        const double safeguard = 0.9 * last_forcing * last_forcing;
+        if (safeguard > 0.1)
+          eta = std::max(eta, safeguard);
+      }
+    if (residual > 0.)
+      eta = std::max(eta, 0.5 * target / residual);
+    eta          = std::max(std::min(eta, max_forcing), relative_tolerance);
+    last_forcing = eta;
+    return eta;
+  }
+
   LinearSolveInfo
   LinearSolver::solve(const SolidSystem<3>                 &system,
                       const TrilinosWrappers::SparseMatrix &matrix,
                       TrilinosWrappers::MPI::Vector        &du,
-                      const TrilinosWrappers::MPI::Vector  &rhs)
+                      const TrilinosWrappers::MPI::Vector  &rhs,
+                      const double                          tolerance)
   {
     // The totals count a solve that throws too (its time up to the throw).
     LinearSolveInfo info;
@@ -166,7 +210,12 @@ namespace evar
     };
     try
       {
-        solve_once(system, matrix, du, rhs, info);
+        solve_once(system,
+                   matrix,
+                   du,
+                   rhs,
+                   tolerance > 0. ? tolerance : relative_tolerance,
+                   info);
       }
     catch (...)
       {
@@ -182,6 +231,7 @@ namespace evar
                            const TrilinosWrappers::SparseMatrix &matrix,
                            TrilinosWrappers::MPI::Vector        &du,
                            const TrilinosWrappers::MPI::Vector  &rhs,
+                           const double                          tolerance,
                            LinearSolveInfo                      &info)
   {
     Timer timer;
@@ -247,7 +297,7 @@ namespace evar
             reuse_analysis = false;
             try
               {
-                solve_once(system, matrix, du, rhs, info);
+                solve_once(system, matrix, du, rhs, tolerance, info);
               }
             catch (...)
               {
@@ -300,7 +350,7 @@ namespace evar
     timer.restart();
 
     SolverControl                              control(max_iterations,
-                          relative_tolerance * rhs.l2_norm(),
+                          tolerance * rhs.l2_norm(),
                           false,
                           false);
     SolverGMRES<TrilinosWrappers::MPI::Vector> gmres(

@@ -46,12 +46,38 @@ namespace evar
     void
     parse_parameters(ParameterHandler &prm);
 
-    /** Solve K du = rhs; throws SolverControl::NoConvergence on failure. */
+    /** Solve K du = rhs to |r| <= tol |rhs|, tol = @p tolerance if it is
+     * positive (an inexact Newton's forcing term, forcing()), else
+     * 'Relative tolerance'; throws SolverControl::NoConvergence on failure.
+     * The direct solver ignores the tolerance. */
     LinearSolveInfo
     solve(const SolidSystem<3>                 &system,
           const TrilinosWrappers::SparseMatrix &matrix,
           TrilinosWrappers::MPI::Vector        &du,
-          const TrilinosWrappers::MPI::Vector  &rhs);
+          const TrilinosWrappers::MPI::Vector  &rhs,
+          const double                          tolerance = 0.);
+
+    /**
+     * The relative tolerance of the linear solve of Newton iteration @p it
+     * at residual @p residual (@p previous: of iteration it - 1), whose step
+     * converges at @p target (N). 'Tolerance control = fixed': 'Relative
+     * tolerance'. 'Eisenstat-Walker' (inexact Newton; S.C. Eisenstat,
+     * H.F. Walker, SIAM J. Sci. Comput. 17 (1996) 16-32, choice 2 with
+     * gamma = 0.9, alpha = 2 and their safeguard): eta_0 = eta_max,
+     * eta_k = 0.9 (|R_k| / |R_k-1|)^2, at least 0.9 eta_k-1^2 when that is
+     * above 0.1, at most eta_max ('Maximum forcing term'), and no tighter
+     * than 0.5 target / |R_k| (C.T. Kelley, Iterative Methods for Linear
+     * and Nonlinear Equations, SIAM 1995, 6.3: a solve beyond the Newton
+     * tolerance is wasted) nor than 'Relative tolerance'. A linear residual
+     * eta |R_k| keeps Newton's rate where the residual falls fast (eta_k
+     * follows |R_k|^2) and spends few Krylov iterations where it does not.
+     * Remembers eta_k for the next call.
+     */
+    double
+    forcing(const unsigned int it,
+            const double       residual,
+            const double       previous,
+            const double       target);
 
     std::string type = "AMG-GMRES";
 
@@ -88,9 +114,13 @@ namespace evar
                const TrilinosWrappers::SparseMatrix &matrix,
                TrilinosWrappers::MPI::Vector        &du,
                const TrilinosWrappers::MPI::Vector  &rhs,
+               const double                          tolerance,
                LinearSolveInfo                      &info);
 
     double       relative_tolerance    = 1e-10;
+    std::string  tolerance_control     = "fixed";
+    double       max_forcing           = 0.1;
+    double       last_forcing          = 0.;
     unsigned int max_iterations        = 1000;
     unsigned int restart               = 200;
     double       aggregation_threshold = 1e-4;

@@ -411,10 +411,10 @@ namespace evar
         const bool stalled_at_round_off =
           res <= 1e3 * parameters.residual_tolerance * force_ref &&
           res > 0.5 * previous_res;
-        const bool residual_ok =
-          res <= std::max(parameters.residual_tolerance * force_ref,
-                          parameters.absolute_tolerance) ||
-          stalled_at_round_off;
+        const double target =
+          std::max(parameters.residual_tolerance * force_ref,
+                   parameters.absolute_tolerance);
+        const bool residual_ok = res <= target || stalled_at_round_off;
         // Before any increment: converged only if the state is already in
         // equilibrium to the tolerance relative to the forces it carries.
         const bool increment_ok =
@@ -454,9 +454,20 @@ namespace evar
         std::string linear_failure;
         try
           {
-            TimerOutput::Scope    ts(timer, "linear solve");
-            const LinearSolveInfo info =
-              linear_solver.solve(s, s.system_matrix, du, s.system_rhs);
+            TimerOutput::Scope ts(timer, "linear solve");
+            // The first iteration's previous residual: none (the forcing
+            // term starts at its largest).
+            const LinearSolveInfo info = linear_solver.solve(
+              s,
+              s.system_matrix,
+              du,
+              s.system_rhs,
+              linear_solver.forcing(it,
+                                    res,
+                                    r.residual_history.size() > 1 ?
+                                      previous_res :
+                                      0.,
+                                    target));
             r.linear_iterations.push_back(info.iterations);
           }
         catch (const SolverControl::NoConvergence &e)
