@@ -97,6 +97,7 @@ namespace evar
   {
     prm.enter_subsection("Linear solver");
     type                  = prm.get("Type");
+    configured_type       = type;
     relative_tolerance    = prm.get_double("Relative tolerance");
     tolerance_control     = prm.get("Tolerance control");
     max_forcing           = prm.get_double("Maximum forcing term");
@@ -166,6 +167,18 @@ namespace evar
     if (problem && placeholder)
       problem->SetOperator(placeholder.get());
     solver.reset();
+  }
+
+  void
+  LinearSolver::select(const std::string &stage_type)
+  {
+    const std::string next =
+      stage_type == "default" ? configured_type : stage_type;
+    AssertThrow(next == "AMG-GMRES" || next == "direct",
+                ExcMessage("Linear solver: no solver '" + stage_type + "'."));
+    if (next != "direct")
+      direct.reset();
+    type = next;
   }
 
   double

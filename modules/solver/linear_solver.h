@@ -79,7 +79,17 @@ namespace evar
             const double       previous,
             const double       target);
 
+    /**
+     * The solver of the next solves: "default" ('Type' of subsection "Linear
+     * solver"), "AMG-GMRES" or "direct" (a stage's 'Linear solver'). Leaving
+     * the direct solver frees its factorisation.
+     */
+    void
+    select(const std::string &stage_type);
+
     std::string type = "AMG-GMRES";
+    /** 'Type' as parsed. */
+    std::string configured_type = "AMG-GMRES";
 
     /** This rank's totals over all solves so far (failed ones included):
      * iterations, preconditioner or factorisation set-up and solve seconds. */

@@ -306,6 +306,15 @@ namespace evar
       "needs a tight one (2); contact stages converge faster with a loose one. "
       "Dimensionless. Range: 0 or >= 1.");
     prm.declare_entry(
+      "Linear solver",
+      "default",
+      Patterns::Selection("default|AMG-GMRES|direct"),
+      "The linear solver of this stage's Newton iterations: 'default' = 'Linear "
+      "solver/Type', or 'AMG-GMRES' or 'direct' with the settings of subsection "
+      "'Linear solver'. E.g. AMG for prestressing the vessel alone and MUMPS for "
+      "the stages with the stent-graft, whose 40 GPa wires tied to a 50 MPa graft "
+      "defeat the AMG (doc/method.md 1.5).");
+    prm.declare_entry(
       "Tangent check",
       "false",
       Patterns::Bool(),
@@ -403,6 +412,7 @@ namespace evar
     stabilisation_relaxation_tolerance =
       prm.get_double("Stabilisation relaxation tolerance");
     tangent_check         = prm.get_bool("Tangent check");
+    linear_solver         = prm.get("Linear solver");
     residual_growth_limit = prm.get_double("Residual growth limit");
     AssertThrow(residual_growth_limit == 0. || residual_growth_limit >= 1.,
                 ExcMessage("Stage " + stage_name +
@@ -871,6 +881,7 @@ namespace evar
         stage.settings().residual_growth_limit;
     stage_newton.tangent_check =
       stage_newton.tangent_check || stage.settings().tangent_check;
+    linear_solver.select(stage.settings().linear_solver);
     const NewtonSolver newton(
       stage_newton, linear_solver, timer, pcout, output.verbose);
     const auto targets = constraint_targets(stage, t, xi);

@@ -44,6 +44,9 @@ namespace evar
     /** 'Tangent check' of Newton in this stage
      * (NewtonParameters::tangent_check). */
     bool tangent_check = false;
+    /** The linear solver of the stage: "default" ('Linear solver/Type'),
+     * "AMG-GMRES" or "direct" (LinearSolver::select()). */
+    std::string linear_solver = "default";
     /** Automatic stabilisation (SolidSystem::Stabilisation): the factor c
      * (MPa/mm); 0: off. */
     double stabilisation_factor = 0.;

@@ -248,7 +248,7 @@ TEST(StepTiming, ARunWritesARowPerConvergedStep)
                   number(h, "residual"),
                   1e-2 * number(h, "residual"));
       EXPECT_LT(std::stod(residuals.back()), 1e-6 * std::stod(residuals[0]));
-      // A direct solve per Newton iteration (the default solver here).
+      // At least one linear iteration per Newton iteration.
       EXPECT_GE(number(t, "linear_iterations"), its);
       EXPECT_GT(number(t, "wall"), 0.);
       EXPECT_GT(number(t, "assembly"), 0.);
@@ -256,9 +256,11 @@ TEST(StepTiming, ARunWritesARowPerConvergedStep)
       EXPECT_LE(number(t, "cells_block"), number(t, "assembly") + 1e-6);
       EXPECT_GE(number(t, "work_max"), number(t, "work_mean") - 1e-6);
       if (n_ranks() == 1)
-        EXPECT_LE(number(t, "assembly") + number(t, "linear_setup") +
-                    number(t, "linear_solve") + number(t, "output") +
-                    number(t, "other"),
-                  number(t, "wall") * (1. + 1e-5) + 1e-5);
+        {
+          EXPECT_LE(number(t, "assembly") + number(t, "linear_setup") +
+                      number(t, "linear_solve") + number(t, "output") +
+                      number(t, "other"),
+                    number(t, "wall") * (1. + 1e-5) + 1e-5);
+        }
     }
 }

@@ -1,3 +1,4 @@
+// The linear solver's control by the Newton iteration and by the stages.
 // Inexact Newton (Linear solver/Tolerance control = Eisenstat-Walker):
 //  - the forcing terms are those of Eisenstat and Walker's choice 2 (gamma
 //    0.9, alpha 2) with their safeguard, capped by 'Maximum forcing term',
@@ -7,6 +8,9 @@
 //  - a run with AMG-GMRES reaches the same state as with the fixed
 //    tolerance (max |u| of every step to the Newton tolerance) with fewer
 //    Krylov iterations.
+// Stage <name>/Linear solver: each stage solves with its own choice (one
+// 'iteration' per Newton iteration for MUMPS, more for AMG-GMRES), 'default'
+// with 'Linear solver/Type'.
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
@@ -104,7 +108,7 @@ TEST(InexactNewton, SameStateWithFewerKrylovIterations)
   const bool root = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   const auto run  = [&](const std::string &control) {
     const std::string out =
-      "inexact_newton_" + control + "." + std::to_string(n_ranks);
+      "linear_solver_control_" + control + "." + std::to_string(n_ranks);
     if (root)
       std::filesystem::remove_all(out);
     MPI_Barrier(MPI_COMM_WORLD);
@@ -156,4 +160,52 @@ TEST(InexactNewton, SameStateWithFewerKrylovIterations)
   EXPECT_LT(linear_ew, 0.8 * linear_fixed)
     << "Krylov iterations: fixed " << linear_fixed << ", Eisenstat-Walker "
     << linear_ew;
+}
+
+TEST(LinearSolverControl, EachStageSolvesWithItsOwnChoice)
+{
+  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+  const bool root       = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  const std::string out = "linear_solver_stages." + std::to_string(n_ranks);
+  if (root)
+    std::filesystem::remove_all(out);
+  MPI_Barrier(MPI_COMM_WORLD);
+  const std::string prm =
+    "set Bodies = block\nset Loads = top\n"
+    "set Stages = first, second, third\n"
+    "set Step observers = history\nset Verbose = false\n"
+    "set Output directory = " +
+    out +
+    "\n"
+    "subsection Mesh\n set Type = block\n set Block size = 1, 1, 4\n"
+    " set Block cells = 6, 6, 24\nend\n"
+    "subsection Body block\n subsection neo-Hooke\n  set c = 0.5\n"
+    "  set beta = 1\n end\nend\n"
+    "subsection Load top\n set Type = follower pressure\n"
+    " set Boundary ids = 5\n set Value = 0\n set Unit = MPa\nend\n"
+    "subsection Dirichlet boundary conditions\n"
+    " set Fixed components = 4: xyz\nend\n"
+    "subsection Linear solver\n set Type = AMG-GMRES\nend\n"
+    "subsection Stage first\n set End time = 1\n set Number of steps = 1\n"
+    " set Linear solver = direct\n"
+    " set Load values = top: -0.1*xi\nend\n"
+    "subsection Stage second\n set End time = 2\n set Number of steps = 1\n"
+    " set Load values = top: -0.1 - 0.1*xi\nend\n"
+    "subsection Stage third\n set End time = 3\n set Number of steps = 1\n"
+    " set Linear solver = direct\n"
+    " set Load values = top: -0.2 - 0.1*xi\nend\n";
+  {
+    Simulation sim(MPI_COMM_WORLD, prm, true);
+    sim.run();
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (!root)
+    return;
+  const auto newton = column(out + "/timing.csv", "newton_iterations");
+  const auto linear = column(out + "/timing.csv", "linear_iterations");
+  ASSERT_EQ(newton.size(), 4u); // set-up and one step per stage
+  EXPECT_GE(newton[1], 2.);
+  EXPECT_EQ(linear[1], newton[1]);      // MUMPS
+  EXPECT_GT(linear[2], 2. * newton[2]); // ML-GMRES (default)
+  EXPECT_EQ(linear[3], newton[3]);      // MUMPS again
 }
