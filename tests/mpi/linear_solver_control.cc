@@ -67,6 +67,45 @@ namespace
       }
     return values;
   }
+
+  /**
+   * Runs a block (1 x 1 x 4 mm, 6 x 6 x 24 cells, neo-Hooke c = 0.5 MPa)
+   * clamped at the bottom and pulled on top by the follower pressure 'top'
+   * with the 'Linear solver' entries @p solver and the stages @p stages
+   * (their 'Stage <name>' subsections included); output into @p out
+   * (emptied first). Collective.
+   */
+  void
+  run_pulled_block(const std::string &out,
+                   const std::string &solver,
+                   const std::string &stages,
+                   const std::string &stage_subsections)
+  {
+    if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+      std::filesystem::remove_all(out);
+    MPI_Barrier(MPI_COMM_WORLD);
+    const std::string prm =
+      "set Bodies = block\nset Loads = top\nset Stages = " + stages +
+      "\nset Step observers = history\nset Verbose = false\n"
+      "set Output directory = " +
+      out +
+      "\n"
+      "subsection Mesh\n set Type = block\n set Block size = 1, 1, 4\n"
+      " set Block cells = 6, 6, 24\nend\n"
+      "subsection Body block\n subsection neo-Hooke\n  set c = 0.5\n"
+      "  set beta = 1\n end\nend\n"
+      "subsection Load top\n set Type = follower pressure\n"
+      " set Boundary ids = 5\n set Value = 0\n set Unit = MPa\nend\n"
+      "subsection Dirichlet boundary conditions\n"
+      " set Fixed components = 4: xyz\nend\n"
+      "subsection Linear solver\n" +
+      solver + "\nend\n" + stage_subsections;
+    {
+      Simulation sim(MPI_COMM_WORLD, prm, true);
+      sim.run();
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+  }
 } // namespace
 
 TEST(InexactNewton, ForcingTermsFollowEisenstatWalker)
@@ -106,40 +145,17 @@ TEST(InexactNewton, SameStateWithFewerKrylovIterations)
 {
   const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
   const bool root = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
-  const auto run  = [&](const std::string &control) {
+  // Pulled by -0.4 MPa (stretch about 1.15): several Newton iterations per
+  // step.
+  const auto run = [&](const std::string &control) {
     const std::string out =
       "linear_solver_control_" + control + "." + std::to_string(n_ranks);
-    if (root)
-      std::filesystem::remove_all(out);
-    MPI_Barrier(MPI_COMM_WORLD);
-    // A block clamped at the bottom and pulled on top by a follower
-    // pressure of -0.4 MPa (stretch about 1.15): several Newton iterations
-    // per step.
-    const std::string prm =
-      "set Bodies = block\nset Loads = top\nset Stages = press\n"
-       "set Step observers = history\nset Verbose = false\n"
-       "set Output directory = " +
-      out +
-      "\n"
-       "subsection Mesh\n set Type = block\n set Block size = 1, 1, 4\n"
-       " set Block cells = 6, 6, 24\nend\n"
-       "subsection Body block\n subsection neo-Hooke\n  set c = 0.5\n"
-       "  set beta = 1\n end\nend\n"
-       "subsection Load top\n set Type = follower pressure\n"
-       " set Boundary ids = 5\n set Value = 0\n set Unit = MPa\nend\n"
-       "subsection Dirichlet boundary conditions\n"
-       " set Fixed components = 4: xyz\nend\n"
-       "subsection Linear solver\n set Type = AMG-GMRES\n"
-       " set Tolerance control = " +
-      control +
-      "\nend\n"
-       "subsection Stage press\n set End time = 1\n set Number of steps = 4\n"
-       " set Load values = top: -0.4*xi\nend\n";
-    {
-      Simulation sim(MPI_COMM_WORLD, prm, true);
-      sim.run();
-    }
-    MPI_Barrier(MPI_COMM_WORLD);
+    run_pulled_block(out,
+                     "set Type = AMG-GMRES\nset Tolerance control = " + control,
+                     "press",
+                     "subsection Stage press\n set End time = 1\n"
+                     " set Number of steps = 4\n"
+                     " set Load values = top: -0.4*xi\nend\n");
     return out;
   };
   const std::string fixed = run("fixed"), ew = run("Eisenstat-Walker");
@@ -167,25 +183,10 @@ TEST(LinearSolverControl, EachStageSolvesWithItsOwnChoice)
   const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
   const bool root       = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   const std::string out = "linear_solver_stages." + std::to_string(n_ranks);
-  if (root)
-    std::filesystem::remove_all(out);
-  MPI_Barrier(MPI_COMM_WORLD);
-  const std::string prm =
-    "set Bodies = block\nset Loads = top\n"
-    "set Stages = first, second, third\n"
-    "set Step observers = history\nset Verbose = false\n"
-    "set Output directory = " +
-    out +
-    "\n"
-    "subsection Mesh\n set Type = block\n set Block size = 1, 1, 4\n"
-    " set Block cells = 6, 6, 24\nend\n"
-    "subsection Body block\n subsection neo-Hooke\n  set c = 0.5\n"
-    "  set beta = 1\n end\nend\n"
-    "subsection Load top\n set Type = follower pressure\n"
-    " set Boundary ids = 5\n set Value = 0\n set Unit = MPa\nend\n"
-    "subsection Dirichlet boundary conditions\n"
-    " set Fixed components = 4: xyz\nend\n"
-    "subsection Linear solver\n set Type = AMG-GMRES\nend\n"
+  run_pulled_block(
+    out,
+    "set Type = AMG-GMRES",
+    "first, second, third",
     "subsection Stage first\n set End time = 1\n set Number of steps = 1\n"
     " set Linear solver = direct\n"
     " set Load values = top: -0.1*xi\nend\n"
@@ -193,12 +194,7 @@ TEST(LinearSolverControl, EachStageSolvesWithItsOwnChoice)
     " set Load values = top: -0.1 - 0.1*xi\nend\n"
     "subsection Stage third\n set End time = 3\n set Number of steps = 1\n"
     " set Linear solver = direct\n"
-    " set Load values = top: -0.2 - 0.1*xi\nend\n";
-  {
-    Simulation sim(MPI_COMM_WORLD, prm, true);
-    sim.run();
-  }
-  MPI_Barrier(MPI_COMM_WORLD);
+    " set Load values = top: -0.2 - 0.1*xi\nend\n");
   if (!root)
     return;
   const auto newton = column(out + "/timing.csv", "newton_iterations");
