@@ -27,6 +27,8 @@ endif()
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 find_package(Boost REQUIRED)
+# Fixed-size dense local algebra of the element kernels (modules/elements).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 option(EVAR_WERROR "Treat warnings as errors" OFF)
 

@@ -1,8 +1,10 @@
 // Benchmark (not a test): residual + tangent assembly cost per element for
 // each element technology (displacement Q1, F-bar, EAS) on a deformed 8x8x8
 // unit block, neo-Hooke, one core; the solid-shell (which needs thin cells)
-// and, for comparison, Q1 on the same block flattened to 1 x 1 x 0.1. Prints
-// Google Benchmark's table; the counter "elements/s" is the number to compare.
+// and, for comparison, Q1 on the same block flattened to 1 x 1 x 0.1. EAS
+// and solid-shell twice: 'Tangent = analytic' (the default) and 'AD' (the
+// Sacado reference). Prints Google Benchmark's table; the counter
+// "elements/s" is the number to compare.
 #include <deal.II/base/mpi.h>
 
 #include <deal.II/grid/grid_generator.h>
@@ -18,7 +20,9 @@ using namespace evar;
 namespace
 {
   std::unique_ptr<SolidSystem<3>>
-  make_system(const std::string &kernel, const double thickness)
+  make_system(const std::string &kernel,
+              const double       thickness,
+              const std::string &tangent)
   {
     auto             s = std::make_unique<SolidSystem<3>>(MPI_COMM_SELF, 1);
     Triangulation<3> mesh;
@@ -32,7 +36,17 @@ namespace
     Body<3> b;
     b.law    = MaterialLawFactory<3>::create("neo-Hooke", prm);
     b.law_ad = MaterialLawFactory<3>::create_ad("neo-Hooke", prm);
-    b.kernel = CellKernelFactory<3>::create(kernel);
+    if (tangent.empty())
+      b.kernel = CellKernelFactory<3>::create(kernel);
+    else
+      {
+        ParameterHandler kernel_prm;
+        CellKernelFactory<3>::declare_parameters(kernel_prm);
+        kernel_prm.enter_subsection(kernel);
+        kernel_prm.set("Tangent", tangent);
+        kernel_prm.leave_subsection();
+        b.kernel = CellKernelFactory<3>::create(kernel, kernel_prm);
+      }
     s->add_body(std::move(b));
     s->setup();
     TrilinosWrappers::MPI::Vector u(s->locally_owned_dofs, MPI_COMM_SELF);
@@ -47,9 +61,10 @@ namespace
   void
   assemble(benchmark::State  &state,
            const std::string &kernel,
-           const double       thickness = 1.)
+           const double       thickness = 1.,
+           const std::string &tangent   = "")
   {
-    auto                      s = make_system(kernel, thickness);
+    auto                      s = make_system(kernel, thickness, tangent);
     AffineConstraints<double> none(s->locally_relevant_dofs);
     none.close();
     for (auto _ : state)
@@ -67,9 +82,17 @@ BENCHMARK_CAPTURE(assemble, F_bar, std::string("F-bar"))
   ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(assemble, EAS, std::string("EAS"))
   ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(assemble, EAS_AD, std::string("EAS"), 1., std::string("AD"))
+  ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(assemble, displacement_thin, std::string("displacement"), 0.1)
   ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(assemble, solid_shell_thin, std::string("solid-shell"), 0.1)
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(assemble,
+                  solid_shell_thin_AD,
+                  std::string("solid-shell"),
+                  0.1,
+                  std::string("AD"))
   ->Unit(benchmark::kMillisecond);
 
 int

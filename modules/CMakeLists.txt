@@ -54,3 +54,8 @@ evar_add_library(modules
   solver/vessel_slices_observer.cc
   solver/vessel_stress_observer.cc
 )
+# Eigen (header-only): the fixed-size local algebra of the enhanced element
+# kernels, whose analytic tangents use it; only those sources see it.
+get_target_property(_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+set_property(SOURCE elements/eas_kernel.cc elements/solid_shell_kernel.cc
+  APPEND PROPERTY INCLUDE_DIRECTORIES ${_eigen_include})

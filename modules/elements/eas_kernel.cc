@@ -13,9 +13,12 @@
 #include <modules/core/tensor_utilities.h>
 #include <modules/elements/enhanced_parameters.h>
 #include <modules/elements/static_condensation.h>
+#include <modules/elements/voigt.h>
 
 #include <array>
 #include <map>
+
+#include <Eigen/Dense>
 
 namespace evar
 {
@@ -43,13 +46,17 @@ namespace evar
    * \quad R_{\alpha,ak} = \int P_e : \partial\tilde
    * H/\partial\alpha_{ak}\,J_p^{-1}dV_X. \f] Condensation: each assemble()
    * first solves R_alpha(u, alpha) = 0 at the given u by a local Newton
-   * iteration (tangent K_aa by Sacado forward AD over alpha), starting from the
-   * alpha stored for the cell; then one AD pass over (u, alpha) gives K_uu,
-   * K_ua, K_au, K_aa and the cell returns R = R_u(u, alpha(u)) and K = K_uu -
-   * K_ua K_aa^{-1} K_au, the exact tangent of the condensed residual (implicit
-   * function theorem). alpha is kept per cell (by CellId) across Newton
-   * iterations and load steps as the starting value of the local iteration,
-   * restored with the state of a cutback and carried by checkpoints
+   * iteration, starting from the alpha stored for the cell; then K_uu, K_ua,
+   * K_au, K_aa at (u, alpha) give R = R_u(u, alpha(u)) and K = K_uu - K_ua
+   * K_aa^{-1} K_au, the exact tangent of the condensed residual (implicit
+   * function theorem). Those derivatives are analytic by default
+   * (residual_and_tangent(): F is linear in (u, alpha), so K = B^T CC B / 4
+   * + the geometric part, with the law's own tangent; fixed-size Eigen
+   * matrices); 'Tangent = AD' computes them by Sacado forward AD over the
+   * 24 dofs and the 9 modes, the reference of
+   * tests/unit/analytic_kernel_tangents.cc. alpha is kept per cell (by CellId)
+   * across Newton iterations and load steps as the starting value of the local
+   * iteration, restored with the state of a cutback and carried by checkpoints
    * (EnhancedParameterKernel, enhanced_parameters.h, shared with the
    * solid-shell kernel; after a failed local iteration it is retried from
    * zero). If the local iteration fails (no convergence in 25 steps, or det F_e
@@ -72,10 +79,35 @@ namespace evar
   template <int dim>
   class EASKernel : public EnhancedParameterKernel<dim, dim * dim>
   {
+    static_assert(dim == 3, "The EAS kernel is three-dimensional.");
     using Base = EnhancedParameterKernel<dim, dim * dim>;
     static constexpr unsigned int n_modes = dim * dim;
+    static constexpr unsigned int n_dofs  = 8 * dim; // Q1
+    static constexpr unsigned int n_q     = n_dofs + n_modes;
+    using CellMatrix                      = Eigen::Matrix<double, n_q, n_q>;
 
   public:
+    static void
+    declare_parameters(ParameterHandler &prm)
+    {
+      prm.declare_entry(
+        "Tangent",
+        "analytic",
+        Patterns::Selection("analytic|AD"),
+        "How the condensed cell tangent and the local Jacobian of the enhanced "
+        "parameters are computed: 'analytic' (dF/d(u, alpha) is constant per point, "
+        "K = B^T CC B + the geometric part G . S G, with the law's own stress and "
+        "tangent, condensed with fixed-size Eigen matrices), or 'AD' (Sacado forward "
+        "AD of the residual over the 24 dofs and the 9 modes; the reference the "
+        "analytic tangent is tested against).");
+    }
+
+    void
+    parse_parameters(ParameterHandler &prm) override
+    {
+      tangent_by_ad = prm.get("Tangent") == "AD";
+    }
+
     void
     initialize(const Mapping<dim>       &mapping,
                const FiniteElement<dim> &fe,
@@ -121,6 +153,8 @@ namespace evar
       for (unsigned int i = 0; i < n; ++i)
         u[i] = (*ctx.local_displacement)[i];
       std::array<double, n_modes> alpha;
+      if (!tangent_by_ad)
+        return assemble_analytic(ctx, u, K, R);
       if (!Base::condense(ctx.cell->id(),
                           local_residual(ctx, u),
                           1e-10 * ctx.cell->diameter(),
@@ -166,9 +200,12 @@ namespace evar
         u[i] = (*ctx.local_displacement)[i];
       std::array<double, n_modes> alpha =
         Base::stored_parameters(ctx.cell->id());
-      if (!Base::solve_local(local_residual(ctx, u),
-                             1e-10 * ctx.cell->diameter(),
-                             alpha))
+      const double tolerance = 1e-10 * ctx.cell->diameter();
+      if (!(tangent_by_ad ?
+              Base::solve_local(local_residual(ctx, u), tolerance, alpha) :
+              Base::solve_local_with_jacobian(local_jacobian(ctx, u),
+                                              tolerance,
+                                              alpha)))
         alpha.fill(0.);
       fe_values->reinit(ctx.cell);
       fe_center->reinit(ctx.cell);
@@ -185,6 +222,150 @@ namespace evar
     }
 
   private:
+    /**
+     * 'Tangent = analytic': alpha by the local Newton with the analytic
+     * K_aa, then R_u and the condensed K_uu - K_ua K_aa^{-1} K_au.
+     */
+    bool
+    assemble_analytic(const CellContext<dim>    &ctx,
+                      const std::vector<double> &u,
+                      FullMatrix<double>        *K,
+                      Vector<double>            &R)
+    {
+      std::array<double, n_modes> alpha, r_a;
+      if (!Base::condense_with_jacobian(ctx.cell->id(),
+                                        local_jacobian(ctx, u),
+                                        1e-10 * ctx.cell->diameter(),
+                                        alpha))
+        return false;
+      std::array<double, n_dofs> r;
+      CellMatrix                 Kc;
+      if (!residual_and_tangent(ctx, u, alpha, true, K != nullptr, r, r_a, Kc))
+        return false;
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        R[i] += r[i];
+      if (K == nullptr)
+        return true;
+      const Eigen::Matrix<double, n_modes, n_dofs> Kaa_inv_Kau =
+        Kc.template bottomRightCorner<n_modes, n_modes>().partialPivLu().solve(
+          Kc.template bottomLeftCorner<n_modes, n_dofs>());
+      const Eigen::Matrix<double, n_dofs, n_dofs> K_cond =
+        Kc.template topLeftCorner<n_dofs, n_dofs>() -
+        Kc.template topRightCorner<n_dofs, n_modes>() * Kaa_inv_Kau;
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        for (unsigned int j = 0; j < n_dofs; ++j)
+          (*K)(i, j) += K_cond(i, j);
+      return true;
+    }
+
+    /** R_alpha and K_aa at fixed u, analytic, for the local Newton. */
+    auto
+    local_jacobian(const CellContext<dim> &ctx, const std::vector<double> &u)
+    {
+      return [this, &ctx, &u](const std::array<double, n_modes> &a,
+                              std::array<double, n_modes>       &r_a,
+                              typename Base::LocalMatrix        &K_aa) {
+        std::array<double, n_dofs> r;
+        CellMatrix                 Kc;
+        if (!residual_and_tangent(ctx, u, a, false, true, r, r_a, Kc))
+          return false;
+        K_aa = Kc.template bottomRightCorner<n_modes, n_modes>();
+        return true;
+      };
+    }
+
+    /**
+     * The residuals of residual() in double and, with @p need_tangent, their
+     * derivatives by (u, alpha) by hand: false if a point inverts. With
+     * @p need_u false only R_alpha and K_aa (the local Newton).
+     *
+     * F = F_e F_p is linear in (u, alpha): generalised dof I (a dof i of
+     * component a with gradient Grad N_i, or a mode alpha_ak with
+     * dH~/dalpha_ak = e_a (x) m_k) moves F by e_a (x) G^_I with G^_I = F_p^T
+     * Grad N_i or F_p^T m_k. Then dC_I = f_a (x) G^_I + G^_I (x) f_a (f_a =
+     * F^T e_a), R_I = 1/2 S : dC_I = (F S G^_I)_a, and K_IJ = 1/4 dC_I : CC :
+     * dC_J + delta_ab G^_I . S G^_J, with CC = 2 dS/dC from the law.
+     */
+    bool
+    residual_and_tangent(const CellContext<dim>            &ctx,
+                         const std::vector<double>         &u,
+                         const std::array<double, n_modes> &alpha,
+                         const bool                         need_u,
+                         const bool                         need_tangent,
+                         std::array<double, n_dofs>        &r,
+                         std::array<double, n_modes>       &r_a,
+                         CellMatrix                        &K)
+    {
+      fe_values->reinit(ctx.cell);
+      fe_center->reinit(ctx.cell);
+      r.fill(0.);
+      r_a.fill(0.);
+      K.setZero();
+      const unsigned int first = need_u ? 0 : n_dofs;
+      for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
+        {
+          const auto          &state = *(*ctx.states)[q];
+          const Tensor<2, dim> F_e   = enhanced_gradient<double>(u, alpha, q);
+          if (!(determinant(F_e) > 0.))
+            return false;
+          const Tensor<2, dim> &F_p = state.prestress_deformation_gradient;
+          const Tensor<2, dim>  F   = F_e * F_p;
+          const SymmetricTensor<2, dim> C = symmetrize(transpose(F) * F);
+          SymmetricTensor<2, dim>       S;
+          SymmetricTensor<4, dim>       CC;
+          ctx.law->stress_and_tangent(C, state.fields, S, CC);
+          const double dV = fe_values->JxW(q) / determinant(F_p);
+
+          std::array<Tensor<1, dim>, n_q> G;
+          std::array<unsigned int, n_q>   comp;
+          const Tensor<2, dim>            F_pt = transpose(F_p);
+          for (unsigned int i = first; i < n_dofs; ++i)
+            {
+              comp[i] = component[i];
+              G[i] = F_pt * fe_values->shape_grad_component(i, q, component[i]);
+            }
+          for (unsigned int k = 0; k < dim; ++k)
+            {
+              const Tensor<1, dim> m = F_pt * mode_gradient(q, k);
+              for (unsigned int a = 0; a < dim; ++a)
+                {
+                  comp[n_dofs + a * dim + k] = a;
+                  G[n_dofs + a * dim + k]    = m;
+                }
+            }
+          Eigen::Matrix<double, 6, n_q> B;
+          B.setZero();
+          for (unsigned int I = first; I < n_q; ++I)
+            B.col(I) = voigt::symmetric_product(F[comp[I]], G[I]);
+          const Eigen::Matrix<double, n_q, 1> r_q =
+            (0.5 * dV) * (B.transpose() * voigt::stress(S));
+          for (unsigned int i = first; i < n_dofs; ++i)
+            r[i] += r_q[i];
+          for (unsigned int m = 0; m < n_modes; ++m)
+            r_a[m] += r_q[n_dofs + m];
+          if (!need_tangent)
+            continue;
+          const Eigen::Matrix<double, 6, 6> D = voigt::tangent(CC);
+          if (need_u)
+            K.noalias() += ((0.25 * dV) * B.transpose()) * (D * B);
+          else
+            {
+              const auto B_a = B.template rightCols<n_modes>();
+              K.template bottomRightCorner<n_modes, n_modes>().noalias() +=
+                ((0.25 * dV) * B_a.transpose()) * (D * B_a);
+            }
+          // Geometric part delta_ab G^_I . S G^_J.
+          std::array<Tensor<1, dim>, n_q> SG;
+          for (unsigned int I = first; I < n_q; ++I)
+            SG[I] = S * G[I];
+          for (unsigned int I = first; I < n_q; ++I)
+            for (unsigned int J = first; J < n_q; ++J)
+              if (comp[I] == comp[J])
+                K(I, J) += (G[I] * SG[J]) * dV;
+        }
+      return true;
+    }
+
     /**
      * R_alpha of the cell at fixed u as a function of alpha (with the
      * derivatives by alpha), for EnhancedParameterKernel::solve_local; the
@@ -302,6 +483,9 @@ namespace evar
     std::unique_ptr<FEValues<dim>> fe_values, fe_center;
     std::vector<unsigned int>      component;
     std::vector<Point<dim>>        xi;
+    /** 'Tangent = AD': the Sacado reference path instead of the analytic one.
+     */
+    bool tangent_by_ad = false;
   };
 
   EVAR_REGISTER_CELL_KERNEL(

@@ -15,12 +15,15 @@
 #include <modules/elements/enhanced_parameters.h>
 #include <modules/elements/solid_shell_kernel.h>
 #include <modules/elements/static_condensation.h>
+#include <modules/elements/voigt.h>
 
 #include <algorithm>
 #include <array>
 #include <map>
 #include <sstream>
 #include <type_traits>
+
+#include <Eigen/Dense>
 
 namespace evar
 {
@@ -143,8 +146,16 @@ namespace evar
    *
    * Storage of alpha per CellId and the local Newton are those of
    * EnhancedParameterKernel (enhanced_parameters.h, shared with the EAS
-   * kernel); the exact condensed tangent by Sacado forward AD over the 24
-   * dofs and the 5 alphas is add_condensed (static_condensation.h).
+   * kernel). The tangent (default 'Tangent = analytic',
+   * residual_and_tangent()): the strain operator of the assumed and the
+   * enhanced strains by hand, the law's own stress and material tangent, K =
+   * B^T CC B / 4 + the geometric part of the ANS strains, condensed K_uu -
+   * K_ua K_aa^{-1} K_au with fixed-size Eigen matrices; the local Newton
+   * uses the same K_aa. 'Tangent = AD' keeps the Sacado path (forward AD of
+   * the residual over the 24 dofs and the 5 alphas, add_condensed in
+   * static_condensation.h), the reference of
+   * tests/unit/analytic_kernel_tangents.cc (equal to round-off) and about
+   * 6 times slower (benchmarks/element_kernels).
    *
    * Output (point_results): the assumed C has no deformation gradient;
    * the kernel reports F* = R U*, R the rotation of the compatible
@@ -228,6 +239,16 @@ namespace evar
         "zero where the compatible field is far from inverting (a coarse graft cell "
         "folded in deployment): there the volumetric energy's curvature explodes and "
         "Newton stalls (see 'Tangent check'). false: thickness mode only.");
+      prm.declare_entry(
+        "Tangent",
+        "analytic",
+        Patterns::Selection("analytic|AD"),
+        "How the condensed cell tangent and the local Jacobian of the enhanced "
+        "parameters are computed: 'analytic' (the strain operator of the ANS/EAS "
+        "strains by hand, the law's own stress and tangent, K = B^T CC B + geometric "
+        "part, condensed with fixed-size Eigen matrices), or 'AD' (Sacado forward AD "
+        "of the residual over the 24 dofs and the 5 modes; about 10 times slower, kept "
+        "as the reference the analytic tangent is tested against).");
     }
 
     void
@@ -235,6 +256,7 @@ namespace evar
     {
       thickness_axis_ratio = prm.get_double("Thickness axis ratio");
       n_active_modes = prm.get_bool("Membrane enhanced modes") ? n_modes : 1;
+      tangent_by_ad  = prm.get("Tangent") == "AD";
     }
 
     void
@@ -285,6 +307,8 @@ namespace evar
       for (unsigned int i = 0; i < n_dofs; ++i)
         u[i] = (*ctx.local_displacement)[i];
       std::array<double, n_modes> alpha;
+      if (!tangent_by_ad)
+        return assemble_analytic(ctx, geo, u, K, R);
       if (!Base::condense(
             ctx.cell->id(), local_residual(ctx, geo, u), 1e-12, alpha))
         return false;
@@ -329,7 +353,11 @@ namespace evar
         u[i] = (*ctx.local_displacement)[i];
       std::array<double, n_modes> alpha =
         Base::stored_parameters(ctx.cell->id());
-      if (!Base::solve_local(local_residual(ctx, geo, u), 1e-12, alpha))
+      if (!(tangent_by_ad ?
+              Base::solve_local(local_residual(ctx, geo, u), 1e-12, alpha) :
+              Base::solve_local_with_jacobian(local_jacobian(ctx, geo, u),
+                                              1e-12,
+                                              alpha)))
         alpha.fill(0.);
       std::array<double, n_dofs>   r;
       std::array<double, n_modes>  r_a;
@@ -635,6 +663,252 @@ namespace evar
       return true;
     }
 
+    static constexpr unsigned int n_q = n_dofs + n_modes;
+    using CellMatrix                  = Eigen::Matrix<double, n_q, n_q>;
+
+    /**
+     * 'Tangent = analytic': alpha by the local Newton with the analytic
+     * K_aa, then R_u and the condensed K_uu - K_ua K_aa^{-1} K_au.
+     */
+    bool
+    assemble_analytic(const CellContext<dim>           &ctx,
+                      const Geometry                   &geo,
+                      const std::array<double, n_dofs> &u,
+                      FullMatrix<double>               *K,
+                      Vector<double>                   &R)
+    {
+      std::array<double, n_modes> alpha;
+      if (!Base::condense_with_jacobian(
+            ctx.cell->id(), local_jacobian(ctx, geo, u), 1e-12, alpha))
+        return false;
+      std::array<double, n_dofs>  r;
+      std::array<double, n_modes> r_a;
+      CellMatrix                  Kc;
+      if (!residual_and_tangent(
+            ctx, geo, u, alpha, true, K != nullptr, r, r_a, Kc))
+        return false;
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        R[i] += r[i];
+      if (K == nullptr)
+        return true;
+      const Eigen::Matrix<double, n_modes, n_dofs> Kaa_inv_Kau =
+        Kc.template bottomRightCorner<n_modes, n_modes>().partialPivLu().solve(
+          Kc.template bottomLeftCorner<n_modes, n_dofs>());
+      const Eigen::Matrix<double, n_dofs, n_dofs> K_cond =
+        Kc.template topLeftCorner<n_dofs, n_dofs>() -
+        Kc.template topRightCorner<n_dofs, n_modes>() * Kaa_inv_Kau;
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        for (unsigned int j = 0; j < n_dofs; ++j)
+          (*K)(i, j) += K_cond(i, j);
+      return true;
+    }
+
+    /** R_alpha and K_aa at fixed u, analytic, for the local Newton. */
+    auto
+    local_jacobian(const CellContext<dim>           &ctx,
+                   const Geometry                   &geo,
+                   const std::array<double, n_dofs> &u) const
+    {
+      return [this, &ctx, &geo, &u](const std::array<double, n_modes> &a,
+                                    std::array<double, n_modes>       &r_a,
+                                    typename Base::LocalMatrix        &K_aa) {
+        std::array<double, n_dofs> r;
+        CellMatrix                 Kc;
+        if (!residual_and_tangent(ctx, geo, u, a, false, true, r, r_a, Kc))
+          return false;
+        K_aa = Kc.template bottomRightCorner<n_modes, n_modes>();
+        return true;
+      };
+    }
+
+    /**
+     * The residuals of residual() in double and, with @p need_tangent,
+     * their derivatives by (u, alpha) by hand: false if a point inverts.
+     * With @p need_u false only R_alpha and K_aa (the local Newton).
+     *
+     * Per point, with the covariant strain E_cov(u) (ANS) and the enhanced
+     * one linear in alpha, dC = 2 M^T dE_cov M + 2 M_0^T dE_enh M_0 (M = J^{-1}
+     * F_p, M_0 = J_0^{-1} F_p) is linear in the strain increments: in Voigt
+     * form b_I = T B_cov,I with the 6x6 map T. R_I = 1/2 S : dC_I,
+     * K_IJ = 1/4 b_I . CC b_J + S^cov : d^2 E_cov/du_I du_J (the geometric
+     * part, u-u only: E_cov is quadratic in u, linear in alpha), CC = 2
+     * dS/dC from the law (MaterialLaw::stress_and_tangent).
+     */
+    bool
+    residual_and_tangent(const CellContext<dim>            &ctx,
+                         const Geometry                    &geo,
+                         const std::array<double, n_dofs>  &u,
+                         const std::array<double, n_modes> &alpha,
+                         const bool                         need_u,
+                         const bool                         need_tangent,
+                         std::array<double, n_dofs>        &r,
+                         std::array<double, n_modes>       &r_a,
+                         CellMatrix                        &K) const
+    {
+      r.fill(0.);
+      r_a.fill(0.);
+      K.setZero();
+      std::array<Tensor<1, 3>, n_vertices> U;
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        U[vertex[i]][component[i]] = u[i];
+
+      // Covariant strains, dE/du_{v,a} at the sampling points.
+      std::array<double, 8>                               E_s;
+      std::array<std::array<Tensor<1, 3>, n_vertices>, 8> dE_s;
+      for (unsigned int s = 0; s < 8; ++s)
+        {
+          std::array<Tensor<1, 3>, 3> g;
+          current_basis(U, geo.dN_s[s], geo.G_s[s], g);
+          const unsigned int k = s < 2 ? 0 : (s < 4 ? 1 : 2); // E_k3
+          E_s[s] = 0.5 * (g[k] * g[2] - geo.G_s[s][k] * geo.G_s[s][2]);
+          for (unsigned int v = 0; v < n_vertices; ++v)
+            dE_s[s][v] =
+              0.5 * (geo.dN_s[s][v][k] * g[2] + geo.dN_s[s][v][2] * g[k]);
+        }
+
+      for (unsigned int q = 0; q < 8; ++q)
+        {
+          const auto                 &state = *(*ctx.states)[q];
+          const Point<3>             &rq    = geo.r[q];
+          const Tensor<2, 3>         &Ji    = geo.J_inv[q];
+          const auto                 &dN    = geo.dN_q[q];
+          std::array<Tensor<1, 3>, 3> g;
+          current_basis(U, dN, geo.G_q[q], g);
+
+          Tensor<2, 3> F_u;
+          for (unsigned int k = 0; k < 3; ++k)
+            F_u += outer_product(g[k], Ji[k]);
+          if (!(determinant(F_u) > 0.))
+            return false;
+
+          const std::array<double, 8> c = {
+            {0.5 * (1. - rq[1]),
+             0.5 * (1. + rq[1]),
+             0.5 * (1. - rq[0]),
+             0.5 * (1. + rq[0]),
+             0.25 * (1. - rq[0]) * (1. - rq[1]),
+             0.25 * (1. + rq[0]) * (1. - rq[1]),
+             0.25 * (1. - rq[0]) * (1. + rq[1]),
+             0.25 * (1. + rq[0]) * (1. + rq[1])}};
+
+          Tensor<2, 3> E_cov;
+          for (unsigned int k = 0; k < 2; ++k)
+            for (unsigned int l = 0; l < 2; ++l)
+              E_cov[k][l] = 0.5 * (g[k] * g[l] - geo.G_q[q][k] * geo.G_q[q][l]);
+          E_cov[0][2] = E_cov[2][0] = c[0] * E_s[0] + c[1] * E_s[1];
+          E_cov[1][2] = E_cov[2][1] = c[2] * E_s[2] + c[3] * E_s[3];
+          E_cov[2][2] =
+            c[4] * E_s[4] + c[5] * E_s[5] + c[6] * E_s[6] + c[7] * E_s[7];
+
+          const double scale = geo.j0 / geo.j[q];
+          Tensor<2, 3> E_enh;
+          for (unsigned int m = 0; m < n_active_modes; ++m)
+            {
+              const double e = scale * rq[modes[m].p] * alpha[m];
+              E_enh[modes[m].k][modes[m].l] += e;
+              if (modes[m].k != modes[m].l)
+                E_enh[modes[m].l][modes[m].k] += e;
+            }
+
+          const Tensor<2, 3> &F_p = state.prestress_deformation_gradient;
+          const Tensor<2, 3>  M = Ji * F_p, M0 = geo.J0_inv * F_p;
+          // C = F_p^T F_p + 2 M^T E_cov M + 2 M0^T E_enh M0.
+          const Tensor<2, 3> C_full = transpose(F_p) * F_p +
+                                      2. * (transpose(M) * E_cov * M) +
+                                      2. * (transpose(M0) * E_enh * M0);
+          const SymmetricTensor<2, 3> C = symmetrize(C_full);
+          if (!(determinant(C) > 0.))
+            return false;
+          SymmetricTensor<2, 3> S;
+          SymmetricTensor<4, 3> CC;
+          ctx.law->stress_and_tangent(C, state.fields, S, CC);
+          const double dV = weight_q[q] * geo.j[q] / determinant(F_p);
+
+          // b = T a: engineering Voigt of dC from the tensor Voigt a of a
+          // symmetric covariant increment, for M and M0.
+          const Eigen::Matrix<double, 6, 6> T  = voigt::congruence(M),
+                                            T0 = voigt::congruence(M0);
+
+          // Strain operator: columns 0..23 the dofs, 24.. the modes.
+          Eigen::Matrix<double, 6, n_q> B;
+          B.setZero();
+          if (need_u)
+            {
+              Eigen::Matrix<double, 6, n_dofs> B_cov;
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  const unsigned int v = vertex[i], a = component[i];
+                  B_cov(0, i) = dN[v][0] * g[0][a];
+                  B_cov(1, i) = dN[v][1] * g[1][a];
+                  B_cov(3, i) = 0.5 * (dN[v][0] * g[1][a] + dN[v][1] * g[0][a]);
+                  B_cov(4, i) = c[0] * dE_s[0][v][a] + c[1] * dE_s[1][v][a];
+                  B_cov(5, i) = c[2] * dE_s[2][v][a] + c[3] * dE_s[3][v][a];
+                  B_cov(2, i) = c[4] * dE_s[4][v][a] + c[5] * dE_s[5][v][a] +
+                                c[6] * dE_s[6][v][a] + c[7] * dE_s[7][v][a];
+                }
+              B.template leftCols<n_dofs>() = T * B_cov;
+            }
+          for (unsigned int m = 0; m < n_active_modes; ++m)
+            B.col(n_dofs + m) = T0.col(voigt::index[modes[m].k][modes[m].l]) *
+                                (scale * rq[modes[m].p]);
+
+          const Eigen::Matrix<double, 6, 1>   s_v = voigt::stress(S);
+          const Eigen::Matrix<double, n_q, 1> r_q =
+            (0.5 * dV) * (B.transpose() * s_v);
+          if (need_u)
+            for (unsigned int i = 0; i < n_dofs; ++i)
+              r[i] += r_q[i];
+          for (unsigned int m = 0; m < n_active_modes; ++m)
+            r_a[m] += r_q[n_dofs + m];
+          if (!need_tangent)
+            continue;
+
+          const Eigen::Matrix<double, 6, 6> D = voigt::tangent(CC);
+          if (need_u)
+            K.noalias() += ((0.25 * dV) * B.transpose()) * (D * B);
+          else
+            {
+              const auto B_a = B.template rightCols<n_modes>();
+              K.template bottomRightCorner<n_modes, n_modes>().noalias() +=
+                ((0.25 * dV) * B_a.transpose()) * (D * B_a);
+              continue;
+            }
+
+          // Geometric part: S^cov : d^2 E_cov / du_{v,a} du_{w,a}.
+          const Tensor<2, 3> S_cov =
+            Ji * F_p * Tensor<2, 3>(S) * transpose(F_p) * transpose(Ji);
+          double Gq[n_vertices][n_vertices];
+          for (unsigned int v = 0; v < n_vertices; ++v)
+            for (unsigned int w = 0; w < n_vertices; ++w)
+              {
+                double h = 0.;
+                for (unsigned int k = 0; k < 2; ++k)
+                  for (unsigned int l = 0; l < 2; ++l)
+                    h += S_cov[k][l] * dN[v][k] * dN[w][l];
+                for (unsigned int s = 0; s < 8; ++s)
+                  {
+                    const unsigned int k = s < 2 ? 0 : (s < 4 ? 1 : 2);
+                    const double       f =
+                      s < 4 ? 2. * S_cov[k][2] : S_cov[2][2]; // E_k3 twice
+                    const auto &dNs = geo.dN_s[s];
+                    h += f * c[s] * 0.5 *
+                         (dNs[v][k] * dNs[w][2] + dNs[v][2] * dNs[w][k]);
+                  }
+                Gq[v][w] = h * dV;
+              }
+          for (unsigned int i = 0; i < n_dofs; ++i)
+            for (unsigned int j = 0; j < n_dofs; ++j)
+              if (component[i] == component[j])
+                K(i, j) += Gq[vertex[i]][vertex[j]];
+        }
+      for (unsigned int m = n_active_modes; m < n_modes; ++m)
+        {
+          r_a[m]                    = alpha[m];
+          K(n_dofs + m, n_dofs + m) = 1.;
+        }
+      return true;
+    }
+
     /**
      * R_alpha of the cell at fixed u as a function of alpha (with the
      * derivatives by alpha), for EnhancedParameterKernel::solve_local.
@@ -663,6 +937,9 @@ namespace evar
     /** The modes used: the first n_active_modes of 'modes' (the thickness mode
      * first); the others stay 0. */
     unsigned int n_active_modes = n_modes;
+    /** 'Tangent = AD': the Sacado reference path instead of the analytic one.
+     */
+    bool tangent_by_ad = false;
   };
 
   EVAR_REGISTER_CELL_KERNEL(

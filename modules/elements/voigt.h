@@ -1,0 +1,81 @@
+#pragma once
+
+// Voigt forms of symmetric tensors for the analytic cell tangents of the
+// enhanced kernels (EAS, solid-shell): a symmetric increment dC as the
+// engineering vector b = (dC_11, dC_22, dC_33, 2 dC_12, 2 dC_13, 2 dC_23), a
+// stress S as s = (S_11, S_22, S_33, S_12, S_13, S_23), the material tangent
+// CC = 2 dS/dC as the 6x6 matrix D with D_ab = CC_{i_a j_a i_b j_b}; then
+// S : dC = s . b and dC_1 : CC : dC_2 = b_1 . D b_2.
+#include <deal.II/base/symmetric_tensor.h>
+
+#include <Eigen/Dense>
+
+namespace evar
+{
+  namespace voigt
+  {
+    /** The index pairs of the six components and their engineering weights. */
+    inline constexpr unsigned int row[6]    = {0, 1, 2, 0, 0, 1};
+    inline constexpr unsigned int column[6] = {0, 1, 2, 1, 2, 2};
+    inline constexpr double       weight[6] = {1., 1., 1., 2., 2., 2.};
+    /** The component of the pair (k, l). */
+    inline constexpr unsigned int index[3][3] = {{0, 3, 4},
+                                                 {3, 1, 5},
+                                                 {4, 5, 2}};
+
+    inline Eigen::Matrix<double, 6, 1>
+    stress(const dealii::SymmetricTensor<2, 3> &S)
+    {
+      Eigen::Matrix<double, 6, 1> s;
+      for (unsigned int a = 0; a < 6; ++a)
+        s[a] = S[row[a]][column[a]];
+      return s;
+    }
+
+    inline Eigen::Matrix<double, 6, 6>
+    tangent(const dealii::SymmetricTensor<4, 3> &CC)
+    {
+      Eigen::Matrix<double, 6, 6> D;
+      for (unsigned int a = 0; a < 6; ++a)
+        for (unsigned int b = 0; b < 6; ++b)
+          D(a, b) = CC[row[a]][column[a]][row[b]][column[b]];
+      return D;
+    }
+
+    /** Engineering Voigt vector of f (x) G + G (x) f. */
+    inline Eigen::Matrix<double, 6, 1>
+    symmetric_product(const dealii::Tensor<1, 3> &f,
+                      const dealii::Tensor<1, 3> &G)
+    {
+      Eigen::Matrix<double, 6, 1> b;
+      for (unsigned int a = 0; a < 6; ++a)
+        {
+          const unsigned int i = row[a], j = column[a];
+          b[a] = weight[a] * (f[i] * G[j] + G[i] * f[j]);
+        }
+      return b;
+    }
+
+    /**
+     * The 6x6 map T from the tensor Voigt vector a = (A_11, A_22, A_33, A_12,
+     * A_13, A_23) of a symmetric A to the engineering Voigt vector of
+     * 2 M^T A M.
+     */
+    inline Eigen::Matrix<double, 6, 6>
+    congruence(const dealii::Tensor<2, 3> &M)
+    {
+      Eigen::Matrix<double, 6, 6> T;
+      for (unsigned int a = 0; a < 6; ++a)
+        for (unsigned int b = 0; b < 6; ++b)
+          {
+            const unsigned int i = row[a], j = column[a], k = row[b],
+                               l = column[b];
+            double t             = M[k][i] * M[l][j];
+            if (k != l)
+              t += M[l][i] * M[k][j];
+            T(a, b) = 2. * weight[a] * t;
+          }
+      return T;
+    }
+  } // namespace voigt
+} // namespace evar
