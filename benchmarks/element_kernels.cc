@@ -1,8 +1,8 @@
 // Benchmark (not a test): residual + tangent assembly cost per element for
 // each element technology (displacement Q1, F-bar, EAS) on a deformed 8x8x8
 // unit block, neo-Hooke, one core; the solid-shell (which needs thin cells)
-// and, for comparison, Q1 on the same block flattened to 1 x 1 x 0.1. EAS
-// and solid-shell twice: 'Tangent = analytic' (the default) and 'AD' (the
+// and, for comparison, Q1 on the same block flattened to 1 x 1 x 0.1. F-bar,
+// EAS and solid-shell twice: 'Tangent = analytic' (the default) and 'AD' (the
 // Sacado reference). Prints Google Benchmark's table; the counter
 // "elements/s" is the number to compare.
 #include <deal.II/base/mpi.h>
@@ -79,6 +79,12 @@ namespace
 BENCHMARK_CAPTURE(assemble, displacement, std::string("displacement"))
   ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(assemble, F_bar, std::string("F-bar"))
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(assemble,
+                  F_bar_AD,
+                  std::string("F-bar"),
+                  1.,
+                  std::string("AD"))
   ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(assemble, EAS, std::string("EAS"))
   ->Unit(benchmark::kMillisecond);

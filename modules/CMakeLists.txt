@@ -57,5 +57,6 @@ evar_add_library(modules
 # Eigen (header-only): the fixed-size local algebra of the enhanced element
 # kernels, whose analytic tangents use it; only those sources see it.
 get_target_property(_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-set_property(SOURCE elements/eas_kernel.cc elements/solid_shell_kernel.cc
+set_property(SOURCE elements/eas_kernel.cc elements/fbar_kernel.cc
+  elements/solid_shell_kernel.cc
   APPEND PROPERTY INCLUDE_DIRECTORIES ${_eigen_include})

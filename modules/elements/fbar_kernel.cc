@@ -6,6 +6,11 @@
 
 #include <modules/core/cell_kernel.h>
 #include <modules/core/tensor_utilities.h>
+#include <modules/elements/voigt.h>
+
+#include <array>
+
+#include <Eigen/Dense>
 
 namespace evar
 {
@@ -18,14 +23,45 @@ namespace evar
    * \f$R_i = \int [\bar\tau : \nabla_x N_i e_a
    *   + \tfrac13 \mathrm{tr}\bar\tau\,(g^0_{i,a} - g_{i,a})] J_p^{-1} dV_X\f$,
    * with g_i = Grad N_i F_u^{-1} at the point and g^0_i at the centre.
-   * The tangent is the exact derivative of this residual, computed by
-   * Sacado forward AD over the cell's dofs (the law's AD instance gives S),
-   * so it is consistent by construction; it is symmetric for hyperelastic laws.
+   * The tangent is the exact derivative of this residual. By default
+   * ('Tangent = analytic', residual_and_tangent()), with \f$\beta_i =
+   * \tfrac13(g^0_{i,a} - g_{i,a})\f$, h_i the symmetric part of
+   * \f$e_a\otimes g_i + \beta_i I\f$ and c the push-forward of the law's
+   * CC = 2 dS/dC with \f$\bar F\f$ (dof i of component a, j of b):
+   * \f[ K_{ij} = \int \big[h_i : c : h_j + \delta_{ab}\, g_i\cdot\bar\tau
+   * g_j + 2\beta_i(\bar\tau g_j)_b + 2\beta_j(\bar\tau g_i)_a +
+   * 2\beta_i\beta_j\,\mathrm{tr}\bar\tau + \tfrac13\mathrm{tr}\bar\tau\,
+   * (g_{i,b}g_{j,a} - g^0_{i,b}g^0_{j,a})\big] J_p^{-1} dV_X \f]
+   * (symmetric for hyperelastic laws). 'Tangent = AD' differentiates the
+   * residual by Sacado forward AD over the cell's dofs, the reference of
+   * tests/unit/analytic_kernel_tangents.cc.
    */
   template <int dim>
   class FBarKernel : public CellKernel<dim>
   {
+    static_assert(dim == 3, "The F-bar kernel is three-dimensional.");
+    static constexpr unsigned int n_dofs = 8 * dim; // Q1
+
   public:
+    static void
+    declare_parameters(ParameterHandler &prm)
+    {
+      prm.declare_entry(
+        "Tangent",
+        "analytic",
+        Patterns::Selection("analytic|AD"),
+        "How the cell tangent is computed: 'analytic' (by hand from the law's own "
+        "stress and tangent, see the kernel's documentation) or 'AD' (Sacado forward "
+        "AD of the residual over the 24 dofs; the reference the analytic tangent is "
+        "tested against).");
+    }
+
+    void
+    parse_parameters(ParameterHandler &prm) override
+    {
+      tangent_by_ad = prm.get("Tangent") == "AD";
+    }
+
     void
     initialize(const Mapping<dim>       &mapping,
                const FiniteElement<dim> &fe,
@@ -64,6 +100,8 @@ namespace evar
             R[i] += r[i];
           return true;
         }
+      if (!tangent_by_ad)
+        return residual_and_tangent(ctx, *K, R);
       AssertThrow(ctx.law_ad != nullptr,
                   ExcMessage("F-bar needs the AD instance of the body's law."));
       check_ad_size(n, "F-bar kernel");
@@ -141,6 +179,88 @@ namespace evar
     }
 
   private:
+    /** R += the residual, K += its tangent by hand (see the class
+     * documentation); false if J or J_0 is not positive. */
+    bool
+    residual_and_tangent(const CellContext<dim> &ctx,
+                         FullMatrix<double>     &K,
+                         Vector<double>         &R)
+    {
+      fe_values->reinit(ctx.cell);
+      fe_center->reinit(ctx.cell);
+      std::vector<double> u(n_dofs);
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        u[i] = (*ctx.local_displacement)[i];
+      const Tensor<2, dim> F0 = deformation_gradient<double>(*fe_center, u, 0);
+      const double         J0 = determinant(F0);
+      if (!(J0 > 0.))
+        return false;
+      const Tensor<2, dim>               F0_inv = invert(F0);
+      std::array<Tensor<1, dim>, n_dofs> g0, g;
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        g0[i] = fe_center->shape_grad_component(i, 0, component[i]) * F0_inv;
+      Eigen::Matrix<double, n_dofs, n_dofs> Kc;
+      Kc.setZero();
+      for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
+        {
+          const auto          &state = *(*ctx.states)[q];
+          const Tensor<2, dim> F_u =
+            deformation_gradient<double>(*fe_values, u, q);
+          const double J = determinant(F_u);
+          if (!(J > 0.))
+            return false;
+          const Tensor<2, dim> &F_p = state.prestress_deformation_gradient;
+          const Tensor<2, dim>  F   = std::cbrt(J0 / J) * (F_u * F_p);
+          const SymmetricTensor<2, dim> C = symmetrize(transpose(F) * F);
+          SymmetricTensor<2, dim>       S;
+          SymmetricTensor<4, dim>       CC;
+          ctx.law->stress_and_tangent(C, state.fields, S, CC);
+          const SymmetricTensor<2, dim> tau     = push_forward(S, F);
+          const double                  tr      = trace(tau);
+          const Tensor<2, dim>          F_u_inv = invert(F_u);
+          const double dV = fe_values->JxW(q) / determinant(F_p);
+
+          std::array<double, n_dofs>         beta;
+          std::array<Tensor<1, dim>, n_dofs> tau_g;
+          Eigen::Matrix<double, 6, n_dofs>   H;
+          for (unsigned int i = 0; i < n_dofs; ++i)
+            {
+              const unsigned int a = component[i];
+              g[i]     = fe_values->shape_grad_component(i, q, a) * F_u_inv;
+              beta[i]  = (g0[i][a] - g[i][a]) / 3.;
+              tau_g[i] = tau * g[i];
+              Tensor<1, dim> e_a;
+              e_a[a]   = 1.;
+              H.col(i) = 0.5 * voigt::symmetric_product(e_a, g[i]);
+              for (unsigned int d = 0; d < dim; ++d)
+                H(d, i) += beta[i];
+              R[i] += (tau_g[i][a] + tr * beta[i]) * dV;
+            }
+          const Eigen::Matrix<double, 6, 6> c =
+            voigt::tangent(push_forward(CC, F));
+          Kc.noalias() += (dV * H.transpose()) * (c * H);
+          for (unsigned int i = 0; i < n_dofs; ++i)
+            {
+              const unsigned int a = component[i];
+              for (unsigned int j = 0; j < n_dofs; ++j)
+                {
+                  const unsigned int b = component[j];
+                  double             k =
+                    2. * (beta[i] * tau_g[j][b] + beta[j] * tau_g[i][a] +
+                          beta[i] * beta[j] * tr) +
+                    tr / 3. * (g[i][b] * g[j][a] - g0[i][b] * g0[j][a]);
+                  if (a == b)
+                    k += g[i] * tau_g[j];
+                  Kc(i, j) += k * dV;
+                }
+            }
+        }
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        for (unsigned int j = 0; j < n_dofs; ++j)
+          K(i, j) += Kc(i, j);
+      return true;
+    }
+
     template <typename Number>
     Tensor<2, dim, Number>
     deformation_gradient(const FEValues<dim>       &fv,
@@ -230,6 +350,9 @@ namespace evar
 
     std::unique_ptr<FEValues<dim>> fe_values, fe_center;
     std::vector<unsigned int>      component;
+    /** 'Tangent = AD': the Sacado reference path instead of the analytic one.
+     */
+    bool tangent_by_ad = false;
   };
 
   EVAR_REGISTER_CELL_KERNEL(

@@ -1,7 +1,8 @@
 // Issue 14: the analytic residual, condensed tangent and local Jacobian of
-// the enhanced parameters of the solid-shell and the EAS kernels ('Tangent =
-// analytic', the default) against the Sacado reference of the same kernel
-// ('Tangent = AD': AD of the residual over the 24 dofs and the 5 or 9 modes)
+// the enhanced parameters of the solid-shell and the EAS kernels, and the
+// analytic F-bar tangent ('Tangent = analytic', the default) against the
+// Sacado reference of the same kernel ('Tangent = AD': AD of the residual
+// over the 24 dofs and the 5 or 9 modes)
 // on thin cells with a MULF prestress (F_p != I), at a large non-affine
 // deformation; the solid-shell with and without its membrane modes. The two
 // paths share only the geometry and the law's stress: the strain operator,
@@ -63,7 +64,8 @@ namespace
       " subsection solid-shell\n  set Tangent = " +
       tangent + "\n  set Membrane enhanced modes = " +
       (membrane_modes ? "true" : "false") +
-      "\n end\n subsection EAS\n  set Tangent = " + tangent + "\n end\nend\n";
+      "\n end\n subsection EAS\n  set Tangent = " + tangent +
+      "\n end\n subsection F-bar\n  set Tangent = " + tangent + "\n end\nend\n";
     Simulation sim(MPI_COMM_SELF, text, true);
     sim.setup();
     SolidSystem<3> &s = sim.system();
@@ -130,4 +132,9 @@ TEST(AnalyticKernelTangents, SolidShellEqualsSacadoWithThicknessModeOnly)
 TEST(AnalyticKernelTangents, EASEqualsSacado)
 {
   compare("EAS", true);
+}
+
+TEST(AnalyticKernelTangents, FBarEqualsSacado)
+{
+  compare("F-bar", true);
 }
