@@ -15,6 +15,7 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <set>
 #include <sstream>
 
 namespace evar
@@ -23,6 +24,9 @@ namespace evar
 
   namespace
   {
+    /** Fingerprint key of a stage's end time and steps: this + its name. */
+    const std::string stage_key_prefix = "stage ";
+
     /**
      * Runs @p action on this rank; if it throws on any rank, throws on every
      * rank (the message where it failed), so that no rank waits alone in
@@ -267,18 +271,26 @@ namespace evar
         bodies.push_back(name + " (id " + std::to_string(id) + ", " +
                          b.law_name + ", " + b.kernel_name + ")");
       }
+    // The stage list by name and type; each stage's end time and step count
+    // under its own key, "stage <name>", compared on restart only for the
+    // stages the checkpoint has started (a stage not yet started may be
+    // given other steps).
+    std::vector<std::pair<std::string, std::string>> stage_steps;
     for (const auto &st : stage_list)
       {
+        stages.push_back(st->settings().name + " (" + st->settings().type +
+                         ")");
         std::ostringstream t;
-        t << std::setprecision(17) << st->settings().name << " ("
-          << st->settings().type << ", end time " << st->settings().end_time
-          << ", " << st->settings().n_steps << " steps)";
-        stages.push_back(t.str());
+        t << std::setprecision(17) << "end time " << st->settings().end_time
+          << ", " << st->settings().n_steps << " steps";
+        stage_steps.emplace_back(stage_key_prefix + st->settings().name,
+                                 t.str());
       }
     for (const auto &c : lists.couplings)
       couplings.push_back(c + " (" + lists.coupling_types.at(c) + ")");
     f.emplace_back("bodies", join(bodies));
     f.emplace_back("stages", join(stages));
+    f.insert(f.end(), stage_steps.begin(), stage_steps.end());
     f.emplace_back("couplings", join(couplings));
     f.emplace_back("loads", join(lists.loads));
     f.emplace_back("step observers", join(lists.observers));
@@ -465,7 +477,8 @@ namespace evar
         for (const auto &p : print)
           meta << p.first << " = " << p.second << '\n';
         meta << "ranks = " << Utilities::MPI::n_mpi_processes(mpi_communicator)
-             << '\n';
+             << '\n'
+             << "stages started = " << next_stage << '\n';
         std::ostringstream where;
         where << std::setprecision(12) << "stage '"
               << stage_list[current_stage]->settings().name << "' "
@@ -553,9 +566,18 @@ namespace evar
                 ExcMessage("The checkpoint '" + ck.string() + "' has format " +
                            meta["format"] + "; this evar reads format " +
                            std::to_string(checkpoint_format_version) + "."));
+    // A stage the checkpoint has not started may differ in its end time and
+    // steps (its key "stage <name>"); without "stages started" (an older
+    // checkpoint) every stage counts as started.
+    std::set<std::string> not_started;
+    if (meta.count("stages started"))
+      for (unsigned int j = std::stoul(meta["stages started"]);
+           j < stage_list.size();
+           ++j)
+        not_started.insert(stage_key_prefix + stage_list[j]->settings().name);
     std::string differences;
     for (const auto &p : fingerprint())
-      if (meta[p.first] != p.second)
+      if (meta[p.first] != p.second && not_started.count(p.first) == 0)
         differences += "\n  " + p.first + ": checkpoint '" + meta[p.first] +
                        "', this case '" + p.second + "'";
     AssertThrow(

@@ -257,6 +257,29 @@ def main():
         if not refused:
             print(text[-2000:])
             failures.append("a checkpoint of another mesh was not refused with the differences")
+        # A stage the checkpoint has not started may be given other steps (it
+        # runs; stopped by SIGTERM after its first step, exit 3); a stage it
+        # has started may not (refused, naming the stage).
+        def with_steps(text, stage, n):
+            return re.sub(r"(subsection Stage %s\n(?:.*\n)*?\s*set Number of steps\s*=\s*)\d+" % stage,
+                          r"\g<1>%d" % n, text, count=1)
+        later = with_steps(case(src, out + "_later"), "continuation", 3)
+        assert later != case(src, out + "_later")
+        open(out + "_later.prm", "w").write(later)
+        segment(evar, np, out + "_later.prm", where["stage 'prestress' after step 1"], None, "SIGTERM", log)
+        print("  ok   a stage not yet started (continuation) with 3 instead of 2 steps: accepted", flush=True)
+        started = with_steps(case(src, out + "_started"), "prestress", 2)
+        open(out + "_started.prm", "w").write(started)
+        r = subprocess.run(command(evar, np, out + "_started.prm", where["stage 'predeformation' after step 1"]),
+                           capture_output=True, text=True, timeout=TIMEOUT)
+        text = r.stdout + r.stderr
+        refused = r.returncode == 1 and \
+            "stage prestress: checkpoint 'end time 1, 1 steps', this case 'end time 1, 2 steps'" in text
+        print("  %s a started stage (prestress) with 2 instead of 1 steps refused (exit %d)" % (
+            "ok  " if refused else "FAIL", r.returncode))
+        if not refused:
+            print(text[-2000:])
+            failures.append("a checkpoint whose started stage has other steps was not refused naming the stage")
         for stage in STAGES:
             key = "stage '%s' after step 1" % stage
             if key not in where:
