@@ -40,6 +40,17 @@ namespace evar
       "longer halves counts as converged (round-off floor of near-incompressible "
       "bodies). Dimensionless. Range: (0, 1).");
     prm.declare_entry(
+      "Correction estimate",
+      "true",
+      Patterns::Bool(),
+      "The increment test needs the correction the next linear solve would give, "
+      "which a converged step only confirms. true: once the residual test holds and "
+      "the residual falls fast (|R_k| <= 0.1 |R_k-1|, Newton's quadratic regime), the "
+      "next correction is estimated as |du_k-1| |R_k| / |R_k-1| (du = K^-1 R) and "
+      "the step is accepted if that "
+      "passes the increment test, without that solve. false: the increment test on "
+      "the computed correction only (one more assembly and solve per step).");
+    prm.declare_entry(
       "Absolute residual tolerance",
       "1e-12",
       Patterns::Double(0.),
@@ -97,6 +108,7 @@ namespace evar
     max_step_halvings     = prm.get_integer("Maximum step halvings");
     residual_growth_limit = prm.get_double("Residual growth limit");
     tangent_check         = prm.get_bool("Tangent check");
+    correction_estimate   = prm.get_bool("Correction estimate");
     AssertThrow(
       residual_growth_limit == 0. || residual_growth_limit >= 1.,
       ExcMessage(
@@ -417,12 +429,20 @@ namespace evar
         const bool residual_ok = res <= target || stalled_at_round_off;
         // Before any increment: converged only if the state is already in
         // equilibrium to the tolerance relative to the forces it carries.
+        // The next correction, estimated from the rate (du_k = K^-1 R_k, so
+        // |du_k| ~ |du_k-1| |R_k| / |R_k-1|), in the fast regime only.
+        const bool estimate_ok =
+          parameters.correction_estimate && it >= 1 && res <= target &&
+          res <= 0.1 * previous_res &&
+          last_increment * (res / previous_res) <=
+            parameters.increment_tolerance * increment_ref;
         const bool increment_ok =
           (it == 0) ?
             res <= std::max(parameters.absolute_tolerance,
                             parameters.residual_tolerance *
                               s.internal_force_norm()) :
             (last_increment <= parameters.increment_tolerance * increment_ref ||
+             estimate_ok ||
              (stalled_at_round_off &&
               last_increment <=
                 parameters.increment_tolerance * scales.previous_increment));

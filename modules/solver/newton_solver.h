@@ -31,6 +31,10 @@ namespace evar
     double       residual_tolerance  = 1e-9;
     double       increment_tolerance = 1e-9;
     double       absolute_tolerance  = 1e-12;
+    /** Accept a step whose residual has converged and whose next correction,
+     * estimated from the residual's rate, passes the increment test (see the
+     * parameter 'Correction estimate'). */
+    bool correction_estimate = true;
     /** How often a failed step is halved before the run stops (used by the
      * stage loop). */
     unsigned int max_cutbacks = 5;

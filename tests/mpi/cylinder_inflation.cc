@@ -105,7 +105,8 @@ namespace
   std::string
   case_text(const unsigned int nr,
             const unsigned int nt,
-            const std::string &solver)
+            const std::string &solver,
+            const std::string &nonlinear_solver = "")
   {
     return "set Bodies = tube\nset Loads = lumen\nset Stages = inflate\n"
            "set Output interval = 0\nset Verbose = false\nset Output directory = cylinder_inflation_out\n"
@@ -123,7 +124,9 @@ namespace
            solver +
            "\nend\n"
            "subsection Nonlinear solver\n set Relative residual tolerance = 1e-12\n"
-           " set Relative increment tolerance = 1e-12\n set Absolute residual tolerance = 1e-13\nend\n"
+           " set Relative increment tolerance = 1e-12\n set Absolute residual tolerance = 1e-13\n" +
+           nonlinear_solver +
+           "\nend\n"
            "subsection Stage inflate\n set End time = 1\n set Number of steps = 4\nend\n";
   }
 
@@ -224,4 +227,39 @@ TEST(CylinderInflation, SameFieldOnOneAndManyRanks)
   // Both converged to |R| <= 1e-12 |R|_ref with GMRES at 1e-10: fields agree
   // far below the 1e-8 the issue asks for.
   EXPECT_LT(diff, 1e-8);
+}
+
+// 'Correction estimate' (issue 14): a step whose residual has converged is
+// accepted without the solve that would only confirm the increment test.
+// The same steps with one Newton iteration fewer each, and the same field
+// (both to the 1e-12 tolerances of the case).
+TEST(CylinderInflation, CorrectionEstimateSavesTheConfirmingSolve)
+{
+  Simulation with(MPI_COMM_WORLD,
+                  case_text(4, 8, "direct", " set Correction estimate = true"),
+                  true);
+  with.run();
+  Simulation without(
+    MPI_COMM_WORLD,
+    case_text(4, 8, "direct", " set Correction estimate = false"),
+    true);
+  without.run();
+  const auto &a = with.history(), &b = without.history();
+  ASSERT_EQ(a.size(), b.size());
+  unsigned int n_with = 0, n_without = 0;
+  for (unsigned int k = 0; k < a.size(); ++k)
+    {
+      EXPECT_EQ(a[k].newton_iterations + 1, b[k].newton_iterations)
+        << "step " << k;
+      n_with += a[k].newton_iterations;
+      n_without += b[k].newton_iterations;
+    }
+  const double diff = test_tools::relative_difference(with.system(),
+                                                      without.system(),
+                                                      MPI_COMM_WORLD);
+  if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    std::cout << "Newton iterations with / without the correction estimate: "
+              << n_with << " / " << n_without
+              << "; max |u_with - u_without| / max |u| = " << diff << '\n';
+  EXPECT_LT(diff, 1e-10);
 }
