@@ -199,6 +199,8 @@ namespace evar
       std::array<Tensor<1, dim>, n_dofs> g0, g;
       for (unsigned int i = 0; i < n_dofs; ++i)
         g0[i] = fe_center->shape_grad_component(i, 0, component[i]) * F0_inv;
+      // Added to R and K only once every point is valid.
+      std::array<double, n_dofs>            r{};
       Eigen::Matrix<double, n_dofs, n_dofs> Kc;
       Kc.setZero();
       for (unsigned int q = 0; q < fe_values->n_quadrature_points; ++q)
@@ -234,7 +236,7 @@ namespace evar
               H.col(i) = 0.5 * voigt::symmetric_product(e_a, g[i]);
               for (unsigned int d = 0; d < dim; ++d)
                 H(d, i) += beta[i];
-              R[i] += (tau_g[i][a] + tr * beta[i]) * dV;
+              r[i] += (tau_g[i][a] + tr * beta[i]) * dV;
             }
           const Eigen::Matrix<double, 6, 6> c =
             voigt::tangent(push_forward(CC, F));
@@ -256,8 +258,11 @@ namespace evar
             }
         }
       for (unsigned int i = 0; i < n_dofs; ++i)
-        for (unsigned int j = 0; j < n_dofs; ++j)
-          K(i, j) += Kc(i, j);
+        {
+          R[i] += r[i];
+          for (unsigned int j = 0; j < n_dofs; ++j)
+            K(i, j) += Kc(i, j);
+        }
       return true;
     }
 

@@ -247,7 +247,7 @@ namespace evar
         "parameters are computed: 'analytic' (the strain operator of the ANS/EAS "
         "strains by hand, the law's own stress and tangent, K = B^T CC B + geometric "
         "part, condensed with fixed-size Eigen matrices), or 'AD' (Sacado forward AD "
-        "of the residual over the 24 dofs and the 5 modes; about 10 times slower, kept "
+        "of the residual over the 24 dofs and the 5 modes; about 6 times slower, kept "
         "as the reference the analytic tangent is tested against).");
     }
 
