@@ -46,14 +46,11 @@ namespace evar
     static void
     declare_parameters(ParameterHandler &prm)
     {
-      prm.declare_entry(
-        "Tangent",
-        "analytic",
-        Patterns::Selection("analytic|AD"),
-        "How the cell tangent is computed: 'analytic' (by hand from the law's own "
-        "stress and tangent, see the kernel's documentation) or 'AD' (Sacado forward "
-        "AD of the residual over the 24 dofs; the reference the analytic tangent is "
-        "tested against).");
+      declare_tangent_parameter(
+        prm,
+        "the closed-form linearisation of the barred residual, see the kernel's "
+        "documentation",
+        "the residual over the 24 dofs");
     }
 
     void

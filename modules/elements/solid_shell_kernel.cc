@@ -239,16 +239,12 @@ namespace evar
         "zero where the compatible field is far from inverting (a coarse graft cell "
         "folded in deployment): there the volumetric energy's curvature explodes and "
         "Newton stalls (see 'Tangent check'). false: thickness mode only.");
-      prm.declare_entry(
-        "Tangent",
-        "analytic",
-        Patterns::Selection("analytic|AD"),
-        "How the condensed cell tangent and the local Jacobian of the enhanced "
-        "parameters are computed: 'analytic' (the strain operator of the ANS/EAS "
-        "strains by hand, the law's own stress and tangent, K = B^T CC B + geometric "
-        "part, condensed with fixed-size Eigen matrices), or 'AD' (Sacado forward AD "
-        "of the residual over the 24 dofs and the 5 modes; about 6 times slower, kept "
-        "as the reference the analytic tangent is tested against).");
+      declare_tangent_parameter(
+        prm,
+        "the strain operator of the ANS and enhanced strains by hand: K = B^T CC B / 4 "
+        "+ the geometric part, condensed with fixed-size Eigen matrices; the local "
+        "Newton of the enhanced parameters with the same K_aa",
+        "the residual over the 24 dofs and the 5 modes");
     }
 
     void
@@ -691,15 +687,7 @@ namespace evar
         R[i] += r[i];
       if (K == nullptr)
         return true;
-      const Eigen::Matrix<double, n_modes, n_dofs> Kaa_inv_Kau =
-        Kc.template bottomRightCorner<n_modes, n_modes>().partialPivLu().solve(
-          Kc.template bottomLeftCorner<n_modes, n_dofs>());
-      const Eigen::Matrix<double, n_dofs, n_dofs> K_cond =
-        Kc.template topLeftCorner<n_dofs, n_dofs>() -
-        Kc.template topRightCorner<n_dofs, n_modes>() * Kaa_inv_Kau;
-      for (unsigned int i = 0; i < n_dofs; ++i)
-        for (unsigned int j = 0; j < n_dofs; ++j)
-          (*K)(i, j) += K_cond(i, j);
+      add_condensed_matrix<n_dofs, n_modes>(Kc, *K);
       return true;
     }
 

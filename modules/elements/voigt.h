@@ -1,12 +1,18 @@
 #pragma once
 
-// Voigt forms of symmetric tensors for the analytic cell tangents of the
-// enhanced kernels (EAS, solid-shell): a symmetric increment dC as the
+// Shared by the analytic cell tangents (F-bar, EAS, solid-shell): Voigt
+// forms of symmetric tensors, the condensation of the enhanced parameters,
+// the 'Tangent' parameter. Voigt: a symmetric increment dC as the
 // engineering vector b = (dC_11, dC_22, dC_33, 2 dC_12, 2 dC_13, 2 dC_23), a
 // stress S as s = (S_11, S_22, S_33, S_12, S_13, S_23), the material tangent
 // CC = 2 dS/dC as the 6x6 matrix D with D_ab = CC_{i_a j_a i_b j_b}; then
 // S : dC = s . b and dC_1 : CC : dC_2 = b_1 . D b_2.
+#include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/symmetric_tensor.h>
+
+#include <deal.II/lac/full_matrix.h>
+
+#include <string>
 
 #include <Eigen/Dense>
 
@@ -78,4 +84,48 @@ namespace evar
       return T;
     }
   } // namespace voigt
+
+  /**
+   * K += K_uu - K_ua K_aa^{-1} K_au of a cell matrix over (u, alpha) (the
+   * n_dofs dofs first, then the n_modes enhanced parameters): the tangent of
+   * the residual condensed at R_alpha = 0 (the analytic EAS and solid-shell
+   * kernels; add_condensed() in static_condensation.h is the AD version).
+   */
+  template <int n_dofs, int n_modes>
+  void
+  add_condensed_matrix(
+    const Eigen::Matrix<double, n_dofs + n_modes, n_dofs + n_modes> &Kc,
+    dealii::FullMatrix<double>                                      &K)
+  {
+    const Eigen::Matrix<double, n_modes, n_dofs> Kaa_inv_Kau =
+      Kc.template bottomRightCorner<n_modes, n_modes>().partialPivLu().solve(
+        Kc.template bottomLeftCorner<n_modes, n_dofs>());
+    const Eigen::Matrix<double, n_dofs, n_dofs> K_cond =
+      Kc.template topLeftCorner<n_dofs, n_dofs>() -
+      Kc.template topRightCorner<n_dofs, n_modes>() * Kaa_inv_Kau;
+    for (unsigned int i = 0; i < n_dofs; ++i)
+      for (unsigned int j = 0; j < n_dofs; ++j)
+        K(i, j) += K_cond(i, j);
+  }
+
+  /**
+   * The entry 'Tangent = analytic|AD' of a kernel with a hand-derived
+   * tangent; @p analytic says what the analytic one is, @p ad what is
+   * differentiated in the reference path.
+   */
+  inline void
+  declare_tangent_parameter(dealii::ParameterHandler &prm,
+                            const std::string        &analytic,
+                            const std::string        &ad)
+  {
+    prm.declare_entry(
+      "Tangent",
+      "analytic",
+      dealii::Patterns::Selection("analytic|AD"),
+      "How the cell tangent is computed: 'analytic' (" + analytic +
+        ", with the law's own stress and tangent) or 'AD' (Sacado forward AD of " +
+        ad +
+        ", several times slower; the reference the analytic tangent is tested "
+        "against in tests/unit/analytic_kernel_tangents.cc).");
+  }
 } // namespace evar
