@@ -333,15 +333,8 @@ namespace evar
             r_a[m] += r_q[n_dofs + m];
           if (!need_tangent)
             continue;
-          const Eigen::Matrix<double, 6, 6> D = voigt::tangent(CC);
-          if (need_u)
-            K.noalias() += ((0.25 * dV) * B.transpose()) * (D * B);
-          else
-            {
-              const auto B_a = B.template rightCols<n_modes>();
-              K.template bottomRightCorner<n_modes, n_modes>().noalias() +=
-                ((0.25 * dV) * B_a.transpose()) * (D * B_a);
-            }
+          add_material_part<n_dofs, n_modes>(
+            B, voigt::tangent(CC), 0.25 * dV, !need_u, K);
           // Geometric part delta_ab G^_I . S G^_J.
           std::array<Tensor<1, dim>, n_q> SG;
           for (unsigned int I = first; I < n_q; ++I)

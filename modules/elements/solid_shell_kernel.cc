@@ -851,16 +851,10 @@ namespace evar
           if (!need_tangent)
             continue;
 
-          const Eigen::Matrix<double, 6, 6> D = voigt::tangent(CC);
-          if (need_u)
-            K.noalias() += ((0.25 * dV) * B.transpose()) * (D * B);
-          else
-            {
-              const auto B_a = B.template rightCols<n_modes>();
-              K.template bottomRightCorner<n_modes, n_modes>().noalias() +=
-                ((0.25 * dV) * B_a.transpose()) * (D * B_a);
-              continue;
-            }
+          add_material_part<n_dofs, n_modes>(
+            B, voigt::tangent(CC), 0.25 * dV, !need_u, K);
+          if (!need_u)
+            continue; // the geometric part is u-u only
 
           // Geometric part: S^cov : d^2 E_cov / du_{v,a} du_{w,a}.
           const Tensor<2, 3> S_cov =

@@ -86,6 +86,30 @@ namespace evar
   } // namespace voigt
 
   /**
+   * The material part K += f B^T D B of a cell matrix over (u, alpha) at one
+   * point, B the engineering Voigt strain operator (6 x (n_dofs + n_modes)):
+   * all of it, or (@p modes_only, the local Newton) the alpha-alpha block.
+   */
+  template <int n_dofs, int n_modes>
+  void
+  add_material_part(
+    const Eigen::Matrix<double, 6, n_dofs + n_modes>          &B,
+    const Eigen::Matrix<double, 6, 6>                         &D,
+    const double                                               f,
+    const bool                                                 modes_only,
+    Eigen::Matrix<double, n_dofs + n_modes, n_dofs + n_modes> &K)
+  {
+    if (!modes_only)
+      K.noalias() += (f * B.transpose()) * (D * B);
+    else
+      {
+        const auto B_a = B.template rightCols<n_modes>();
+        K.template bottomRightCorner<n_modes, n_modes>().noalias() +=
+          (f * B_a.transpose()) * (D * B_a);
+      }
+  }
+
+  /**
    * K += K_uu - K_ua K_aa^{-1} K_au of a cell matrix over (u, alpha) (the
    * n_dofs dofs first, then the n_modes enhanced parameters): the tangent of
    * the residual condensed at R_alpha = 0 (the analytic EAS and solid-shell
