@@ -14,6 +14,27 @@
 
 namespace evar::test_tools
 {
+  /** The assembled system of a serial SolidSystem as dense K and R. */
+  struct DenseSystem
+  {
+    FullMatrix<double> K;
+    Vector<double>     R;
+  };
+
+  inline DenseSystem
+  dense_system(const SolidSystem<3> &s)
+  {
+    const unsigned int n = s.dof_handler.n_dofs();
+    DenseSystem        a{FullMatrix<double>(n, n), Vector<double>(n)};
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        a.R[i] = s.residual[i];
+        for (unsigned int j = 0; j < n; ++j)
+          a.K(i, j) = s.system_matrix.el(i, j);
+      }
+    return a;
+  }
+
   /** Apply f(Cauchy stress, reference position) at every owned quadrature
    * point. */
   inline void

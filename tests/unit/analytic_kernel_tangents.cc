@@ -16,17 +16,14 @@
 #include <cmath>
 #include <iostream>
 
+#include "../test_utilities.h"
+
 using namespace dealii;
 using namespace evar;
 
 namespace
 {
-  struct Assembled
-  {
-    FullMatrix<double> K;
-    Vector<double>     R;
-    double             stress_scale = 0.;
-  };
+  using Assembled = test_tools::DenseSystem;
 
   // u = a (x^2 y, y z, z^2 x) + rotation-like shear: non-affine, through the
   // thickness too.
@@ -80,15 +77,7 @@ namespace
     AffineConstraints<double> none(s.locally_relevant_dofs);
     none.close();
     EXPECT_TRUE(s.assemble({}, {}, none, none, true));
-    const unsigned int n = s.dof_handler.n_dofs();
-    Assembled          a{FullMatrix<double>(n, n), Vector<double>(n)};
-    for (unsigned int i = 0; i < n; ++i)
-      {
-        a.R[i] = s.residual[i];
-        for (unsigned int j = 0; j < n; ++j)
-          a.K(i, j) = s.system_matrix.el(i, j);
-      }
-    return a;
+    return test_tools::dense_system(s);
   }
 
   void

@@ -11,16 +11,14 @@
 #include <iostream>
 #include <random>
 
+#include "../test_utilities.h"
+
 using namespace dealii;
 using namespace evar;
 
 namespace
 {
-  struct Assembled
-  {
-    FullMatrix<double> K;
-    Vector<double>     R;
-  };
+  using Assembled = test_tools::DenseSystem;
 
   Assembled
   assemble(SolidSystem<3>                  &s,
@@ -38,15 +36,7 @@ namespace
     for (const auto &l : loads)
       values.push_back(l.value(0.5));
     EXPECT_TRUE(s.assemble(loads, values, none, none, true));
-    const unsigned int n = u.size();
-    Assembled          a{FullMatrix<double>(n, n), Vector<double>(n)};
-    for (unsigned int i = 0; i < n; ++i)
-      {
-        a.R[i] = s.residual[i];
-        for (unsigned int j = 0; j < n; ++j)
-          a.K(i, j) = s.system_matrix.el(i, j);
-      }
-    return a;
+    return test_tools::dense_system(s);
   }
 
   // Largest |K_ij - dR_i/du_j| over the largest |K_ij| of the part that
