@@ -64,6 +64,18 @@ namespace evar
                       "transports of the first frame in pseudo-time (E8); "
                       "larger pseudo-time steps are subdivided. Units: "
                       "degrees, > 0.");
+    prm.declare_entry(
+      "Slab interpolation",
+      "linear",
+      Patterns::Selection("linear|rigid"),
+      "How a node follows the frames of the control curve. 'rigid' (METHOD 2 "
+      "as published): rigidly with the frame of its own curve point (E9), so "
+      "the map jumps at each slab boundary by the rotation between two "
+      "neighbouring frames, r dphi, and inverts elements thinner than that "
+      "whose nodes straddle a boundary in a bend. 'linear': the blend of the "
+      "rigid motions of its own and the neighbouring point, linear in its "
+      "axial coordinate, continuous across the boundaries (the rigid map on "
+      "straight parts of the curve).");
   }
 
 
@@ -86,6 +98,7 @@ namespace evar
                 ExcMessage("'Maximum frame rotation per sub-step' must be "
                            "positive (degrees)."));
     guard_target_curve = prm.get_bool("Guard target curve at set-up");
+    interpolate_slabs  = (prm.get("Slab interpolation") == "linear");
   }
 
 
@@ -186,6 +199,22 @@ namespace evar
         c.r                  = std::sqrt(dn * dn + db * db);
         c.theta              = std::atan2(db, dn);
         max_radius_[j]       = std::max(max_radius_[j], c.r);
+        // Slab interpolation: the neighbour on the node's side of x_C^j and
+        // the weight of its frame, from the same position as the assignment.
+        const double z_slab = (p - x[j]) * t[j];
+        const int    k      = (z_slab >= 0. ? int(j) + 1 : int(j) - 1);
+        if (parameters_.interpolate_slabs && k >= 0 && k < int(n_C))
+          {
+            const Tensor<1, 3> dk = node_positions[i] - x[k];
+            c.blend_point         = k;
+            c.blend_weight =
+              std::clamp(std::abs(z_slab) / x[k].distance(x[j]), 0., 1.);
+            c.blend_z        = dk * frames[k].tangent;
+            const double dnk = dk * frames[k].normal;
+            const double dbk = dk * frames[k].binormal;
+            c.blend_r        = std::sqrt(dnk * dnk + dbk * dbk);
+            c.blend_theta    = std::atan2(dbk, dnk);
+          }
       }
     // The guard needs the outermost node of each set on every rank.
     if (Utilities::MPI::n_mpi_processes(comm) > 1)
@@ -398,17 +427,34 @@ namespace evar
                 ExcMessage("Morpher: node " + std::to_string(id) +
                            " is released at xi = " + std::to_string(state_.xi) +
                            "; it has no target."));
-    const double r = c.r + dr_ - dr0_;
+    const Point<3> x = rigid_target(id, c.curve_point, c.r, c.theta, c.z);
+    if (c.blend_weight == 0.)
+      return x;
+    const Point<3> x_k =
+      rigid_target(id, c.blend_point, c.blend_r, c.blend_theta, c.blend_z);
+    return Point<3>((1. - c.blend_weight) * x + c.blend_weight * x_k);
+  }
+
+
+
+  Point<3>
+  Morpher::rigid_target(const NodeId       id,
+                        const unsigned int j,
+                        const double       r0,
+                        const double       theta,
+                        const double       z) const
+  {
+    const double r = r0 + dr_ - dr0_;
     AssertThrow(r >= 0.,
                 ExcMessage("Morpher: the radius change (E13) makes the radius "
                            "of node " +
                            std::to_string(id) + " negative (" +
                            std::to_string(r) +
                            " mm). Check 'Radius change' of the schedule."));
-    const CurveFrame  &f = frames_[c.curve_point];
+    const CurveFrame  &f = frames_[j];
     const Tensor<1, 3> e_r =
-      std::cos(c.theta) * f.normal + std::sin(c.theta) * f.binormal;
-    return curve_.point(c.curve_point) + r * e_r + c.z * f.tangent;
+      std::cos(theta) * f.normal + std::sin(theta) * f.binormal;
+    return curve_.point(j) + r * e_r + z * f.tangent;
   }
 
 

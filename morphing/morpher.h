@@ -53,6 +53,14 @@ namespace evar
      * otherwise; guard_target_curve is then ignored.
      */
     bool smooth_curve = true;
+    /**
+     * How a node's target follows the frames (see Morpher): false (METHOD
+     * 2 as published, 'rigid') moves each node rigidly with the frame of its
+     * own curve point; true ('linear') blends the rigid motions of its own
+     * and of the neighbouring curve point on its side, linearly in its
+     * axial distance, so the map is continuous across the slab boundaries.
+     */
+    bool interpolate_slabs = true;
 
     MorpherParameters();
 
@@ -82,6 +90,22 @@ namespace evar
    * curved C) the nearest curve point is taken; ties go to the lower j. The
    * node keeps local cylindrical coordinates (r, theta, z) in the frame of
    * its point, x = x_C^j + r (n^j cos theta + b^j sin theta) + z t^j (E9).
+   *
+   * Slab interpolation (MorpherParameters::interpolate_slabs, default): the
+   * rigid slab map of (E9) jumps at a slab boundary by the rotation between
+   * two neighbouring frames, r dphi (0.1 mm at r = 12.5 mm in a 60 deg bend
+   * over 0.26 mm slabs), which inverts an element thinner than that whose
+   * nodes straddle the boundary (the paper preset's 0.165 mm wire
+   * elements). With interpolation a node of slab j whose axial coordinate
+   * in the assignment configuration is z also keeps its coordinates
+   * (r_k, theta_k, z_k) in the frame of the neighbour k = j + 1 (z >= 0) or
+   * j - 1 (z < 0), and its target is the blend
+   * x = (1 - w) x^j + w x^k, w = |z| / |x_C^k - x_C^j| (clamped to [0, 1];
+   * w = 0 beyond the end points) of the two rigid targets (E9, E13). On a
+   * straight assignment curve w = 1/2 from both sides of a boundary, so the
+   * map is continuous; it is the identity at xi = 0 for any curve, rigid
+   * (and equal to E9) where the curve is straight, and differs from E9 in a
+   * bend by O(r dphi), the jump it removes.
    * Assignment, coordinates and frames depend only on the curves and on the
    * node's own position, so a rank may pass any subset of the nodes (e.g.
    * its locally relevant ones) and gets the same targets for them as in a
@@ -119,6 +143,14 @@ namespace evar
       double       r           = 0.; ///< mm, at xi = 0
       double       theta       = 0.; ///< rad, from n^j towards b^j
       double       z           = 0.; ///< mm, along t^j
+      /** Slab interpolation: the neighbouring point k, the weight w of its
+       * rigid target and the node's coordinates in its frame (w = 0: none).
+       */
+      unsigned int blend_point  = 0;
+      double       blend_weight = 0.;
+      double       blend_r      = 0.;
+      double       blend_theta  = 0.;
+      double       blend_z      = 0.;
     };
 
     /** What is needed to return to an earlier pseudo-time (step cutting). */
@@ -287,6 +319,15 @@ namespace evar
     }
 
   private:
+    /** Rigid target (E9, E13) of a node at radius @p r0 (at xi = 0), angle
+     * @p theta and axial coordinate @p z in the frame of curve point @p j. */
+    Point<3>
+    rigid_target(const NodeId       id,
+                 const unsigned int j,
+                 const double       r0,
+                 const double       theta,
+                 const double       z) const;
+
     /** C(xi) after the guard, and the guard's report. */
     std::vector<Point<3>>
     guarded_curve(const double xi, SelfIntersectionGuardResult &report) const;

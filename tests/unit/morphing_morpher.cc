@@ -503,3 +503,88 @@ TEST(MorpherTest, FixedCurveIsNotSmoothedAndRefusesToFold)
   EXPECT_NO_THROW(fold.advance_to(0.2));
   EXPECT_ANY_THROW(fold.advance_to(1.));
 }
+
+// Slab interpolation (MorpherParameters::interpolate_slabs): a straight tube
+// of radius 0.05 morphed onto a quarter circle of radius 1 (dphi = ds/R
+// between neighbouring frames). Two points of the tube a distance eps apart
+// on either side of a slab boundary go to targets that differ by the jump
+// of the map there: for the rigid slabs of (E9) that is r dphi to first
+// order at the points in the plane of the bend (the rotation between the
+// two frames; the largest jump is bounded below by half of it),
+// for the interpolated map it is the map's gradient times eps (bounded by
+// 10 eps). Both maps are the identity at xi = 0 and, with dr, agree on a
+// straight target curve (frames parallel: the blend of two equal rigid
+// motions), and the interpolated one keeps the distance to the arc within
+// the rigid map's bound.
+TEST(MorpherTest, InterpolatedSlabsAreContinuousWhereRigidSlabsJump)
+{
+  const unsigned int n_C = 41;
+  const double       L = numbers::PI / 2., ds = L / (n_C - 1.), r = 0.05;
+  const double       eps = 1e-9;
+  const ControlCurve c_i = straight(L, n_C);
+  const ArcLineCurve arc = quarter_circle(1.);
+  // Points at radius r, 8 angles, either side of the boundaries between
+  // slabs j and j + 1 (at z = (j + 1/2) ds).
+  std::vector<Morpher::NodeId> ids;
+  std::vector<Point<3>>        x;
+  for (unsigned int j = 5; j < 35; j += 3)
+    for (unsigned int a = 0; a < 8; ++a)
+      for (const double side : {-1., 1.})
+        {
+          const double phi = a * numbers::PI / 4.;
+          ids.push_back(ids.size());
+          x.emplace_back(r * std::cos(phi),
+                         r * std::sin(phi),
+                         (j + 0.5) * ds + side * eps / 2.);
+        }
+  MorpherParameters linear, rigid;
+  linear.interpolate_slabs = true;
+  rigid.interpolate_slabs  = false;
+  const MorphingSchedule schedule("xi", "0.01*xi", "0");
+  Morpher m_linear(linear, c_i, arc.sample(n_C), schedule, ids, x);
+  Morpher m_rigid(rigid, c_i, arc.sample(n_C), schedule, ids, x);
+  for (unsigned int i = 0; i < ids.size(); ++i)
+    {
+      EXPECT_LE(m_linear.target_position(ids[i]).distance(x[i]), 1e-14);
+      EXPECT_LE(m_rigid.target_position(ids[i]).distance(x[i]), 1e-14);
+    }
+  m_linear.advance_to(1.);
+  m_rigid.advance_to(1.);
+  double max_rigid_jump = 0., max_linear_jump = 0.;
+  for (unsigned int i = 0; i < ids.size(); i += 2)
+    {
+      // The two points must lie in neighbouring slabs.
+      ASSERT_EQ(m_linear.local_coordinates(ids[i]).curve_point + 1,
+                m_linear.local_coordinates(ids[i + 1]).curve_point);
+      const double rigid_jump = m_rigid.target_position(ids[i]).distance(
+                     m_rigid.target_position(ids[i + 1])),
+                   linear_jump = m_linear.target_position(ids[i]).distance(
+                     m_linear.target_position(ids[i + 1]));
+      max_rigid_jump  = std::max(max_rigid_jump, rigid_jump);
+      max_linear_jump = std::max(max_linear_jump, linear_jump);
+      // Radius change 0.01: each target lies at r + 0.01 from the arc up to
+      // the tangent-line error of the slabs, ds^2/(R - r).
+      const Point<3>     c(1., 0., 0.); // the arc's centre, in the x-z plane
+      const Tensor<1, 3> q = m_linear.target_position(ids[i]) - c;
+      EXPECT_NEAR(std::hypot(std::hypot(q[0], q[2]) - 1., q[1]),
+                  r + 0.01,
+                  ds * ds / (1. - r));
+    }
+  EXPECT_GE(max_rigid_jump, 0.5 * r * ds) << "the rigid map jumps";
+  EXPECT_LE(max_linear_jump, 10. * eps) << "the interpolated map does not";
+
+  // A straight target curve (moved and tilted, same point spacing): both
+  // maps agree.
+  const Tensor<1, 3>    e({0.2 / std::sqrt(1.04), 0., 1. / std::sqrt(1.04)});
+  std::vector<Point<3>> tilted(n_C);
+  for (unsigned int j = 0; j < n_C; ++j)
+    tilted[j] = Point<3>(0.3, -0.1, 0.5) + j * ds * e;
+  Morpher s_linear(linear, c_i, ControlCurve(tilted), schedule, ids, x);
+  Morpher s_rigid(rigid, c_i, ControlCurve(tilted), schedule, ids, x);
+  s_linear.advance_to(1.);
+  s_rigid.advance_to(1.);
+  for (const auto id : ids)
+    EXPECT_LE(s_linear.target_position(id).distance(
+                s_rigid.target_position(id)),
+              1e-13);
+}
