@@ -60,7 +60,11 @@ namespace evar
       "Maximum cutbacks",
       "5",
       Patterns::Integer(0, 30),
-      "How often a failed step is halved before the run stops. Range: 0..30.");
+      "How often a failed step is halved before the run stops; the step never "
+      "goes below the stage's nominal step halved this many times (after a "
+      "converged step the count restarts, the smallest step does not: a run "
+      "that cannot pass a load stops instead of creeping towards it). Range: "
+      "0..30.");
     prm.declare_entry(
       "Maximum step halvings",
       "0",

@@ -1129,14 +1129,27 @@ namespace evar
             s.restore(saved);
             stage.restore_state(mine);
             ++progress.cutbacks;
+            // The smallest step is the nominal one halved 'Maximum cutbacks'
+            // times, also across converged steps: the cutback count restarts
+            // after each converged step, and near a load no step passes the
+            // step would otherwise creep towards it in ever smaller steps.
+            const double smallest_step =
+              dt_nominal * std::ldexp(1., -int(newton_parameters.max_cutbacks));
             AssertThrow(
-              progress.cutbacks <= newton_parameters.max_cutbacks,
+              progress.cutbacks <= newton_parameters.max_cutbacks &&
+                0.5 * progress.dt >= smallest_step * (1. - 1e-9),
               ExcMessage(
                 "Stage '" + set.name + "': the step to t = " +
                 std::to_string(t_new) + " failed: " + failure.what() +
-                ", after " + std::to_string(newton_parameters.max_cutbacks) +
-                " cutbacks (step " + std::to_string(progress.dt) +
-                "). The last converged state (t = " +
+                (progress.cutbacks <= newton_parameters.max_cutbacks ?
+                   ", and halving the step (" + std::to_string(progress.dt) +
+                     ") would go below the smallest step, the nominal one "
+                     "halved 'Maximum cutbacks' = " +
+                     std::to_string(newton_parameters.max_cutbacks) +
+                     " times (" + std::to_string(smallest_step) + ")" :
+                   ", after " + std::to_string(newton_parameters.max_cutbacks) +
+                     " cutbacks (step " + std::to_string(progress.dt) + ")") +
+                ". The last converged state (t = " +
                 std::to_string(current_time) + ") is in '" + output.directory +
                 "'. Try more steps, a smaller load, or check the boundary conditions."));
             progress.dt *= 0.5;
