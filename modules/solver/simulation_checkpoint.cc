@@ -664,10 +664,16 @@ namespace evar
     for (unsigned int j = 0; j < stages_started; ++j)
       stage_start_dirs[j] = (root / numbered("stage_", j, 2)).string();
 
-    resume_in_stage  = in_stage;
-    wall_time_offset = (records.empty() ? 0. : records.back().wall_time) -
-                       wall_timer.wall_time();
-    last_checkpoint = ck.string();
+    resume_in_stage = in_stage;
+    // The run's clock continues from the checkpoint's last record; the step
+    // timing counted this process's set-up on the clock before the shift, so
+    // its next row covers the set-up, not the original run's time as well.
+    const double offset = (records.empty() ? 0. : records.back().wall_time) -
+                          wall_timer.wall_time();
+    if (step_timing)
+      step_timing->shift_clock(offset - wall_time_offset);
+    wall_time_offset = offset;
+    last_checkpoint  = ck.string();
     std::ostringstream where;
     where << "stage '" << stage_list[current_stage]->settings().name << "' "
           << (in_stage ? "after step " + std::to_string(progress.step) :

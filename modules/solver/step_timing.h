@@ -56,6 +56,15 @@ namespace evar
     void
     mark(const Counters &now);
 
+    /** The counters' wall clock was moved forward by @p seconds (a restart
+     * continues the run's clock): the next row still covers only the time
+     * since the row before (or mark()). */
+    void
+    shift_clock(const double seconds)
+    {
+      last.wall += seconds;
+    }
+
     /** The row of step @p r (of stage @p stage, whose totals it adds to): the
      * counters since the last row (or mark()). Collective. */
     void

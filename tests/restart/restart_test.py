@@ -121,6 +121,12 @@ def read_csv(path, skip=NOISE):
     return [header[i] for i in keep], [[r[i] for i in keep] for r in rows[1:]]
 
 
+def read_timing_walls(path):
+    """The wall column of timing.csv, one value per row."""
+    rows = list(csv.DictReader(open(path)))
+    return [float(r["wall"]) for r in rows]
+
+
 def compare_tables(name, a, b, tol):
     ha, ra = a
     hb, rb = b
@@ -239,8 +245,26 @@ def main():
         if rc != 0:
             print(open(os.path.join(work, label + ".log")).read()[-3000:])
             raise SystemExit("FAIL: the restart on %d ranks failed (exit %d)" % (np, rc))
+        elapsed = time.time() - t
         check("written on %s rank(s), restarted on %d" % (sys.argv[6], np), out, ref, tol, fields=True)
-        print("%.0f s" % (time.time() - t))
+        # timing.csv: the rows this process wrote (after the checkpoint's
+        # copy) cover the time since its set-up. The run's clock (history.csv
+        # wall_time) continues from the checkpoint's W_ck, so they sum to the
+        # clock's advance W_end - W_ck plus the reading of the checkpoint,
+        # not W_ck more (the original run counted again in the first row).
+        ck_out = os.path.join(where[key], "output")
+        ours = read_timing_walls(os.path.join(out, "timing.csv"))[
+            len(read_timing_walls(os.path.join(ck_out, "timing.csv"))):]
+        w_ck = float(list(csv.DictReader(open(os.path.join(ck_out, "history.csv"))))[-1]["wall_time"])
+        w_end = float(list(csv.DictReader(open(os.path.join(out, "history.csv"))))[-1]["wall_time"])
+        excess = sum(ours) - (w_end - w_ck)
+        ok = 0 < len(ours) and excess < 0.5 * w_ck
+        print("  %s timing.csv: %d rows after the restart cover %.2f s, the clock advanced %.2f s (W_ck = %.2f s)" % (
+            "ok  " if ok else "FAIL", len(ours), sum(ours), w_end - w_ck, w_ck))
+        if not ok:
+            failures.append("timing.csv rows after the restart cover %.2f s, %.2f s more than the clock advanced" % (
+                sum(ours), excess))
+        print("%.0f s" % elapsed)
         if failures:
             print("FAIL:\n  " + "\n  ".join(failures))
         sys.exit(1 if failures else 0)
