@@ -11,11 +11,130 @@
 #include <Epetra_LinearProblem.h>
 #include <Epetra_Map.h>
 #include <Teuchos_ParameterList.hpp>
+#include <metis.h>
 #include <modules/core/solid_system.h>
 #include <modules/solver/linear_solver.h>
 
 namespace evar
 {
+  namespace
+  {
+    /**
+     * A METIS nested-dissection ordering (METIS_NodeND with its default
+     * options, which compress vertices of equal adjacency: a node's three
+     * dofs) of the graph of A + A^T, as MUMPS' PERM_IN: perm_in[i] = the
+     * position (from 1) of unknown i in the pivot order. On rank 0 (MUMPS'
+     * host, which gathers the pattern for its sequential analysis as well);
+     * empty on the other ranks. Collective.
+     */
+    std::vector<int>
+    metis_ordering(const Epetra_CrsMatrix &A, const MPI_Comm comm)
+    {
+      // This rank's rows as (row, length, columns without the diagonal)...
+      std::vector<int> mine;
+      for (int i = 0; i < A.NumMyRows(); ++i)
+        {
+          int     n   = 0;
+          double *val = nullptr;
+          int    *idx = nullptr;
+          A.ExtractMyRowView(i, n, val, idx);
+          const int row = static_cast<int>(A.GRID64(i));
+          mine.push_back(row);
+          const std::size_t length = mine.size();
+          mine.push_back(0);
+          for (int j = 0; j < n; ++j)
+            {
+              const int col = static_cast<int>(A.GCID64(idx[j]));
+              if (col != row)
+                mine.push_back(col);
+            }
+          mine[length] = static_cast<int>(mine.size() - length - 1);
+        }
+      // ... gathered on rank 0.
+      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
+      const unsigned int n_ranks =
+        dealii::Utilities::MPI::n_mpi_processes(comm);
+      int              size = static_cast<int>(mine.size());
+      std::vector<int> sizes(rank == 0 ? n_ranks : 0), offsets;
+      MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, comm);
+      std::vector<int> all;
+      if (rank == 0)
+        {
+          offsets.resize(n_ranks, 0);
+          for (unsigned int r = 1; r < n_ranks; ++r)
+            offsets[r] = offsets[r - 1] + sizes[r - 1];
+          all.resize(offsets.back() + sizes.back());
+        }
+      MPI_Gatherv(mine.data(),
+                  size,
+                  MPI_INT,
+                  all.data(),
+                  sizes.data(),
+                  offsets.data(),
+                  MPI_INT,
+                  0,
+                  comm);
+      std::vector<int>().swap(mine);
+      if (rank != 0)
+        return {};
+
+      // The symmetric graph in compressed rows (METIS wants no self loops
+      // and each edge in both directions).
+      const idx_t        N = static_cast<idx_t>(A.NumGlobalRows64());
+      std::vector<idx_t> xadj(N + 1, 0);
+      for (std::size_t k = 0; k < all.size(); k += 2 + all[k + 1])
+        for (int j = 0; j < all[k + 1]; ++j)
+          ++xadj[all[k] + 1], ++xadj[all[k + 2 + j] + 1];
+      for (idx_t i = 0; i < N; ++i)
+        xadj[i + 1] += xadj[i];
+      std::vector<idx_t> adjncy(xadj[N]);
+      std::vector<idx_t> fill(xadj.begin(), xadj.end() - 1);
+      for (std::size_t k = 0; k < all.size(); k += 2 + all[k + 1])
+        for (int j = 0; j < all[k + 1]; ++j)
+          {
+            const idx_t r = all[k], c = all[k + 2 + j];
+            adjncy[fill[r]++] = c;
+            adjncy[fill[c]++] = r;
+          }
+      std::vector<int>().swap(all);
+      std::vector<idx_t>().swap(fill);
+      // Duplicates (an entry of both A and A^T) removed in place.
+      idx_t end = 0;
+      for (idx_t i = 0; i < N; ++i)
+        {
+          const idx_t begin = end, first = xadj[i], last = xadj[i + 1];
+          std::sort(adjncy.begin() + first, adjncy.begin() + last);
+          for (idx_t k = first; k < last; ++k)
+            if (k == first || adjncy[k] != adjncy[k - 1])
+              adjncy[end++] = adjncy[k];
+          xadj[i] = begin;
+        }
+      xadj[N] = end;
+      adjncy.resize(end);
+
+      idx_t options[METIS_NOPTIONS];
+      METIS_SetDefaultOptions(options);
+      options[METIS_OPTION_NUMBERING] = 0;
+      idx_t              n            = N;
+      std::vector<idx_t> perm(N), iperm(N);
+      const int          status = METIS_NodeND(&n,
+                                      xadj.data(),
+                                      adjncy.data(),
+                                      nullptr,
+                                      options,
+                                      perm.data(),
+                                      iperm.data());
+      AssertThrow(status == METIS_OK,
+                  dealii::ExcMessage("Linear solver: METIS_NodeND failed (" +
+                                     std::to_string(status) + ")."));
+      // METIS: unknown i is the iperm[i]-th pivot (from 0).
+      std::vector<int> perm_in(N);
+      for (idx_t i = 0; i < N; ++i)
+        perm_in[i] = static_cast<int>(iperm[i]) + 1;
+      return perm_in;
+    }
+  } // namespace
+
   void
   LinearSolver::declare_parameters(ParameterHandler &prm)
   {
@@ -75,11 +194,26 @@ namespace evar
       "translations only).");
     prm.declare_entry(
       "Direct solver work space margin",
-      "100",
+      "20",
       Patterns::Integer(0, 10000),
-      "MUMPS ICNTL(14): percent of work space added to MUMPS' own estimate (its "
-      "default 20 runs out, INFOG(1) = -9, on the contact matrices of the EVAR cases). "
-      "Type = direct only. Range: 0..10000.");
+      "MUMPS ICNTL(14): percent of work space added to MUMPS' own estimate at the "
+      "start of the run (MUMPS' default: 20). A factorisation that runs out of it "
+      "(INFOG(1) = -8, -9, -14, -15, -17 or -20: pivots delayed beyond the estimate "
+      "on an ill-conditioned contact matrix) is repeated with a new analysis and "
+      "twice the margin, which the run keeps (the verbose log reports each "
+      "retry and the memory of each factorisation). Type = direct only. "
+      "Range: 0..10000.");
+    prm.declare_entry(
+      "Direct solver ordering",
+      "automatic",
+      Patterns::Selection("automatic|METIS|PORD|AMD|QAMD|AMF"),
+      "The fill-reducing ordering of MUMPS' (sequential) analysis, which decides "
+      "the factors' fill, hence the direct solver's memory and time: 'METIS': a "
+      "nested dissection by METIS_NodeND computed by evar on the host and given "
+      "to MUMPS (ICNTL(7) = 1), whether or not MUMPS was built with METIS (Debian "
+      "12's is not); 'automatic': MUMPS chooses (ICNTL(7) = 7: PORD for large "
+      "matrices, AMF for small ones, on Debian 12); 'PORD', 'AMD', 'QAMD', "
+      "'AMF': MUMPS' own (ICNTL(7) = 4, 0, 6, 2). Type = direct only.");
     prm.declare_entry(
       "Reuse direct solver analysis",
       "true",
@@ -107,7 +241,16 @@ namespace evar
     smoother_sweeps       = prm.get_integer("AMG smoother sweeps");
     use_rigid_body_modes  = prm.get_bool("Use rigid body modes");
     work_space_margin     = prm.get_integer("Direct solver work space margin");
-    reuse_analysis        = prm.get_bool("Reuse direct solver analysis");
+    {
+      const std::string o = prm.get("Direct solver ordering");
+      direct_ordering     = o == "AMD"    ? 0 :
+                            o == "AMF"    ? 2 :
+                            o == "PORD"   ? 4 :
+                            o == "METIS"  ? 1 : // METIS_NodeND by evar
+                            o == "QAMD"   ? 6 :
+                                            7;
+    }
+    reuse_analysis = prm.get_bool("Reuse direct solver analysis");
     prm.leave_subsection();
   }
 
@@ -250,92 +393,11 @@ namespace evar
     Timer timer;
     if (type == "direct")
       {
-        // Amesos_Mumps directly (deal.II 9.4's SolverDirect takes no
-        // solver parameters): ICNTL(14), the work-space margin over MUMPS'
-        // estimate, raised from 20 % to 'Direct solver work space margin':
-        // penalty contact and tying make the matrix ill-conditioned, and the
-        // delayed pivots outgrow the default estimate (INFOG(1) = -9).
-        // The analysis (ordering, symbolic factorisation) depends on the
-        // sparsity pattern only: while the system's pattern is the same, each
-        // Newton iteration refactorises numerically. A numerical
-        // factorisation that fails on the old analysis (pivots delayed beyond
-        // its work space) is retried with a new one.
-        const Epetra_CrsMatrix *A = &matrix.trilinos_matrix();
-        const bool              same_pattern =
-          reuse_analysis && direct && &matrix == &system.system_matrix &&
-          direct->matrix == A &&
-          direct->generation == system.pattern_generation;
-        bool analysed = false;
-        if (!same_pattern)
-          {
-            direct = std::make_shared<DirectState>();
-            direct->placeholder_map =
-              std::make_unique<Epetra_Map>(0, 0, A->Comm());
-            direct->placeholder =
-              std::make_unique<Epetra_CrsMatrix>(Copy,
-                                                 *direct->placeholder_map,
-                                                 0);
-            direct->problem = std::make_unique<Epetra_LinearProblem>();
-            direct->problem->SetOperator(const_cast<Epetra_CrsMatrix *>(A));
-            direct->problem->SetLHS(&du.trilinos_vector());
-            direct->problem->SetRHS(
-              const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
-            Amesos factory;
-            direct->solver.reset(
-              factory.Create("Amesos_Mumps", *direct->problem));
-            AssertThrow(direct->solver != nullptr,
-                        ExcMessage("Linear solver/Type = direct: Trilinos has "
-                                   "no Amesos_Mumps."));
-            static_cast<Amesos_Mumps *>(direct->solver.get())
-              ->SetICNTL(14, work_space_margin);
-            direct->matrix     = A;
-            direct->generation = system.pattern_generation;
-            const int err      = direct->solver->SymbolicFactorization();
-            if (err != 0)
-              direct.reset();
-            AssertThrow(err == 0,
-                        ExcMessage("Linear solver/Type = direct: the MUMPS "
-                                   "analysis failed."));
-            analysed = true;
-          }
-        direct->problem->SetLHS(&du.trilinos_vector());
-        direct->problem->SetRHS(
-          const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
-        int err = direct->solver->NumericFactorization();
-        if (err != 0 && !analysed)
-          {
-            // Once more with a new analysis of this matrix.
-            const bool reuse = reuse_analysis;
-            direct.reset();
-            reuse_analysis = false;
-            try
-              {
-                solve_once(system, matrix, du, rhs, tolerance, info);
-              }
-            catch (...)
-              {
-                reuse_analysis = reuse;
-                throw;
-              }
-            reuse_analysis = reuse;
-            return info;
-          }
-        if (err != 0)
-          direct.reset();
-        AssertThrow(
-          err == 0,
-          ExcMessage(
-            "Linear solver/Type = direct: the MUMPS factorization failed."));
-        info.setup_seconds = timer.wall_time();
-        timer.restart();
-        err = direct->solver->Solve();
-        if (err != 0)
-          direct.reset();
-        AssertThrow(err == 0,
-                    ExcMessage(
-                      "Linear solver/Type = direct: the MUMPS solve failed."));
-        info.solve_seconds = timer.wall_time();
-        info.iterations    = 1;
+        // The analysis is kept for the system's matrix while its pattern
+        // stays (the pattern generation counts the rebuilds).
+        const bool is_system_matrix = &matrix == &system.system_matrix;
+        info                        = solve_direct(
+          matrix, du, rhs, is_system_matrix, system.pattern_generation);
         return info;
       }
 
@@ -373,6 +435,134 @@ namespace evar
     gmres.solve(matrix, du, rhs, amg);
     info.iterations    = control.last_step();
     info.solve_seconds = timer.wall_time();
+    return info;
+  }
+
+  LinearSolveInfo
+  LinearSolver::solve_direct(const TrilinosWrappers::SparseMatrix &matrix,
+                             TrilinosWrappers::MPI::Vector        &du,
+                             const TrilinosWrappers::MPI::Vector  &rhs,
+                             const bool                            may_reuse,
+                             const unsigned int                    generation)
+  {
+    // Amesos_Mumps directly (deal.II 9.4's SolverDirect takes no solver
+    // parameters). The analysis (ordering, symbolic factorisation) depends on
+    // the sparsity pattern only: while the pattern is the same, each Newton
+    // iteration refactorises numerically. A factorisation that runs out of
+    // work space (penalty contact and tying make the matrix ill-conditioned,
+    // and pivots delayed beyond the analysis' estimate outgrow it) is
+    // repeated with a new analysis and twice the margin ICNTL(14); any other
+    // failure on an old analysis is repeated once with a new one.
+    LinearSolveInfo         info;
+    Timer                   timer;
+    const MPI_Comm          comm = matrix.get_mpi_communicator();
+    const Epetra_CrsMatrix *A    = &matrix.trilinos_matrix();
+    bool same_pattern            = reuse_analysis && direct && may_reuse &&
+                        direct->matrix == A && direct->generation == generation;
+    // INFOG(k) of rank 0 (MUMPS' host) on every rank: each rank takes
+    // the same decision.
+    const auto infog = [&](const std::vector<int> &k) {
+      std::vector<int> v(k.size(), 0);
+      if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+        {
+          const int *g =
+            static_cast<Amesos_Mumps *>(direct->solver.get())->GetINFOG();
+          for (unsigned int i = 0; i < k.size(); ++i)
+            v[i] = g[k[i] - 1];
+        }
+      MPI_Bcast(v.data(), static_cast<int>(v.size()), MPI_INT, 0, comm);
+      return v;
+    };
+    for (;;)
+      {
+        bool analysed = false;
+        if (!same_pattern)
+          {
+            direct = std::make_shared<DirectState>();
+            direct->placeholder_map =
+              std::make_unique<Epetra_Map>(0, 0, A->Comm());
+            direct->placeholder =
+              std::make_unique<Epetra_CrsMatrix>(Copy,
+                                                 *direct->placeholder_map,
+                                                 0);
+            direct->problem = std::make_unique<Epetra_LinearProblem>();
+            direct->problem->SetOperator(const_cast<Epetra_CrsMatrix *>(A));
+            direct->problem->SetLHS(&du.trilinos_vector());
+            direct->problem->SetRHS(
+              const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
+            Amesos factory;
+            direct->solver.reset(
+              factory.Create("Amesos_Mumps", *direct->problem));
+            AssertThrow(direct->solver != nullptr,
+                        ExcMessage("Linear solver/Type = direct: Trilinos "
+                                   "has no Amesos_Mumps."));
+            auto *mumps = static_cast<Amesos_Mumps *>(direct->solver.get());
+            mumps->SetICNTL(14, work_space_margin);
+            mumps->SetICNTL(7, direct_ordering);
+            if (direct_ordering == 1)
+              {
+                direct->perm_in = metis_ordering(*A, comm);
+                mumps->SetOrdering(direct->perm_in.data());
+              }
+            direct->matrix     = A;
+            direct->generation = generation;
+            direct->margin     = work_space_margin;
+            const int err      = direct->solver->SymbolicFactorization();
+            if (err != 0)
+              direct.reset();
+            AssertThrow(err == 0,
+                        ExcMessage("Linear solver/Type = direct: the MUMPS "
+                                   "analysis failed."));
+            const std::vector<int> g = infog({7, 16});
+            direct->ordering         = g[0];
+            direct->estimated_mb     = g[1];
+            analysed                 = true;
+          }
+        direct->problem->SetLHS(&du.trilinos_vector());
+        direct->problem->SetRHS(
+          const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
+        const int err = direct->solver->NumericFactorization();
+        if (err == 0)
+          {
+            info.direct.analysed = info.direct.analysed || analysed;
+            break;
+          }
+        const int code = infog({1})[0];
+        direct.reset();
+        same_pattern                 = false;
+        const bool out_of_work_space = code == -8 || code == -9 ||
+                                       code == -14 || code == -15 ||
+                                       code == -17 || code == -20;
+        if (out_of_work_space && work_space_margin < 10000)
+          {
+            work_space_margin =
+              std::min(10000, 2 * std::max(work_space_margin, 10));
+            ++info.direct.retries;
+            continue;
+          }
+        AssertThrow(!analysed,
+                    ExcMessage("Linear solver/Type = direct: the MUMPS "
+                               "factorization failed (INFOG(1) = " +
+                               std::to_string(code) + ")."));
+      }
+    const std::vector<int> g   = infog({18, 21, 29, 13});
+    info.direct.margin         = direct->margin;
+    info.direct.ordering       = direct->ordering;
+    info.direct.estimated_mb   = direct->estimated_mb;
+    info.direct.allocated_mb   = g[0];
+    info.direct.used_mb        = g[1];
+    info.direct.factor_entries = g[2] >= 0 ? g[2] : -1e6 * g[2];
+    info.direct.delayed_pivots = g[3];
+    info.setup_seconds         = timer.wall_time();
+    timer.restart();
+    const int err = direct->solver->Solve();
+    if (err != 0)
+      direct.reset();
+    AssertThrow(err == 0,
+                ExcMessage(
+                  "Linear solver/Type = direct: the MUMPS solve failed."));
+    info.solve_seconds = timer.wall_time();
+    info.iterations    = 1;
     return info;
   }
 } // namespace evar

@@ -14,6 +14,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace evar
 {
@@ -27,6 +28,29 @@ namespace evar
   {
     unsigned int iterations    = 0;
     double       setup_seconds = 0., solve_seconds = 0.;
+
+    /** The direct solver's statistics of this solve (MUMPS' INFOG, the same
+     * on every rank); zero for AMG-GMRES. */
+    struct Direct
+    {
+      /** Whether this solve ran a new analysis (ordering, symbolic
+       * factorisation), and how many factorisations failed for want of
+       * work space before the one that passed (each raised the margin). */
+      bool         analysed = false;
+      unsigned int retries  = 0;
+      /** ICNTL(14) of the factorisation, percent. */
+      int margin = 0;
+      /** INFOG(7): the ordering the analysis used (MUMPS' code). */
+      int ordering = 0;
+      /** Memory of the factorisation per rank, largest over the ranks
+       * (MB): the analysis' estimate INFOG(16), allocated INFOG(18),
+       * effectively used INFOG(21). */
+      int estimated_mb = 0, allocated_mb = 0, used_mb = 0;
+      /** INFOG(29): entries in the factors (all ranks); INFOG(13): delayed
+       * pivots. */
+      double factor_entries = 0.;
+      int    delayed_pivots = 0;
+    } direct;
   };
 
   /**
@@ -56,6 +80,20 @@ namespace evar
           TrilinosWrappers::MPI::Vector        &du,
           const TrilinosWrappers::MPI::Vector  &rhs,
           const double                          tolerance = 0.);
+
+    /**
+     * Solve @p matrix du = @p rhs with MUMPS (Type = direct): a new
+     * analysis unless @p may_reuse, 'Reuse direct solver analysis' and the
+     * last analysis was of this matrix at pattern generation @p generation.
+     * Throws an ExcMessage if MUMPS fails (also after the retries with a
+     * larger work space). Collective.
+     */
+    LinearSolveInfo
+    solve_direct(const TrilinosWrappers::SparseMatrix &matrix,
+                 TrilinosWrappers::MPI::Vector        &du,
+                 const TrilinosWrappers::MPI::Vector  &rhs,
+                 const bool                            may_reuse,
+                 const unsigned int                    generation);
 
     /**
      * The relative tolerance of the linear solve of Newton iteration @p it
@@ -116,6 +154,10 @@ namespace evar
       std::unique_ptr<Epetra_CrsMatrix>     placeholder;
       const Epetra_CrsMatrix               *matrix     = nullptr;
       unsigned int                          generation = 0;
+      /** ICNTL(14) of the analysis; INFOG(7) and INFOG(16) after it. */
+      int margin = 0, ordering = 0, estimated_mb = 0;
+      /** 'Direct solver ordering = METIS': MUMPS' PERM_IN (on the host). */
+      std::vector<int> perm_in;
     };
     std::shared_ptr<DirectState> direct;
 
@@ -127,16 +169,21 @@ namespace evar
                const double                          tolerance,
                LinearSolveInfo                      &info);
 
-    double       relative_tolerance    = 1e-10;
-    std::string  tolerance_control     = "fixed";
-    double       max_forcing           = 0.1;
+    double      relative_tolerance = 1e-10;
+    std::string tolerance_control  = "fixed";
+    double      max_forcing        = 0.1;
+    /** ICNTL(7) of 'Direct solver ordering'. */
+    int          direct_ordering       = 7;
     double       last_forcing          = 0.;
     unsigned int max_iterations        = 1000;
     unsigned int restart               = 200;
     double       aggregation_threshold = 1e-4;
     unsigned int smoother_sweeps       = 2;
     bool         use_rigid_body_modes  = true;
-    int          work_space_margin     = 100;
+    /** ICNTL(14) of the next analysis: 'Direct solver work space margin',
+     * doubled after a factorisation runs out of work space (and kept for
+     * the rest of the run). */
+    int work_space_margin = 20;
   };
 
   /**

@@ -493,6 +493,20 @@ namespace evar
                                       0.,
                                     target));
             r.linear_iterations.push_back(info.iterations);
+            if (verbose && (info.direct.analysed || info.direct.retries > 0))
+              pcout << "    MUMPS: new analysis (ordering "
+                    << info.direct.ordering << ", work space margin "
+                    << info.direct.margin << " %"
+                    << (info.direct.retries > 0 ?
+                          ", after " + std::to_string(info.direct.retries) +
+                            " factorisation(s) out of work space" :
+                          std::string())
+                    << "): " << std::setprecision(3)
+                    << info.direct.factor_entries << " factor entries, "
+                    << info.direct.delayed_pivots << " delayed pivots; MB per "
+                    << "rank (largest): estimate " << info.direct.estimated_mb
+                    << ", allocated " << info.direct.allocated_mb << ", used "
+                    << info.direct.used_mb << std::defaultfloat << std::endl;
           }
         catch (const SolverControl::NoConvergence &e)
           {

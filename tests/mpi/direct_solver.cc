@@ -1,0 +1,186 @@
+// The direct solver (Linear solver/Type = direct, MUMPS through Amesos) on a
+// matrix built here: a 7-point convection-diffusion operator on an
+// n x n x n grid (unsymmetric, like the frictional contact matrices), rows
+// split into contiguous blocks over the ranks.
+//  - it solves A x = A x* to round-off;
+//  - the analysis is kept while the pattern generation is the same and
+//    redone when it changes (or for another matrix);
+//  - 'Direct solver ordering' reaches MUMPS (INFOG(7) reports the ordering
+//    the analysis used), and evar's METIS nested dissection fills less than
+//    minimum degree on the grid;
+//  - the statistics are MUMPS' own: the factors hold at least A's entries,
+//    the memory estimate, allocation and use are positive and the use does
+//    not exceed the allocation, the margin is 'Direct solver work space
+//    margin'.
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_sparsity_pattern.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <gtest/gtest.h>
+#include <modules/solver/linear_solver.h>
+
+#include <cmath>
+#include <map>
+
+using namespace dealii;
+using namespace evar;
+
+namespace
+{
+  LinearSolver
+  solver(const std::string &settings)
+  {
+    ParameterHandler prm;
+    LinearSolver::declare_parameters(prm);
+    prm.parse_input_from_string(
+      "subsection Linear solver\nset Type = direct\n" + settings + "\nend\n");
+    LinearSolver s;
+    s.parse_parameters(prm);
+    return s;
+  }
+
+  struct Problem
+  {
+    IndexSet                       owned;
+    TrilinosWrappers::SparseMatrix A;
+    TrilinosWrappers::MPI::Vector  x_exact, b;
+    unsigned long long             nonzeros = 0;
+  };
+
+  /** -Laplace(u) + c . grad(u) on an n^3 grid (h = 1), central
+   * differences: A is unsymmetric for c != 0. */
+  Problem
+  make_problem(const unsigned int n)
+  {
+    const MPI_Comm     comm = MPI_COMM_WORLD;
+    const unsigned int N    = n * n * n;
+    const unsigned int p    = Utilities::MPI::n_mpi_processes(comm);
+    const unsigned int r    = Utilities::MPI::this_mpi_process(comm);
+    Problem            pr;
+    pr.owned.set_size(N);
+    pr.owned.add_range(r * N / p, (r + 1) * N / p);
+    pr.owned.compress();
+
+    const auto index = [n](const int i, const int j, const int k) {
+      return static_cast<types::global_dof_index>((k * n + j) * n + i);
+    };
+    const std::array<double, 3>       c = {{0.4, -0.3, 0.2}};
+    TrilinosWrappers::SparsityPattern sp(pr.owned, comm);
+    std::vector<
+      std::pair<types::global_dof_index,
+                std::vector<std::pair<types::global_dof_index, double>>>>
+      rows;
+    for (const auto g : pr.owned)
+      {
+        const int i = g % n, j = (g / n) % n, k = g / (n * n);
+        std::vector<std::pair<types::global_dof_index, double>> row;
+        row.emplace_back(g, 6.);
+        for (unsigned int d = 0; d < 3; ++d)
+          for (const int s : {-1, 1})
+            {
+              int q[3] = {i, j, k};
+              q[d] += s;
+              if (q[d] < 0 || q[d] >= static_cast<int>(n))
+                continue;
+              row.emplace_back(index(q[0], q[1], q[2]), -1. + 0.5 * s * c[d]);
+            }
+        for (const auto &e : row)
+          sp.add(g, e.first);
+        rows.emplace_back(g, std::move(row));
+      }
+    sp.compress();
+    pr.A.reinit(sp);
+    for (const auto &row : rows)
+      for (const auto &e : row.second)
+        pr.A.set(row.first, e.first, e.second);
+    pr.A.compress(VectorOperation::insert);
+    pr.nonzeros = pr.A.n_nonzero_elements();
+
+    pr.x_exact.reinit(pr.owned, comm);
+    pr.b.reinit(pr.owned, comm);
+    for (const auto g : pr.owned)
+      pr.x_exact[g] = std::sin(0.37 * g) + 0.01 * g;
+    pr.x_exact.compress(VectorOperation::insert);
+    pr.A.vmult(pr.b, pr.x_exact);
+    return pr;
+  }
+
+  double
+  relative_error(const Problem &pr, const TrilinosWrappers::MPI::Vector &x)
+  {
+    TrilinosWrappers::MPI::Vector e = x;
+    e -= pr.x_exact;
+    return e.l2_norm() / pr.x_exact.l2_norm();
+  }
+} // namespace
+
+TEST(DirectSolver, SolvesAndKeepsItsAnalysisWhileThePatternStays)
+{
+  Problem                       pr = make_problem(14);
+  LinearSolver                  s  = solver("");
+  TrilinosWrappers::MPI::Vector x(pr.owned, MPI_COMM_WORLD);
+
+  const LinearSolveInfo first = s.solve_direct(pr.A, x, pr.b, true, 7);
+  EXPECT_LT(relative_error(pr, x), 1e-12);
+  EXPECT_EQ(first.iterations, 1u);
+  EXPECT_TRUE(first.direct.analysed);
+  EXPECT_EQ(first.direct.retries, 0u);
+  EXPECT_EQ(first.direct.margin, 20); // the default
+
+  // Same pattern generation: numerical refactorisation only.
+  x                          = 0.;
+  const LinearSolveInfo same = s.solve_direct(pr.A, x, pr.b, true, 7);
+  EXPECT_FALSE(same.direct.analysed);
+  EXPECT_LT(relative_error(pr, x), 1e-12);
+  // A new generation, or a matrix whose analysis may not be kept: anew.
+  EXPECT_TRUE(s.solve_direct(pr.A, x, pr.b, true, 8).direct.analysed);
+  EXPECT_TRUE(s.solve_direct(pr.A, x, pr.b, false, 8).direct.analysed);
+
+  // MUMPS' statistics: the LU factors hold at least the pattern of A.
+  EXPECT_GE(first.direct.factor_entries, static_cast<double>(pr.nonzeros));
+  EXPECT_LT(first.direct.factor_entries, 1e9);
+  EXPECT_GT(first.direct.estimated_mb, 0);
+  EXPECT_GT(first.direct.used_mb, 0);
+  EXPECT_LE(first.direct.used_mb, first.direct.allocated_mb);
+  EXPECT_GE(first.direct.delayed_pivots, 0);
+
+  // Without reuse every solve analyses.
+  LinearSolver fresh = solver("set Reuse direct solver analysis = false");
+  fresh.solve_direct(pr.A, x, pr.b, true, 7);
+  EXPECT_TRUE(fresh.solve_direct(pr.A, x, pr.b, true, 7).direct.analysed);
+}
+
+TEST(DirectSolver, OrderingAndMarginReachMumps)
+{
+  Problem pr = make_problem(16);
+  // MUMPS' ICNTL(7) codes, reported back in INFOG(7); 1 (given by the
+  // user) for evar's METIS nested dissection.
+  const std::vector<std::pair<std::string, int>> orderings = {
+    {"AMD", 0}, {"AMF", 2}, {"PORD", 4}, {"QAMD", 6}, {"METIS", 1}};
+  std::map<std::string, double> entries;
+  for (const auto &o : orderings)
+    {
+      LinearSolver s = solver("set Direct solver ordering = " + o.first +
+                              "\nset Direct solver work space margin = 35");
+      TrilinosWrappers::MPI::Vector x(pr.owned, MPI_COMM_WORLD);
+      const LinearSolveInfo info = s.solve_direct(pr.A, x, pr.b, true, 1);
+      EXPECT_EQ(info.direct.ordering, o.second) << o.first;
+      EXPECT_EQ(info.direct.margin, 35) << o.first;
+      EXPECT_LT(relative_error(pr, x), 1e-12) << o.first;
+      entries[o.first] = info.direct.factor_entries;
+    }
+  // On a 3D grid a nested dissection fills less than minimum degree (George
+  // 1973; A. George, J.W.H. Liu, Computer Solution of Large Sparse Positive
+  // Definite Systems, 1981, 8): a wrong permutation handed to MUMPS would
+  // not.
+  EXPECT_LT(entries["METIS"], entries["AMD"]);
+  // 'automatic': one of the orderings above, chosen by MUMPS.
+  LinearSolver                  s = solver("");
+  TrilinosWrappers::MPI::Vector x(pr.owned, MPI_COMM_WORLD);
+  const int ordering = s.solve_direct(pr.A, x, pr.b, true, 1).direct.ordering;
+  EXPECT_TRUE(ordering == 0 || (ordering >= 2 && ordering <= 6)) << ordering;
+}
