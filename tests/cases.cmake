@@ -20,6 +20,7 @@ evar_add_bad_input(misspelled_parameter "Outter radius;misspelled_parameter.prm;
 evar_add_bad_input(out_of_range "Maximum cutbacks;-3;out_of_range.prm")
 evar_add_bad_input(missing_mesh_file "does_not_exist.msh;Mesh/File name")
 evar_add_bad_input(inverting_load "cutback 3;inverted;after 3 cutbacks;last converged state")
+evar_add_bad_input(diverging_iterate "cutback 1: Newton diverged in iteration 0;more than the model's size .4.24 mm.;after 2 cutbacks")
 evar_add_bad_input(creeping_step "would go below the smallest step;halved .Maximum cutbacks. = 5 times;last converged state .t = 0.281250.")
 # The EVAR stages check their input before the first step (tests/bad_input/*.prm from prm/sg_in_tube.prm).
 evar_add_bad_input(landing_outside_vessel "Stage placement/Proximal landing position = 35;outside the vessel")

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <sstream>
 
 namespace evar
 {
@@ -326,6 +327,29 @@ namespace evar
     // The kernels' state (enhanced parameters) at the last accepted iterate.
     std::map<types::material_id, std::any> accepted_kernel_states;
     bool                                   increment_moves_constraints = false;
+    // The model's size (diagonal of the bounding box of the current
+    // positions) for the divergence test below.
+    double model_size = 0.;
+    {
+      std::array<double, 6> box;
+      box.fill(-std::numeric_limits<double>::max());
+      for (const auto &n : s.nodes)
+        if (n.owned)
+          {
+            const Point<3> x = s.current_position(n);
+            for (unsigned int d = 0; d < 3; ++d)
+              box[d]     = std::max(box[d], x[d]),
+              box[3 + d] = std::max(box[3 + d], -x[d]);
+          }
+      std::array<double, 6> global_box;
+      Utilities::MPI::max(ArrayView<const double>(box.data(), box.size()),
+                          comm,
+                          ArrayView<double>(global_box.data(), box.size()));
+      box = global_box;
+      for (unsigned int d = 0; d < 3; ++d)
+        model_size += std::pow(std::max(0., box[d] + box[3 + d]), 2);
+      model_size = std::sqrt(model_size);
+    }
 
     for (unsigned int it = 0;; ++it)
       {
@@ -531,6 +555,27 @@ namespace evar
         last_increment              = du.l2_norm();
         if (!std::isfinite(last_increment))
           throw NewtonFailure("the Newton increment is not a number");
+        // Divergence: a dof moved further than the whole model beyond what
+        // the prescribed dofs were moved (a quasi-static iterate never does;
+        // it comes from a singular or indefinite tangent, e.g. after an
+        // exponential law overflowed). Such an iterate is not assembled: its
+        // geometry is nonsense, and the contact search on it finds pairs
+        // between everything (the paper preset's placement ran out of memory
+        // there), nor is it halved back (half of 1e9 mm is no better).
+        {
+          const double du_max = du.linfty_norm();
+          if (du_max > model_size + gap)
+            {
+              std::ostringstream m;
+              m << "Newton diverged in iteration " << it
+                << ": the increment moves a dof by " << std::setprecision(3)
+                << du_max << " mm, more than the model's size (" << model_size
+                << " mm)";
+              if (gap > 0.)
+                m << " plus the prescribed moves (" << gap << " mm)";
+              throw NewtonFailure(m.str());
+            }
+        }
         increment_ref = std::max(increment_ref, last_increment);
         if (verbose)
           print_largest_increment(s, du, pcout);
