@@ -26,21 +26,18 @@
 #include <cmath>
 #include <map>
 
+#include "../linear_solver_tools.h"
+
 using namespace dealii;
 using namespace evar;
 
 namespace
 {
+  /** A direct solver with the further entries @p settings. */
   LinearSolver
   solver(const std::string &settings)
   {
-    ParameterHandler prm;
-    LinearSolver::declare_parameters(prm);
-    prm.parse_input_from_string(
-      "subsection Linear solver\nset Type = direct\n" + settings + "\nend\n");
-    LinearSolver s;
-    s.parse_parameters(prm);
-    return s;
+    return test_tools::linear_solver("set Type = direct\n" + settings);
   }
 
   struct Problem

@@ -22,6 +22,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "../linear_solver_tools.h"
+
 using namespace dealii;
 using namespace evar;
 
@@ -30,13 +32,7 @@ namespace
   LinearSolver
   solver(const std::string &settings)
   {
-    ParameterHandler prm;
-    LinearSolver::declare_parameters(prm);
-    prm.parse_input_from_string("subsection Linear solver\n" + settings +
-                                "\nend\n");
-    LinearSolver s;
-    s.parse_parameters(prm);
-    return s;
+    return test_tools::linear_solver(settings);
   }
 
   /** Column @p name of every row of a CSV file. */
