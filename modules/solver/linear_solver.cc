@@ -5,7 +5,6 @@
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_solver.h>
 
-#include <Amesos.h>
 #include <Amesos_BaseSolver.h>
 #include <Amesos_Mumps.h>
 #include <Epetra_LinearProblem.h>
@@ -19,6 +18,21 @@ namespace evar
 {
   namespace
   {
+    /**
+     * Amesos_Mumps with MUMPS' own structure at hand: Amesos passes only
+     * CNTL(1..5), and the block low-rank threshold is CNTL(7).
+     */
+    class Mumps : public Amesos_Mumps
+    {
+    public:
+      using Amesos_Mumps::Amesos_Mumps;
+      DMUMPS_STRUC_C &
+      data()
+      {
+        return MDS;
+      }
+    };
+
     /**
      * A METIS nested-dissection ordering (METIS_NodeND with its default
      * options, which compress vertices of equal adjacency: a node's three
@@ -215,6 +229,17 @@ namespace evar
       "matrices, AMF for small ones, on Debian 12); 'PORD', 'AMD', 'QAMD', "
       "'AMF': MUMPS' own (ICNTL(7) = 4, 0, 6, 2). Type = direct only.");
     prm.declare_entry(
+      "Direct solver low-rank tolerance",
+      "0",
+      Patterns::Double(0., 1e-2),
+      "MUMPS' block low-rank (BLR) factorisation (ICNTL(35) = 2; P. Amestoy et "
+      "al., SIAM J. Sci. Comput. 37 (2015) A1451): off-diagonal blocks of the "
+      "fronts are compressed to this relative accuracy (CNTL(7)), which cuts "
+      "the flops and memory of large 3D factorisations; the Newton step is then "
+      "solved to about this accuracy times the condition number. 0: the full-"
+      "rank factorisation (exact to round-off). Type = direct only. "
+      "Range: 0..0.01.");
+    prm.declare_entry(
       "Reuse direct solver analysis",
       "true",
       Patterns::Bool(),
@@ -250,7 +275,8 @@ namespace evar
                             o == "QAMD"   ? 6 :
                                             7;
     }
-    reuse_analysis = prm.get_bool("Reuse direct solver analysis");
+    reuse_analysis     = prm.get_bool("Reuse direct solver analysis");
+    low_rank_tolerance = prm.get_double("Direct solver low-rank tolerance");
     prm.leave_subsection();
   }
 
@@ -478,6 +504,7 @@ namespace evar
         bool analysed = false;
         if (!same_pattern)
           {
+            Timer analysis_timer;
             direct = std::make_shared<DirectState>();
             direct->placeholder_map =
               std::make_unique<Epetra_Map>(0, 0, A->Comm());
@@ -490,15 +517,12 @@ namespace evar
             direct->problem->SetLHS(&du.trilinos_vector());
             direct->problem->SetRHS(
               const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
-            Amesos factory;
-            direct->solver.reset(
-              factory.Create("Amesos_Mumps", *direct->problem));
-            AssertThrow(direct->solver != nullptr,
-                        ExcMessage("Linear solver/Type = direct: Trilinos "
-                                   "has no Amesos_Mumps."));
-            auto *mumps = static_cast<Amesos_Mumps *>(direct->solver.get());
+            direct->solver = std::make_unique<Mumps>(*direct->problem);
+            auto *mumps    = static_cast<Mumps *>(direct->solver.get());
             mumps->SetICNTL(14, work_space_margin);
             mumps->SetICNTL(7, direct_ordering);
+            if (low_rank_tolerance > 0.)
+              mumps->SetICNTL(35, 2); // BLR factors and solve
             if (direct_ordering == 1)
               {
                 direct->perm_in = metis_ordering(*A, comm);
@@ -513,15 +537,22 @@ namespace evar
             AssertThrow(err == 0,
                         ExcMessage("Linear solver/Type = direct: the MUMPS "
                                    "analysis failed."));
+            // CNTL(7) acts in the factorisation; Amesos passes CNTL(1..5)
+            // only, and its analysis initialises MUMPS' structure.
+            if (low_rank_tolerance > 0.)
+              mumps->data().cntl[6] = low_rank_tolerance;
             const std::vector<int> g = infog({7, 16});
             direct->ordering         = g[0];
             direct->estimated_mb     = g[1];
             analysed                 = true;
+            info.direct.analysis_seconds += analysis_timer.wall_time();
           }
         direct->problem->SetLHS(&du.trilinos_vector());
         direct->problem->SetRHS(
           const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
+        Timer     factorization_timer;
         const int err = direct->solver->NumericFactorization();
+        info.direct.factorization_seconds += factorization_timer.wall_time();
         if (err == 0)
           {
             info.direct.analysed = info.direct.analysed || analysed;
@@ -545,15 +576,18 @@ namespace evar
                                "factorization failed (INFOG(1) = " +
                                std::to_string(code) + ")."));
       }
-    const std::vector<int> g   = infog({18, 21, 29, 13});
-    info.direct.margin         = direct->margin;
-    info.direct.ordering       = direct->ordering;
-    info.direct.estimated_mb   = direct->estimated_mb;
-    info.direct.allocated_mb   = g[0];
-    info.direct.used_mb        = g[1];
-    info.direct.factor_entries = g[2] >= 0 ? g[2] : -1e6 * g[2];
-    info.direct.delayed_pivots = g[3];
-    info.setup_seconds         = timer.wall_time();
+    const std::vector<int> g       = infog({18, 21, 29, 13, 35});
+    info.direct.margin             = direct->margin;
+    info.direct.ordering           = direct->ordering;
+    info.direct.estimated_mb       = direct->estimated_mb;
+    info.direct.allocated_mb       = g[0];
+    info.direct.used_mb            = g[1];
+    info.direct.factor_entries     = g[2] >= 0 ? g[2] : -1e6 * g[2];
+    info.direct.delayed_pivots     = g[3];
+    info.direct.compressed_entries = low_rank_tolerance > 0. ?
+                                       (g[4] >= 0 ? g[4] : -1e6 * g[4]) :
+                                       info.direct.factor_entries;
+    info.setup_seconds             = timer.wall_time();
     timer.restart();
     const int err = direct->solver->Solve();
     if (err != 0)

@@ -50,6 +50,14 @@ namespace evar
        * pivots. */
       double factor_entries = 0.;
       int    delayed_pivots = 0;
+      /** INFOG(35): entries in the factors after the block low-rank
+       * compression ('Direct solver low-rank tolerance'; factor_entries
+       * without it). */
+      double compressed_entries = 0.;
+      /** Wall time of the analysis (with evar's METIS ordering) and of the
+       * numerical factorisation(s) of this solve, seconds (rank 0's clock;
+       * both are collective). */
+      double analysis_seconds = 0., factorization_seconds = 0.;
     } direct;
   };
 
@@ -184,6 +192,8 @@ namespace evar
      * doubled after a factorisation runs out of work space (and kept for
      * the rest of the run). */
     int work_space_margin = 20;
+    /** CNTL(7) of 'Direct solver low-rank tolerance'; 0: full rank. */
+    double low_rank_tolerance = 0.;
   };
 
   /**

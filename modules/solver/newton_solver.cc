@@ -124,6 +124,15 @@ namespace evar
 
   namespace
   {
+    /** x with 3 significant digits. */
+    std::string
+    to_string_3(const double x)
+    {
+      std::ostringstream o;
+      o << std::setprecision(3) << x;
+      return o.str();
+    }
+
     /**
      * Verbose diagnosis of a diverging or slow iteration: the node with the
      * largest increment (body, current position, |du| there), found over
@@ -526,11 +535,20 @@ namespace evar
                             " factorisation(s) out of work space" :
                           std::string())
                     << "): " << std::setprecision(3)
-                    << info.direct.factor_entries << " factor entries, "
-                    << info.direct.delayed_pivots << " delayed pivots; MB per "
+                    << info.direct.factor_entries << " factor entries"
+                    << (info.direct.compressed_entries <
+                            info.direct.factor_entries ?
+                          " (" + to_string_3(info.direct.compressed_entries) +
+                            " low-rank)" :
+                          std::string())
+                    << ", " << info.direct.delayed_pivots
+                    << " delayed pivots; MB per "
                     << "rank (largest): estimate " << info.direct.estimated_mb
                     << ", allocated " << info.direct.allocated_mb << ", used "
-                    << info.direct.used_mb << std::defaultfloat << std::endl;
+                    << info.direct.used_mb << "; analysis "
+                    << info.direct.analysis_seconds << " s, factorisation "
+                    << info.direct.factorization_seconds << " s"
+                    << std::defaultfloat << std::endl;
           }
         catch (const SolverControl::NoConvergence &e)
           {

@@ -8,6 +8,12 @@
 //  - 'Direct solver ordering' reaches MUMPS (INFOG(7) reports the ordering
 //    the analysis used), and evar's METIS nested dissection fills less than
 //    minimum degree on the grid;
+//  - 'Direct solver low-rank tolerance' reaches MUMPS (Amesos passes only
+//    CNTL(1..5), the threshold is CNTL(7)): on a 3D grid with fronts of a
+//    few hundred unknowns the block low-rank factors hold fewer entries than
+//    the full-rank ones, the more the looser the threshold, and the
+//    solution is as accurate as the threshold (times a modest condition
+//    number); without it the factors are full;
 //  - the statistics are MUMPS' own: the factors hold at least A's entries,
 //    the memory estimate, allocation and use are positive and the use does
 //    not exceed the allocation, the margin is 'Direct solver work space
@@ -180,4 +186,49 @@ TEST(DirectSolver, OrderingAndMarginReachMumps)
   TrilinosWrappers::MPI::Vector x(pr.owned, MPI_COMM_WORLD);
   const int ordering = s.solve_direct(pr.A, x, pr.b, true, 1).direct.ordering;
   EXPECT_TRUE(ordering == 0 || (ordering >= 2 && ordering <= 6)) << ordering;
+}
+
+TEST(DirectSolver, LowRankToleranceCompressesTheFactors)
+{
+  // 28^3 = 21,952 unknowns: the top separators of the nested dissection
+  // have 28^2 = 784 unknowns, fronts that MUMPS' BLR compresses.
+  const Problem                 pr = make_problem(28);
+  TrilinosWrappers::MPI::Vector x(pr.owned, MPI_COMM_WORLD);
+  LinearSolver          full  = solver("set Direct solver ordering = METIS");
+  const LinearSolveInfo exact = full.solve_direct(pr.A, x, pr.b, false, 0);
+  EXPECT_LT(relative_error(pr, x), 1e-12);
+  EXPECT_EQ(exact.direct.compressed_entries, exact.direct.factor_entries);
+
+  LinearSolver low_rank        = solver("set Direct solver ordering = METIS\n"
+                                        "set Direct solver low-rank tolerance = 1e-9");
+  x                            = 0.;
+  const LinearSolveInfo approx = low_rank.solve_direct(pr.A, x, pr.b, false, 0);
+  const double          error  = relative_error(pr, x);
+  if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    std::cout << "low-rank 1e-9: " << approx.direct.compressed_entries << " of "
+              << approx.direct.factor_entries
+              << " factor entries, relative error " << error
+              << " (full rank: " << exact.direct.factor_entries
+              << " entries)\n";
+  EXPECT_EQ(approx.direct.factor_entries, exact.direct.factor_entries);
+  EXPECT_LT(approx.direct.compressed_entries, approx.direct.factor_entries);
+  EXPECT_LT(error, 1e-6);
+  // A looser threshold compresses more, and the solution follows it.
+  LinearSolver loose          = solver("set Direct solver ordering = METIS\n"
+                                       "set Direct solver low-rank tolerance = 1e-4");
+  x                           = 0.;
+  const LinearSolveInfo rough = loose.solve_direct(pr.A, x, pr.b, false, 0);
+  const double          error_1e4 = relative_error(pr, x);
+  if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    std::cout << "low-rank 1e-4: " << rough.direct.compressed_entries
+              << " factor entries, relative error " << error_1e4 << "\n";
+  EXPECT_LT(rough.direct.compressed_entries, approx.direct.compressed_entries);
+  EXPECT_GT(error_1e4, error);
+  EXPECT_LT(error_1e4, 1e-1);
+  // The factorisation of the same analysis keeps the threshold.
+  x                           = 0.;
+  const LinearSolveInfo again = low_rank.solve_direct(pr.A, x, pr.b, true, 0);
+  EXPECT_FALSE(again.direct.analysed);
+  EXPECT_EQ(again.direct.compressed_entries, approx.direct.compressed_entries);
+  EXPECT_LT(relative_error(pr, x), 1e-6);
 }
