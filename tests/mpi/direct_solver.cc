@@ -9,8 +9,9 @@
 //    the analysis used), and evar's METIS nested dissection fills less than
 //    minimum degree on the grid;
 //  - 'Direct solver low-rank tolerance' reaches MUMPS (Amesos passes only
-//    CNTL(1..5), the threshold is CNTL(7)): on a 3D grid with fronts of a
-//    few hundred unknowns the block low-rank factors hold fewer entries than
+//    CNTL(1..5), the threshold is CNTL(7); with the threshold left to
+//    Amesos, nothing is compressed and this fails): on a 3D grid with fronts of
+//    a few hundred unknowns the block low-rank factors hold fewer entries than
 //    the full-rank ones, the more the looser the threshold, and the
 //    solution is as accurate as the threshold (times a modest condition
 //    number); without it the factors are full;
@@ -194,37 +195,36 @@ TEST(DirectSolver, LowRankToleranceCompressesTheFactors)
   // have 28^2 = 784 unknowns, fronts that MUMPS' BLR compresses.
   const Problem                 pr = make_problem(28);
   TrilinosWrappers::MPI::Vector x(pr.owned, MPI_COMM_WORLD);
-  LinearSolver          full  = solver("set Direct solver ordering = METIS");
-  const LinearSolveInfo exact = full.solve_direct(pr.A, x, pr.b, false, 0);
-  EXPECT_LT(relative_error(pr, x), 1e-12);
+  // A fresh solve with the threshold (0: full rank); its relative error.
+  const auto solve = [&](LinearSolver &s, const std::string &tolerance) {
+    x                          = 0.;
+    const LinearSolveInfo info = s.solve_direct(pr.A, x, pr.b, false, 0);
+    const double          e    = relative_error(pr, x);
+    if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+      std::cout << "low-rank tolerance " << tolerance << ": "
+                << info.direct.compressed_entries << " of "
+                << info.direct.factor_entries
+                << " factor entries, relative error " << e << '\n';
+    return std::make_pair(info, e);
+  };
+  const auto with = [](const std::string &tolerance) {
+    return solver("set Direct solver ordering = METIS\n"
+                  "set Direct solver low-rank tolerance = " +
+                  tolerance);
+  };
+  LinearSolver full = with("0"), low_rank = with("1e-9"), loose = with("1e-4");
+  const auto [exact, exact_error] = solve(full, "0");
+  const auto [approx, error]      = solve(low_rank, "1e-9");
+  const auto [rough, rough_error] = solve(loose, "1e-4");
+  EXPECT_LT(exact_error, 1e-12);
   EXPECT_EQ(exact.direct.compressed_entries, exact.direct.factor_entries);
-
-  LinearSolver low_rank        = solver("set Direct solver ordering = METIS\n"
-                                        "set Direct solver low-rank tolerance = 1e-9");
-  x                            = 0.;
-  const LinearSolveInfo approx = low_rank.solve_direct(pr.A, x, pr.b, false, 0);
-  const double          error  = relative_error(pr, x);
-  if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
-    std::cout << "low-rank 1e-9: " << approx.direct.compressed_entries << " of "
-              << approx.direct.factor_entries
-              << " factor entries, relative error " << error
-              << " (full rank: " << exact.direct.factor_entries
-              << " entries)\n";
   EXPECT_EQ(approx.direct.factor_entries, exact.direct.factor_entries);
   EXPECT_LT(approx.direct.compressed_entries, approx.direct.factor_entries);
   EXPECT_LT(error, 1e-6);
   // A looser threshold compresses more, and the solution follows it.
-  LinearSolver loose          = solver("set Direct solver ordering = METIS\n"
-                                       "set Direct solver low-rank tolerance = 1e-4");
-  x                           = 0.;
-  const LinearSolveInfo rough = loose.solve_direct(pr.A, x, pr.b, false, 0);
-  const double          error_1e4 = relative_error(pr, x);
-  if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
-    std::cout << "low-rank 1e-4: " << rough.direct.compressed_entries
-              << " factor entries, relative error " << error_1e4 << "\n";
   EXPECT_LT(rough.direct.compressed_entries, approx.direct.compressed_entries);
-  EXPECT_GT(error_1e4, error);
-  EXPECT_LT(error_1e4, 1e-1);
+  EXPECT_GT(rough_error, error);
+  EXPECT_LT(rough_error, 1e-1);
   // The factorisation of the same analysis keeps the threshold.
   x                           = 0.;
   const LinearSolveInfo again = low_rank.solve_direct(pr.A, x, pr.b, true, 0);
