@@ -234,7 +234,7 @@ namespace evar
       Patterns::Double(0., 1e-2),
       "MUMPS' block low-rank (BLR) factorisation (ICNTL(35) = 2; P. Amestoy et "
       "al., SIAM J. Sci. Comput. 37 (2015) A1451): off-diagonal blocks of the "
-      "fronts are compressed to this relative accuracy (CNTL(7)), which cuts "
+      "fronts are compressed to this relative accuracy (CNTL(7), no unit), which cuts "
       "the flops and memory of large 3D factorisations; the Newton step is then "
       "solved to about this accuracy times the condition number. 0: the full-"
       "rank factorisation (exact to round-off). Type = direct only. "

@@ -124,15 +124,6 @@ namespace evar
 
   namespace
   {
-    /** x with 3 significant digits. */
-    std::string
-    to_string_3(const double x)
-    {
-      std::ostringstream o;
-      o << std::setprecision(3) << x;
-      return o.str();
-    }
-
     /**
      * Verbose diagnosis of a diverging or slow iteration: the node with the
      * largest increment (body, current position, |du| there), found over
@@ -527,28 +518,27 @@ namespace evar
                                     target));
             r.linear_iterations.push_back(info.iterations);
             if (verbose && (info.direct.analysed || info.direct.retries > 0))
-              pcout << "    MUMPS: new analysis (ordering "
-                    << info.direct.ordering << ", work space margin "
-                    << info.direct.margin << " %"
-                    << (info.direct.retries > 0 ?
-                          ", after " + std::to_string(info.direct.retries) +
-                            " factorisation(s) out of work space" :
-                          std::string())
-                    << "): " << std::setprecision(3)
-                    << info.direct.factor_entries << " factor entries"
-                    << (info.direct.compressed_entries <
-                            info.direct.factor_entries ?
-                          " (" + to_string_3(info.direct.compressed_entries) +
-                            " low-rank)" :
-                          std::string())
-                    << ", " << info.direct.delayed_pivots
-                    << " delayed pivots; MB per "
-                    << "rank (largest): estimate " << info.direct.estimated_mb
-                    << ", allocated " << info.direct.allocated_mb << ", used "
-                    << info.direct.used_mb << "; analysis "
-                    << info.direct.analysis_seconds << " s, factorisation "
-                    << info.direct.factorization_seconds << " s"
-                    << std::defaultfloat << std::endl;
+              {
+                // Its own stream: 3 digits without changing pcout's format.
+                const auto        &d = info.direct;
+                std::ostringstream line;
+                line << std::setprecision(3)
+                     << "    MUMPS: new analysis (ordering " << d.ordering
+                     << ", work space margin " << d.margin << " %";
+                if (d.retries > 0)
+                  line << ", after " << d.retries
+                       << " factorisation(s) out of work space";
+                line << "): " << d.factor_entries << " factor entries";
+                if (d.compressed_entries < d.factor_entries)
+                  line << " (" << d.compressed_entries << " low-rank)";
+                line << ", " << d.delayed_pivots
+                     << " delayed pivots; MB per rank (largest): estimate "
+                     << d.estimated_mb << ", allocated " << d.allocated_mb
+                     << ", used " << d.used_mb << "; analysis "
+                     << d.analysis_seconds << " s, factorisation "
+                     << d.factorization_seconds << " s";
+                pcout << line.str() << std::endl;
+              }
           }
         catch (const SolverControl::NoConvergence &e)
           {
