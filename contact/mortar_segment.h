@@ -349,18 +349,31 @@ namespace evar
             double       sv = 0.;
             if (!plain.project_along(pv, dv, xv, sv))
               return false;
-            xi[0]                         = xv[0];
-            xi[1]                         = xv[1];
-            s                             = sv;
-            const Tensor<1, 3, Number> r  = point(xi) + s * d - p;
-            const Tensor<1, 3, Number> t0 = tangent(xi, 0), t1 = tangent(xi, 1);
-            const Tensor<1, 3, Number> c12 = internal::cross(t1, d);
-            const Number               det = t0 * c12;
-            const Tensor<1, 3, Number> c20 = internal::cross(d, t0);
-            const Tensor<1, 3, Number> c01 = internal::cross(t0, t1);
-            xi[0] -= (r * c12) / det;
-            xi[1] -= (r * c20) / det;
-            s -= (r * c01) / det;
+            // r(xi, x) = point(xi) + s d - p at the converged (xi, s), in
+            // Number (shape values in plain numbers: xi carries no
+            // derivatives yet). The step -J^{-1} r takes J = [t0 t1 d] in
+            // plain numbers: its derivative would multiply r, which is zero
+            // at convergence up to round-off, so the step's derivative is
+            // -J^{-1} dr/dx exactly as with J in Number, at a fraction of
+            // the cost (the tangents and cross products in Number were a
+            // quarter of the contact assembly).
+            const auto           N = BilinearFace<double>::shape_values(xv);
+            Tensor<1, 3, Number> r;
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                r[c] = sv * d[c] - p[c];
+                for (unsigned int a = 0; a < 4; ++a)
+                  r[c] += N[a] * x[a][c];
+              }
+            const Tensor<1, 3> t0  = plain.tangent(xv, 0),
+                               t1  = plain.tangent(xv, 1);
+            const Tensor<1, 3> c12 = internal::cross(t1, dv);
+            const double       det = t0 * c12;
+            const Tensor<1, 3> c20 = internal::cross(dv, t0);
+            const Tensor<1, 3> c01 = internal::cross(t0, t1);
+            xi[0]                  = xv[0] - (r * c12) / det;
+            xi[1]                  = xv[1] - (r * c20) / det;
+            s                      = sv - (r * c01) / det;
             return true;
           }
         double size = 0.;
