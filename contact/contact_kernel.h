@@ -28,10 +28,11 @@ namespace evar
 
     /**
      * Number type of the pair integrals: derivatives by the pair's 24
-     * coordinates, stored on the stack (SLFad; deal.II's tensor traits for it
+     * coordinates, of compile-time number (SFad: its loops have a fixed
+     * length; SLFad's run to a runtime size; deal.II's tensor traits for both
      * in modules/core/ad_number.h).
      */
-    using PairAD = Sacado::Fad::SLFad<double, 24>;
+    using PairAD = Sacado::Fad::SFad<double, 24>;
     /** Number type of the nodal law: derivatives by the coordinates of all
      * pairs around a node. */
     using NodeAD = Sacado::Fad::DFad<double>;

@@ -89,3 +89,53 @@ namespace dealii
     using type = Sacado::Fad::SLFad<T, N>;
   };
 } // namespace dealii
+
+namespace dealii
+{
+  // The same for SFad (derivatives of compile-time number: the contact pair
+  // integrals, contact/contact_kernel.h).
+  namespace internal
+  {
+    template <typename T, int N>
+    struct ProductTypeImpl<Sacado::Fad::SFad<T, N>, float>
+    {
+      using type = Sacado::Fad::SFad<typename ProductType<T, float>::type, N>;
+    };
+    template <typename T, int N>
+    struct ProductTypeImpl<float, Sacado::Fad::SFad<T, N>>
+    {
+      using type = Sacado::Fad::SFad<typename ProductType<float, T>::type, N>;
+    };
+    template <typename T, int N>
+    struct ProductTypeImpl<Sacado::Fad::SFad<T, N>, double>
+    {
+      using type = Sacado::Fad::SFad<typename ProductType<T, double>::type, N>;
+    };
+    template <typename T, int N>
+    struct ProductTypeImpl<double, Sacado::Fad::SFad<T, N>>
+    {
+      using type = Sacado::Fad::SFad<typename ProductType<double, T>::type, N>;
+    };
+    template <typename T, int N>
+    struct ProductTypeImpl<Sacado::Fad::SFad<T, N>, int>
+    {
+      using type = Sacado::Fad::SFad<typename ProductType<T, int>::type, N>;
+    };
+    template <typename T, int N>
+    struct ProductTypeImpl<int, Sacado::Fad::SFad<T, N>>
+    {
+      using type = Sacado::Fad::SFad<typename ProductType<int, T>::type, N>;
+    };
+    template <typename T, typename U, int N>
+    struct ProductTypeImpl<Sacado::Fad::SFad<T, N>, Sacado::Fad::SFad<U, N>>
+    {
+      using type = Sacado::Fad::SFad<typename ProductType<T, U>::type, N>;
+    };
+  } // namespace internal
+
+  template <typename T, int N>
+  struct EnableIfScalar<Sacado::Fad::SFad<T, N>>
+  {
+    using type = Sacado::Fad::SFad<T, N>;
+  };
+} // namespace dealii
