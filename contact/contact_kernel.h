@@ -265,12 +265,13 @@ namespace evar
                  FullMatrix<double>          *K,
                  ContactPoint                &state)
     {
-      const auto lift = [n_vars](const PairAD                       &v,
-                                 const std::array<unsigned int, 24> &var) {
-        NodeAD r(n_vars, v.val());
+      // out += v, v's 24 derivatives scattered to the node's variables.
+      const auto add = [](NodeAD                             &out,
+                          const PairAD                       &v,
+                          const std::array<unsigned int, 24> &var) {
+        out.val() += v.val();
         for (unsigned int k = 0; k < 24; ++k)
-          r.fastAccessDx(var[k]) += v.dx(k);
-        return r;
+          out.fastAccessDx(var[k]) += v.dx(k);
       };
       NodeAD               G(n_vars, 0.), A(n_vars, 0.);
       Tensor<1, 3, NodeAD> W, U;
@@ -282,12 +283,12 @@ namespace evar
       for (const auto &p : pairs)
         {
           const auto &I = *p.integrals;
-          G += lift(I.gap[p.a], p.var);
-          A += lift(I.area[p.a], p.var);
+          add(G, I.gap[p.a], p.var);
+          add(A, I.area[p.a], p.var);
           for (unsigned int d = 0; d < 3; ++d)
             {
-              W[d] += lift(I.normal[p.a][d], p.var);
-              U[d] += lift(I.slip[p.a][d], p.var);
+              add(W[d], I.normal[p.a][d], p.var);
+              add(U[d], I.slip[p.a][d], p.var);
             }
         }
       if (!(A.val() > 0.))
@@ -331,21 +332,39 @@ namespace evar
             }
         }
 
+      // r = p_j phi[a][b][d] - t_j,d psi[a][b] and its derivative by the
+      // product rule, written out: p_j's and t_j's derivatives by all the
+      // node's variables times the pair integrals' values, plus p_j and t_j
+      // times the pair integrals' 24 derivatives (NodeAD temporaries for
+      // each r, on the heap, were most of the law's cost).
+      const double pv = pn.val();
+      const bool   p_varies = pn.size() > 0;
+      Tensor<1, 3> tv;
+      for (unsigned int d = 0; d < 3; ++d)
+        tv[d] = t[d].val();
       for (const auto &p : pairs)
         {
           const auto &I = *p.integrals;
           for (unsigned int b = 0; b < 8; ++b)
             {
-              const NodeAD psi = lift(I.psi[p.a][b], p.var);
+              const PairAD &psi = I.psi[p.a][b];
               for (unsigned int d = 0; d < 3; ++d)
                 {
-                  const NodeAD r =
-                    pn * lift(I.phi[p.a][b][d], p.var) - t[d] * psi;
+                  const PairAD      &phi = I.phi[p.a][b][d];
                   const unsigned int row = p.var[3 * b + d];
-                  R[row] += r.val();
-                  if (K)
+                  R[row] += pv * phi.val() - tv[d] * psi.val();
+                  if (!K)
+                    continue;
+                  double      *Kr   = &(*K)(row, 0);
+                  const double phiv = phi.val(), psiv = psi.val();
+                  if (p_varies)
                     for (unsigned int k = 0; k < n_vars; ++k)
-                      (*K)(row, k) += r.fastAccessDx(k);
+                      Kr[k] += phiv * pn.fastAccessDx(k);
+                  if (t[d].size() > 0)
+                    for (unsigned int k = 0; k < n_vars; ++k)
+                      Kr[k] -= psiv * t[d].fastAccessDx(k);
+                  for (unsigned int k = 0; k < 24; ++k)
+                    Kr[p.var[k]] += pv * phi.dx(k) - tv[d] * psi.dx(k);
                 }
             }
         }
