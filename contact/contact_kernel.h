@@ -183,13 +183,22 @@ namespace evar
         }
       const auto pts = segment_integration_points(s, m, degree);
       out.overlap    = !pts.empty();
+      // The slave tangents are linear in the other coordinate (a bilinear
+      // face): t0 = a0 + xi_1 b0, t1 = a1 + xi_0 b1, from edge vectors once
+      // per pair instead of the shape derivatives at every point.
+      Tensor<1, 3, Number> a0, b0, a1, b1;
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          a0[d] = s.x[1][d] - s.x[0][d];
+          b0[d] = (s.x[3][d] - s.x[2][d]) - a0[d];
+          a1[d] = s.x[2][d] - s.x[0][d];
+          b1[d] = (s.x[3][d] - s.x[1][d]) - a1[d];
+        }
       std::array<Number, 4> wN;
       for (const auto &q : pts)
         {
           const Tensor<1, 3, Number> xs = s.point(q.slave_xi),
                                      xm = m.point(q.master_xi);
-          const Tensor<1, 3, Number> n  = s.unit_normal(q.slave_xi);
-          const Number               g  = (xm - xs) * n;
           const auto Ns = BilinearFace<Number>::shape_values(q.slave_xi);
           const auto Nm = BilinearFace<Number>::shape_values(q.master_xi);
           Tensor<1, 3, Number> du;
@@ -197,6 +206,19 @@ namespace evar
             for (unsigned int d = 0; d < 3; ++d)
               du[d] += Ns[b] * (s.x[b][d] - s_old[b][d]) -
                        Nm[b] * (m.x[b][d] - m_old[b][d]);
+          // The slave's unit normal (BilinearFace::unit_normal()).
+          Tensor<1, 3, Number> t0, t1;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              t0[d] = a0[d] + q.slave_xi[1] * b0[d];
+              t1[d] = a1[d] + q.slave_xi[0] * b1[d];
+            }
+          const Tensor<1, 3, Number> c  = internal::cross(t0, t1);
+          const Number               cn = internal::sqrt_of(Number(c * c));
+          Tensor<1, 3, Number>       n;
+          for (unsigned int d = 0; d < 3; ++d)
+            n[d] = c[d] / cn;
+          const Number g = (xm - xs) * n;
           for (unsigned int a = 0; a < 4; ++a)
             wN[a] = q.weight * Ns[a];
           for (unsigned int a = 0; a < 4; ++a)
@@ -337,7 +359,7 @@ namespace evar
       // node's variables times the pair integrals' values, plus p_j and t_j
       // times the pair integrals' 24 derivatives (NodeAD temporaries for
       // each r, on the heap, were most of the law's cost).
-      const double pv = pn.val();
+      const double pv       = pn.val();
       const bool   p_varies = pn.size() > 0;
       Tensor<1, 3> tv;
       for (unsigned int d = 0; d < 3; ++d)
