@@ -51,10 +51,12 @@
  * Sacado::Fad::DFad<double> seeded on the 24 nodal coordinates, the derivatives
  * of xi and weights are exact for fixed clipping combinatorics. project_along
  * iterates in plain numbers (to convergence, plus one extra step) and then
- * takes one Newton step in Number from the converged values: the derivative of
- * that step is -J^{-1} dr/dx, the implicit-function derivative of the solution,
- * which Newton iterations in Number would only converge to (and cost about
- * twice the whole pair integral).
+ * takes one Newton step in Number from the converged values, with the residual
+ * r in Number and the Jacobian J in plain numbers (J's derivative would
+ * multiply r, zero at convergence): the derivative of that step is
+ * -J^{-1} dr/dx, the implicit-function derivative of the solution, which
+ * Newton iterations in Number would only converge to (and cost about twice the
+ * whole pair integral).
  */
 #pragma once
 
