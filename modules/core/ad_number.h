@@ -41,101 +41,53 @@ namespace evar
 
 // deal.II 9.4 declares the product types and the scalar trait of its
 // tensors for Sacado's DFad only (differentiation/ad/sacado_product_types.h);
-// the same for SLFad, so that Tensor<rank, dim, ADNumber> works.
+// the same for the Fad numbers with derivatives on the stack, SLFad (a
+// runtime number of at most N: the kernels' ADNumber) and SFad (exactly N:
+// the contact pair integrals, contact/contact_kernel.h), so that
+// Tensor<rank, dim, Number> works. Both are Sacado::Fad::Exp::GeneralFad of a
+// storage template <typename T, int N>.
 namespace dealii
 {
   namespace internal
   {
-    template <typename T, int N>
-    struct ProductTypeImpl<Sacado::Fad::SLFad<T, N>, float>
+    template <template <typename, int> class Storage, typename T, int N>
+    using StackFad = Sacado::Fad::Exp::GeneralFad<Storage<T, N>>;
+
+    template <template <typename, int> class Storage,
+              typename T,
+              int N,
+              typename U>
+    struct StackFadProduct
     {
-      using type = Sacado::Fad::SLFad<typename ProductType<T, float>::type, N>;
+      using type = StackFad<Storage, typename ProductType<T, U>::type, N>;
     };
-    template <typename T, int N>
-    struct ProductTypeImpl<float, Sacado::Fad::SLFad<T, N>>
-    {
-      using type = Sacado::Fad::SLFad<typename ProductType<float, T>::type, N>;
-    };
-    template <typename T, int N>
-    struct ProductTypeImpl<Sacado::Fad::SLFad<T, N>, double>
-    {
-      using type = Sacado::Fad::SLFad<typename ProductType<T, double>::type, N>;
-    };
-    template <typename T, int N>
-    struct ProductTypeImpl<double, Sacado::Fad::SLFad<T, N>>
-    {
-      using type = Sacado::Fad::SLFad<typename ProductType<double, T>::type, N>;
-    };
-    template <typename T, int N>
-    struct ProductTypeImpl<Sacado::Fad::SLFad<T, N>, int>
-    {
-      using type = Sacado::Fad::SLFad<typename ProductType<T, int>::type, N>;
-    };
-    template <typename T, int N>
-    struct ProductTypeImpl<int, Sacado::Fad::SLFad<T, N>>
-    {
-      using type = Sacado::Fad::SLFad<typename ProductType<int, T>::type, N>;
-    };
-    template <typename T, typename U, int N>
-    struct ProductTypeImpl<Sacado::Fad::SLFad<T, N>, Sacado::Fad::SLFad<U, N>>
-    {
-      using type = Sacado::Fad::SLFad<typename ProductType<T, U>::type, N>;
-    };
+
+#define EVAR_STACK_FAD_PRODUCT(Scalar)                                 \
+  template <template <typename, int> class Storage, typename T, int N> \
+  struct ProductTypeImpl<StackFad<Storage, T, N>, Scalar>              \
+    : StackFadProduct<Storage, T, N, Scalar>                           \
+  {};                                                                  \
+  template <template <typename, int> class Storage, typename T, int N> \
+  struct ProductTypeImpl<Scalar, StackFad<Storage, T, N>>              \
+    : StackFadProduct<Storage, T, N, Scalar>                           \
+  {};
+    EVAR_STACK_FAD_PRODUCT(float)
+    EVAR_STACK_FAD_PRODUCT(double)
+    EVAR_STACK_FAD_PRODUCT(int)
+#undef EVAR_STACK_FAD_PRODUCT
+
+    template <template <typename, int> class Storage,
+              typename T,
+              typename U,
+              int N>
+    struct ProductTypeImpl<StackFad<Storage, T, N>, StackFad<Storage, U, N>>
+      : StackFadProduct<Storage, T, N, U>
+    {};
   } // namespace internal
 
-  template <typename T, int N>
-  struct EnableIfScalar<Sacado::Fad::SLFad<T, N>>
+  template <template <typename, int> class Storage, typename T, int N>
+  struct EnableIfScalar<internal::StackFad<Storage, T, N>>
   {
-    using type = Sacado::Fad::SLFad<T, N>;
-  };
-} // namespace dealii
-
-namespace dealii
-{
-  // The same for SFad (derivatives of compile-time number: the contact pair
-  // integrals, contact/contact_kernel.h).
-  namespace internal
-  {
-    template <typename T, int N>
-    struct ProductTypeImpl<Sacado::Fad::SFad<T, N>, float>
-    {
-      using type = Sacado::Fad::SFad<typename ProductType<T, float>::type, N>;
-    };
-    template <typename T, int N>
-    struct ProductTypeImpl<float, Sacado::Fad::SFad<T, N>>
-    {
-      using type = Sacado::Fad::SFad<typename ProductType<float, T>::type, N>;
-    };
-    template <typename T, int N>
-    struct ProductTypeImpl<Sacado::Fad::SFad<T, N>, double>
-    {
-      using type = Sacado::Fad::SFad<typename ProductType<T, double>::type, N>;
-    };
-    template <typename T, int N>
-    struct ProductTypeImpl<double, Sacado::Fad::SFad<T, N>>
-    {
-      using type = Sacado::Fad::SFad<typename ProductType<double, T>::type, N>;
-    };
-    template <typename T, int N>
-    struct ProductTypeImpl<Sacado::Fad::SFad<T, N>, int>
-    {
-      using type = Sacado::Fad::SFad<typename ProductType<T, int>::type, N>;
-    };
-    template <typename T, int N>
-    struct ProductTypeImpl<int, Sacado::Fad::SFad<T, N>>
-    {
-      using type = Sacado::Fad::SFad<typename ProductType<int, T>::type, N>;
-    };
-    template <typename T, typename U, int N>
-    struct ProductTypeImpl<Sacado::Fad::SFad<T, N>, Sacado::Fad::SFad<U, N>>
-    {
-      using type = Sacado::Fad::SFad<typename ProductType<T, U>::type, N>;
-    };
-  } // namespace internal
-
-  template <typename T, int N>
-  struct EnableIfScalar<Sacado::Fad::SFad<T, N>>
-  {
-    using type = Sacado::Fad::SFad<T, N>;
+    using type = internal::StackFad<Storage, T, N>;
   };
 } // namespace dealii
