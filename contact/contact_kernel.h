@@ -197,10 +197,17 @@ namespace evar
       std::array<Number, 4> wN;
       for (const auto &q : pts)
         {
-          const Tensor<1, 3, Number> xs = s.point(q.slave_xi),
-                                     xm = m.point(q.master_xi);
+          // x_s and x_m as BilinearFace::point() computes them, from the
+          // shape values that the integrals need anyway.
           const auto Ns = BilinearFace<Number>::shape_values(q.slave_xi);
           const auto Nm = BilinearFace<Number>::shape_values(q.master_xi);
+          Tensor<1, 3, Number> xs, xm;
+          for (unsigned int a = 0; a < 4; ++a)
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                xs[d] += Ns[a] * s.x[a][d];
+                xm[d] += Nm[a] * m.x[a][d];
+              }
           Tensor<1, 3, Number> du;
           for (unsigned int b = 0; b < 4; ++b)
             for (unsigned int d = 0; d < 3; ++d)
