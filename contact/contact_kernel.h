@@ -154,6 +154,92 @@ namespace evar
       }
     } // namespace internal
 
+    namespace internal
+    {
+      /** out += c a for a constant c. */
+      inline void
+      add_scaled(PairAD &out, const PairAD &a, const double c)
+      {
+        double *o = &out.fastAccessDx(0);
+        if (a.size() > 0)
+          {
+            const double *ad = &a.fastAccessDx(0);
+            for (unsigned int i = 0; i < 24; ++i)
+              o[i] += c * ad[i];
+          }
+        out.val() += c * a.val();
+      }
+
+      /** The edge vectors of a bilinear slave face: its tangents are
+       * t0 = a0 + xi_1 b0, t1 = a1 + xi_0 b1 (linear in the other
+       * coordinate), computed once per pair instead of the shape derivatives
+       * at every point. */
+      template <typename Number>
+      struct SlaveEdges
+      {
+        Tensor<1, 3, Number> a0, b0, a1, b1;
+
+        explicit SlaveEdges(const BilinearFace<Number> &s)
+        {
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              a0[d] = s.x[1][d] - s.x[0][d];
+              b0[d] = (s.x[3][d] - s.x[2][d]) - a0[d];
+              a1[d] = s.x[2][d] - s.x[0][d];
+              b1[d] = (s.x[3][d] - s.x[1][d]) - a1[d];
+            }
+        }
+      };
+
+      /** What the integrands need at one mortar point: the shape values on
+       * both faces, the slave's outward unit normal n, the gap
+       * g = (x_m - x_s) . n and the relative increment
+       * du = (x_s - x_s,old) - (x_m - x_m,old). */
+      template <typename Number>
+      struct PointGeometry
+      {
+        std::array<Number, 4> Ns, Nm;
+        Tensor<1, 3, Number>  n, du;
+        Number                g;
+
+        PointGeometry(const MortarPoint<Number>     &q,
+                      const BilinearFace<Number>    &s,
+                      const BilinearFace<Number>    &m,
+                      const std::array<Point<3>, 4> &s_old,
+                      const std::array<Point<3>, 4> &m_old,
+                      const SlaveEdges<Number>      &e)
+          : Ns(BilinearFace<Number>::shape_values(q.slave_xi))
+          , Nm(BilinearFace<Number>::shape_values(q.master_xi))
+        {
+          // x_s and x_m as BilinearFace::point() computes them, from the
+          // shape values that the integrals need anyway.
+          Tensor<1, 3, Number> xs, xm;
+          for (unsigned int a = 0; a < 4; ++a)
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                xs[d] += Ns[a] * s.x[a][d];
+                xm[d] += Nm[a] * m.x[a][d];
+              }
+          for (unsigned int b = 0; b < 4; ++b)
+            for (unsigned int d = 0; d < 3; ++d)
+              du[d] += Ns[b] * (s.x[b][d] - s_old[b][d]) -
+                       Nm[b] * (m.x[b][d] - m_old[b][d]);
+          // The slave's unit normal (BilinearFace::unit_normal()).
+          Tensor<1, 3, Number> t0, t1;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              t0[d] = e.a0[d] + q.slave_xi[1] * e.b0[d];
+              t1[d] = e.a1[d] + q.slave_xi[0] * e.b1[d];
+            }
+          const Tensor<1, 3, Number> c  = cross(t0, t1);
+          const Number               cn = sqrt_of(Number(c * c));
+          for (unsigned int d = 0; d < 3; ++d)
+            n[d] = c[d] / cn;
+          g = (xm - xs) * n;
+        }
+      };
+    } // namespace internal
+
     template <typename Number>
     void
     pair_integrals(const BilinearFace<Number>    &s,
@@ -183,59 +269,24 @@ namespace evar
         }
       const auto pts = segment_integration_points(s, m, degree);
       out.overlap    = !pts.empty();
-      // The slave tangents are linear in the other coordinate (a bilinear
-      // face): t0 = a0 + xi_1 b0, t1 = a1 + xi_0 b1, from edge vectors once
-      // per pair instead of the shape derivatives at every point.
-      Tensor<1, 3, Number> a0, b0, a1, b1;
-      for (unsigned int d = 0; d < 3; ++d)
-        {
-          a0[d] = s.x[1][d] - s.x[0][d];
-          b0[d] = (s.x[3][d] - s.x[2][d]) - a0[d];
-          a1[d] = s.x[2][d] - s.x[0][d];
-          b1[d] = (s.x[3][d] - s.x[1][d]) - a1[d];
-        }
-      std::array<Number, 4> wN;
+      const internal::SlaveEdges<Number> edges(s);
+      std::array<Number, 4>              wN;
       for (const auto &q : pts)
         {
-          // x_s and x_m as BilinearFace::point() computes them, from the
-          // shape values that the integrals need anyway.
-          const auto Ns = BilinearFace<Number>::shape_values(q.slave_xi);
-          const auto Nm = BilinearFace<Number>::shape_values(q.master_xi);
-          Tensor<1, 3, Number> xs, xm;
-          for (unsigned int a = 0; a < 4; ++a)
-            for (unsigned int d = 0; d < 3; ++d)
-              {
-                xs[d] += Ns[a] * s.x[a][d];
-                xm[d] += Nm[a] * m.x[a][d];
-              }
-          Tensor<1, 3, Number> du;
-          for (unsigned int b = 0; b < 4; ++b)
-            for (unsigned int d = 0; d < 3; ++d)
-              du[d] += Ns[b] * (s.x[b][d] - s_old[b][d]) -
-                       Nm[b] * (m.x[b][d] - m_old[b][d]);
-          // The slave's unit normal (BilinearFace::unit_normal()).
-          Tensor<1, 3, Number> t0, t1;
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              t0[d] = a0[d] + q.slave_xi[1] * b0[d];
-              t1[d] = a1[d] + q.slave_xi[0] * b1[d];
-            }
-          const Tensor<1, 3, Number> c  = internal::cross(t0, t1);
-          const Number               cn = internal::sqrt_of(Number(c * c));
-          Tensor<1, 3, Number>       n;
-          for (unsigned int d = 0; d < 3; ++d)
-            n[d] = c[d] / cn;
-          const Number g = (xm - xs) * n;
+          const internal::PointGeometry<Number> pg(
+            q, s, m, s_old, m_old, edges);
+          const auto &Ns = pg.Ns, &Nm = pg.Nm;
+          const auto &n = pg.n;
           for (unsigned int a = 0; a < 4; ++a)
             wN[a] = q.weight * Ns[a];
           for (unsigned int a = 0; a < 4; ++a)
             {
-              add_product(out.gap[a], wN[a], g, 1.);
+              add_product(out.gap[a], wN[a], pg.g, 1.);
               out.area[a] += wN[a];
               for (unsigned int d = 0; d < 3; ++d)
                 {
                   add_product(out.normal[a][d], wN[a], n[d], 1.);
-                  add_product(out.slip[a][d], wN[a], du[d], 1.);
+                  add_product(out.slip[a][d], wN[a], pg.du[d], 1.);
                 }
               // The slave-slave block int N_a N_b (n) dA is symmetric in
               // (a, b): b >= a here, the rest copied after the loop.
@@ -263,27 +314,239 @@ namespace evar
           }
     }
 
-    /** One pair around a slave node: its integrals, the node's vertex a in the
-       slave face, and the positions of the pair's 24 coordinates among the
-       node's variables. */
+    /**
+     * What the tangent needs of a pair, with derivatives by its 24
+     * coordinates: the nodal integrals gap, area, normal and slip of
+     * PairIntegrals (the contact law of a node is a function of them), and
+     * the pair's contact force for given nodal pressures p_a and tractions
+     * t_a of its slave vertices,
+     *   force[3b+d] = sum_a p_a phi[a][b][d] - t_a,d psi[a][b]
+     *               = int Nhat_b sum_a N_a (p_a n_d - t_a,d) dA,
+     * whose derivative at fixed p_a, t_a is the part p dphi - t dpsi of the
+     * tangent. The 32 phi and psi of every vertex are then needed in plain
+     * numbers only (from pair_integrals<double>): 56 numbers with derivatives
+     * per point instead of 152.
+     */
+    struct PairLinearisation
+    {
+      std::array<PairAD, 4>               gap, area;
+      std::array<Tensor<1, 3, PairAD>, 4> normal, slip;
+      std::array<PairAD, 24>              force;
+      bool                                overlap = false;
+      bool loaded = false; // some p_a or t_a != 0
+    };
+
+    inline void
+    pair_linearisation(const BilinearFace<PairAD>        &s,
+                       const BilinearFace<PairAD>        &m,
+                       const std::array<Point<3>, 4>     &s_old,
+                       const std::array<Point<3>, 4>     &m_old,
+                       const unsigned int                 degree,
+                       const std::array<double, 4>       &p,
+                       const std::array<Tensor<1, 3>, 4> &t,
+                       PairLinearisation                 &out)
+    {
+      using internal::add_product;
+      using internal::add_scaled;
+      const PairAD zero = internal::zero_like<PairAD>();
+      for (unsigned int a = 0; a < 4; ++a)
+        {
+          out.gap[a]  = zero;
+          out.area[a] = zero;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              out.normal[a][d] = zero;
+              out.slip[a][d]   = zero;
+            }
+        }
+      out.loaded = false;
+      for (unsigned int a = 0; a < 4; ++a)
+        out.loaded = out.loaded || p[a] != 0. || t[a].norm_square() != 0.;
+      for (auto &f : out.force)
+        f = zero;
+      const auto pts = segment_integration_points(s, m, degree);
+      out.overlap    = !pts.empty();
+      const internal::SlaveEdges<PairAD> edges(s);
+      std::array<PairAD, 4>              wN;
+      for (const auto &q : pts)
+        {
+          const internal::PointGeometry<PairAD> pg(
+            q, s, m, s_old, m_old, edges);
+          for (unsigned int a = 0; a < 4; ++a)
+            {
+              wN[a] = q.weight * pg.Ns[a];
+              add_product(out.gap[a], wN[a], pg.g, 1.);
+              out.area[a] += wN[a];
+              for (unsigned int d = 0; d < 3; ++d)
+                {
+                  add_product(out.normal[a][d], wN[a], pg.n[d], 1.);
+                  add_product(out.slip[a][d], wN[a], pg.du[d], 1.);
+                }
+            }
+          if (!out.loaded)
+            continue;
+          // w sum_a N_a (p_a n - t_a) = P n - T with P = sum_a p_a w N_a and
+          // T = sum_a t_a w N_a.
+          PairAD               P = zero;
+          Tensor<1, 3, PairAD> lambda;
+          for (unsigned int d = 0; d < 3; ++d)
+            lambda[d] = zero;
+          for (unsigned int a = 0; a < 4; ++a)
+            {
+              add_scaled(P, wN[a], p[a]);
+              for (unsigned int d = 0; d < 3; ++d)
+                add_scaled(lambda[d], wN[a], -t[a][d]);
+            }
+          for (unsigned int d = 0; d < 3; ++d)
+            add_product(lambda[d], P, pg.n[d], 1.);
+          for (unsigned int b = 0; b < 4; ++b)
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                add_product(out.force[3 * b + d], pg.Ns[b], lambda[d], 1.);
+                add_product(out.force[12 + 3 * b + d],
+                            pg.Nm[b],
+                            lambda[d],
+                            -1.);
+              }
+        }
+    }
+
+    /** K(var[i], var[k]) += d force[i] / dx_k: the part of the tangent from
+     * the pair integrals' derivatives at fixed nodal pressures and tractions
+     * (pair_linearisation()). Each loaded pair is added once. */
+    inline void
+    add_pair_force_derivative(const PairLinearisation            &pl,
+                              const std::array<unsigned int, 24> &var,
+                              FullMatrix<double>                 &K)
+    {
+      for (unsigned int i = 0; i < 24; ++i)
+        {
+          const PairAD &f  = pl.force[i];
+          double       *Kr = &K(var[i], 0);
+          if (f.size() > 0)
+            for (unsigned int k = 0; k < 24; ++k)
+              Kr[var[k]] += f.fastAccessDx(k);
+        }
+    }
+
+    /** The contact law of a node (E4, E5) in Number: its area, weighted gap,
+     * pressure, unit normal and tangential traction. */
+    template <typename Number>
+    struct NodeLaw
+    {
+      Number               g, pn;
+      Tensor<1, 3, Number> n, t;
+      bool                 slip = false;
+    };
+
+    /**
+     * Contact law of one slave node j from its nodal integrals (sums over
+     * the pairs around it) G = sum gap[a], A = sum area[a],
+     * W = sum normal[a], U = sum slip[a]: g_j = G / A, active if
+     * g_j <= tolerance, p_j = -eps_n g_j (E4); with mu > 0 the nodal normal
+     * n_j = W / |W|, the weighted relative tangential increment
+     * u_j = P_n U / A and the trial traction t_tr = P_n t_old - eps_t u_j;
+     * stick if |t_tr| <= mu p_j, else t_j = mu p_j t_tr / |t_tr| (E5).
+     * Returns false if the node is not active. @p zero: a zero of Number
+     * with room for its derivatives.
+     */
+    template <typename Number>
+    bool
+    node_law(const Number               &G,
+             const Number               &A,
+             const Tensor<1, 3, Number> &W,
+             const Tensor<1, 3, Number> &U,
+             const Tensor<1, 3>         &history,
+             const PairLaw              &law,
+             const Number               &zero,
+             NodeLaw<Number>            &out)
+    {
+      using internal::value;
+      if (!(value(A) > 0.))
+        return false;
+      out.g = G / A;
+      if (value(out.g) > law.active_tolerance)
+        return false;
+      out.pn          = -law.eps_n * out.g;
+      const Number wn = internal::sqrt_of(Number(W * W));
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          out.n[d] = W[d] / wn;
+          out.t[d] = zero;
+        }
+      out.slip = false;
+      if (law.mu > 0. && value(out.pn) >= 0.)
+        {
+          const auto          &n = out.n;
+          Tensor<1, 3, Number> u;
+          for (unsigned int d = 0; d < 3; ++d)
+            u[d] = U[d] / A;
+          const Number un = u * n;
+          Number       hn = zero;
+          for (unsigned int d = 0; d < 3; ++d)
+            hn += history[d] * n[d];
+          Tensor<1, 3, Number> t_trial;
+          for (unsigned int d = 0; d < 3; ++d)
+            t_trial[d] =
+              (history[d] - hn * n[d]) - law.eps_t * (u[d] - un * n[d]);
+          const Number norm2 = t_trial * t_trial;
+          const double limit = law.mu * value(out.pn);
+          if (value(norm2) <= limit * limit)
+            out.t = t_trial;
+          else
+            {
+              const Number scale = law.mu * out.pn / internal::sqrt_of(norm2);
+              for (unsigned int d = 0; d < 3; ++d)
+                out.t[d] = scale * t_trial[d];
+              out.slip = true;
+            }
+        }
+      return true;
+    }
+
+    /** The contact law of a node in plain numbers from the pairs' plain
+     * integrals (pairs: the integrals and the node's vertex in each slave
+     * face): the pressure and traction that pair_linearisation() takes. */
+    inline bool
+    node_law_values(
+      const std::vector<std::pair<const PairIntegrals<double> *, unsigned int>>
+                         &pairs,
+      const Tensor<1, 3> &history,
+      const PairLaw      &law,
+      NodeLaw<double>    &out)
+    {
+      double       G = 0., A = 0.;
+      Tensor<1, 3> W, U;
+      for (const auto &p : pairs)
+        {
+          G += p.first->gap[p.second];
+          A += p.first->area[p.second];
+          W += p.first->normal[p.second];
+          U += p.first->slip[p.second];
+        }
+      return node_law(G, A, W, U, history, law, 0., out);
+    }
+
+    /** One pair around a slave node: its nodal integrals with derivatives,
+       its plain integrals (phi and psi), the node's vertex a in the slave
+       face, and the positions of the pair's 24 coordinates among the node's
+       variables. */
     struct NodePair
     {
-      const PairIntegrals<PairAD> *integrals = nullptr;
-      unsigned int                 a         = 0;
+      const PairLinearisation     *linearisation = nullptr;
+      const PairIntegrals<double> *values        = nullptr;
+      unsigned int                 a             = 0;
       std::array<unsigned int, 24> var{};
     };
 
     /**
-     * Contact law of one slave node j from the pairs around it:
-     * A_j = sum area[a], g_j = sum gap[a] / A_j, active if g_j <= tolerance,
-     * p_j = -eps_n g_j (E4); with mu > 0 the nodal normal n_j = W_j / |W_j|
-     * (W_j = sum normal[a]), the weighted relative tangential increment
-     * u_j = P_n sum slip[a] / A_j and the trial traction
-     * t_tr = P_n t_old - eps_t u_j; stick if |t_tr| <= mu p_j, else
-     * t_j = mu p_j t_tr / |t_tr| (E5). Adds to R (size n_vars) and K
-     * (n_vars x n_vars) the residual sum over pairs of
-     * p_j phi[a][b][d] - t_j,d psi[a][b] and its exact derivative. Returns
-     * false (nothing added) if the node is not active.
+     * Contact law of one slave node j from the pairs around it (node_law()
+     * with derivatives by every coordinate those pairs touch). Adds to R
+     * (size n_vars) the residual sum over pairs of
+     * p_j phi[a][b][d] - t_j,d psi[a][b], and to K (n_vars x n_vars) its
+     * derivative through p_j and t_j; the derivative through phi and psi at
+     * fixed p_j, t_j is add_pair_force_derivative()'s, once per pair for all
+     * its vertices. Returns false (nothing added) if the node is not active.
      */
     inline bool
     node_contact(const std::vector<NodePair> &pairs,
@@ -302,16 +565,17 @@ namespace evar
         for (unsigned int k = 0; k < 24; ++k)
           out.fastAccessDx(var[k]) += v.dx(k);
       };
-      NodeAD               G(n_vars, 0.), A(n_vars, 0.);
+      const NodeAD         zero(n_vars, 0.);
+      NodeAD               G = zero, A = zero;
       Tensor<1, 3, NodeAD> W, U;
       for (unsigned int d = 0; d < 3; ++d)
         {
-          W[d] = NodeAD(n_vars, 0.);
-          U[d] = NodeAD(n_vars, 0.);
+          W[d] = zero;
+          U[d] = zero;
         }
       for (const auto &p : pairs)
         {
-          const auto &I = *p.integrals;
+          const auto &I = *p.linearisation;
           add(G, I.gap[p.a], p.var);
           add(A, I.area[p.a], p.var);
           for (unsigned int d = 0; d < 3; ++d)
@@ -320,52 +584,15 @@ namespace evar
               add(U[d], I.slip[p.a][d], p.var);
             }
         }
-      if (!(A.val() > 0.))
+      NodeLaw<NodeAD> nl;
+      if (!node_law(G, A, W, U, history, law, zero, nl))
         return false;
-      const NodeAD g = G / A;
-      if (g.val() > law.active_tolerance)
-        return false;
-      const NodeAD pn = -law.eps_n * g;
+      const NodeAD &pn = nl.pn;
+      const auto   &t  = nl.t;
 
-      const NodeAD         wn = std::sqrt(W * W);
-      Tensor<1, 3, NodeAD> n;
-      for (unsigned int d = 0; d < 3; ++d)
-        n[d] = W[d] / wn;
-      Tensor<1, 3, NodeAD> t;
-      for (unsigned int d = 0; d < 3; ++d)
-        t[d] = NodeAD(n_vars, 0.);
-      bool slip = false;
-      if (law.mu > 0. && pn.val() >= 0.)
-        {
-          Tensor<1, 3, NodeAD> u;
-          for (unsigned int d = 0; d < 3; ++d)
-            u[d] = U[d] / A;
-          const NodeAD un = u * n;
-          NodeAD       hn(n_vars, 0.);
-          for (unsigned int d = 0; d < 3; ++d)
-            hn += history[d] * n[d];
-          Tensor<1, 3, NodeAD> t_trial;
-          for (unsigned int d = 0; d < 3; ++d)
-            t_trial[d] =
-              (history[d] - hn * n[d]) - law.eps_t * (u[d] - un * n[d]);
-          const NodeAD norm2 = t_trial * t_trial;
-          const double limit = law.mu * pn.val();
-          if (norm2.val() <= limit * limit)
-            t = t_trial;
-          else
-            {
-              const NodeAD scale = law.mu * pn / std::sqrt(norm2);
-              for (unsigned int d = 0; d < 3; ++d)
-                t[d] = scale * t_trial[d];
-              slip = true;
-            }
-        }
-
-      // r = p_j phi[a][b][d] - t_j,d psi[a][b] and its derivative by the
-      // product rule, written out: p_j's and t_j's derivatives by all the
-      // node's variables times the pair integrals' values, plus p_j and t_j
-      // times the pair integrals' 24 derivatives (NodeAD temporaries for
-      // each r, on the heap, were most of the law's cost).
+      // r = p_j phi[a][b][d] - t_j,d psi[a][b] and its derivative through
+      // p_j and t_j: their derivatives by all the node's variables times the
+      // pair integrals' values.
       const double pv       = pn.val();
       const bool   p_varies = pn.size() > 0;
       Tensor<1, 3> tv;
@@ -373,40 +600,37 @@ namespace evar
         tv[d] = t[d].val();
       for (const auto &p : pairs)
         {
-          const auto &I = *p.integrals;
+          const auto &I = *p.values;
           for (unsigned int b = 0; b < 8; ++b)
             {
-              const PairAD &psi = I.psi[p.a][b];
+              const double psiv = I.psi[p.a][b];
               for (unsigned int d = 0; d < 3; ++d)
                 {
-                  const PairAD      &phi = I.phi[p.a][b][d];
-                  const unsigned int row = p.var[3 * b + d];
-                  R[row] += pv * phi.val() - tv[d] * psi.val();
+                  const double       phiv = I.phi[p.a][b][d];
+                  const unsigned int row  = p.var[3 * b + d];
+                  R[row] += pv * phiv - tv[d] * psiv;
                   if (!K)
                     continue;
-                  double      *Kr   = &(*K)(row, 0);
-                  const double phiv = phi.val(), psiv = psi.val();
+                  double *Kr = &(*K)(row, 0);
                   if (p_varies)
                     for (unsigned int k = 0; k < n_vars; ++k)
                       Kr[k] += phiv * pn.fastAccessDx(k);
                   if (t[d].size() > 0)
                     for (unsigned int k = 0; k < n_vars; ++k)
                       Kr[k] -= psiv * t[d].fastAccessDx(k);
-                  for (unsigned int k = 0; k < 24; ++k)
-                    Kr[p.var[k]] += pv * phi.dx(k) - tv[d] * psi.dx(k);
                 }
             }
         }
 
       state.weight   = A.val();
-      state.gap      = g.val();
-      state.pressure = pn.val();
-      state.slip     = slip;
+      state.gap      = nl.g.val();
+      state.pressure = pv;
+      state.slip     = nl.slip;
       for (unsigned int d = 0; d < 3; ++d)
         {
-          state.normal[d]          = n[d].val();
+          state.normal[d]          = nl.n[d].val();
           state.weighted_normal[d] = W[d].val();
-          state.tangential[d]      = t[d].val();
+          state.tangential[d]      = tv[d];
         }
       return true;
     }

@@ -245,27 +245,61 @@ namespace evar
               ++unprojected_pairs;
             }
         }
-      std::vector<bool>                 needed(pair_list.size(), false);
-      std::set<types::global_dof_index> closed_nodes;
+      // The contact law in plain numbers at each owned slave node that is
+      // closed or within a margin of it: its pressure and traction, which
+      // the pairs' linearisation below needs (pair_linearisation()).
+      std::vector<bool> needed(pair_list.size(), false);
+      std::map<types::global_dof_index, NodeLaw<double>> closed_nodes;
+      std::vector<std::pair<const PairIntegrals<double> *, unsigned int>>
+        plain_around;
       for (const auto &node : node_pairs)
         {
           double G = 0., A = 0., size = 0.;
+          plain_around.clear();
           for (const auto &pa : node.second)
             if (plain[pa.first].overlap)
               {
                 G += plain[pa.first].gap[pa.second];
                 A += plain[pa.first].area[pa.second];
                 size = slave_faces[pair_list[pa.first].first].size;
+                plain_around.emplace_back(&plain[pa.first], pa.second);
               }
           // node_contact()'s test is g <= 1e-10 size; the margin is 1e-6 size.
           if (A > 0. && G / A <= 1e-6 * size)
             {
-              closed_nodes.insert(node.first);
+              NodeLaw<double> nl;
+              nl.pn = 0.;
+              const auto &s =
+                slave_faces[pair_list[node.second[0].first].first];
+              PairLaw law;
+              law.eps_n = std::numeric_limits<double>::max();
+              for (const auto &pa : node.second)
+                if (plain[pa.first].overlap)
+                  {
+                    const SurfaceFace &ps =
+                      slave_faces[pair_list[pa.first].first];
+                    const SurfaceFace &pm =
+                      master_faces[master_index.at(pair_list[pa.first].second)];
+                    law.eps_n = std::min(law.eps_n, pair_penalty(ps, pm));
+                    law.active_tolerance = 1e-10 * ps.size;
+                  }
+              law.eps_t = tangential_ratio * law.eps_n;
+              law.mu    = friction_coefficient;
+              Tensor<1, 3> h;
+              if (history.size() > 0)
+                for (unsigned int d = 0; d < 3; ++d)
+                  h[d] = history[s.dofs[3 * node.second[0].second + d]];
+              if (!node_law_values(plain_around, h, law, nl))
+                {
+                  nl.pn = 0.;
+                  nl.t  = Tensor<1, 3>();
+                }
+              closed_nodes.emplace(node.first, nl);
               for (const auto &pa : node.second)
                 needed[pa.first] = plain[pa.first].overlap;
             }
         }
-      // Only the needed pairs get AD integrals (each is 160 numbers with 24
+      // Only the needed pairs get AD integrals (each is 56 numbers with 24
       // derivatives: allocating and zeroing them for every candidate cost
       // about a tenth of the contact assembly).
       std::vector<unsigned int> slot(pair_list.size(),
@@ -274,9 +308,12 @@ namespace evar
       for (unsigned int k = 0; k < pair_list.size(); ++k)
         if (needed[k])
           slot[k] = n_needed++;
-      std::vector<PairIntegrals<PairAD>> ad_integrals(n_needed);
-      const auto                         integrals =
-        [&](const unsigned int k) -> PairIntegrals<PairAD> & {
+      std::vector<PairLinearisation> ad_integrals(n_needed);
+      // The node whose local matrix takes a loaded pair's force derivative
+      // (each pair once).
+      std::vector<types::global_dof_index> block_node(
+        n_needed, numbers::invalid_dof_index);
+      const auto integrals = [&](const unsigned int k) -> PairLinearisation & {
         Assert(slot[k] != numbers::invalid_unsigned_int, ExcInternalError());
         return ad_integrals[slot[k]];
       };
@@ -293,17 +330,38 @@ namespace evar
                   as.x[v][d] = PairAD(24, 3 * v + d, s.x[v][d]);
                   am.x[v][d] = PairAD(24, 12 + 3 * v + d, m.x[v][d]);
                 }
+            // The pressures and tractions of the slave vertices this rank
+            // owns (the other ranks add their vertices' part).
+            std::array<double, 4>       p{};
+            std::array<Tensor<1, 3>, 4> t;
+            for (unsigned int v = 0; v < 4; ++v)
+              {
+                const auto it = closed_nodes.find(s.dofs[3 * v]);
+                if (it != closed_nodes.end())
+                  {
+                    p[v] = it->second.pn;
+                    t[v] = it->second.t;
+                    if (p[v] != 0. || t[v].norm_square() != 0.)
+                      block_node[slot[k]] =
+                        std::min(block_node[slot[k]] ==
+                                     numbers::invalid_dof_index ?
+                                   it->first :
+                                   block_node[slot[k]],
+                                 it->first);
+                  }
+              }
             try
               {
-                pair_integrals(
-                  as, am, s.x_old, m.x_old, segment_degree, integrals(k));
+                pair_linearisation(
+                  as, am, s.x_old, m.x_old, segment_degree, p, t, integrals(k));
               }
             catch (const std::exception &)
               {
                 // Projected in plain numbers, not here (round-off at a steep
                 // angle): as above.
-                integrals(k)         = PairIntegrals<PairAD>();
+                integrals(k)         = PairLinearisation();
                 integrals(k).overlap = false;
+                block_node[slot[k]]  = numbers::invalid_dof_index;
                 ++unprojected_pairs;
               }
           }
@@ -312,6 +370,7 @@ namespace evar
       std::vector<double>                             R_local;
       FullMatrix<double>                              K_local;
       std::vector<NodePair>                           around;
+      std::vector<const NodePair *>                   blocks;
       std::map<types::global_dof_index, unsigned int> position;
       for (const auto &node : node_pairs)
         {
@@ -337,8 +396,9 @@ namespace evar
               const SurfaceFace &m =
                 master_faces[master_index.at(pair_list[pa.first].second)];
               NodePair np;
-              np.integrals = &integrals(pa.first);
-              np.a         = pa.second;
+              np.linearisation = &integrals(pa.first);
+              np.values        = &plain[pa.first];
+              np.a             = pa.second;
               for (unsigned int i = 0; i < 12; ++i)
                 {
                   np.var[i]                      = position.at(s.dofs[i]);
@@ -369,16 +429,30 @@ namespace evar
             for (unsigned int d = 0; d < 3; ++d)
               h[d] = history[cp.dofs[d]];
           R_local.assign(V.size(), 0.);
-          K_local.reinit(V.size(), V.size());
-          if (!node_contact(around,
-                            V.size(),
-                            h,
-                            law,
-                            R_local,
-                            matrix ? &K_local : nullptr,
-                            cp))
+          if (matrix)
+            K_local.reinit(V.size(), V.size());
+          const bool active = node_contact(
+            around, V.size(), h, law, R_local, matrix ? &K_local : nullptr, cp);
+          if (active)
+            contact_points.push_back(cp);
+          // The derivative of the pair integrals at fixed nodal pressures and
+          // tractions, for the pairs this node takes.
+          bool has_block = false;
+          for (const auto &np : around)
+            {
+              const unsigned int k = static_cast<unsigned int>(
+                np.linearisation - ad_integrals.data());
+              if (block_node[k] == node.first && np.linearisation->loaded)
+                {
+                  has_block = true;
+                  if (matrix)
+                    add_pair_force_derivative(*np.linearisation,
+                                              np.var,
+                                              K_local);
+                }
+            }
+          if (!active && !has_block)
             continue;
-          contact_points.push_back(cp);
 
           std::vector<types::global_dof_index> rows;
           std::vector<double>                  r, minus_r;
@@ -392,7 +466,7 @@ namespace evar
                   matrix->add(
                     V[i], V.size(), V.data(), &K_local(i, 0), true, true);
               }
-          if (!rows.empty())
+          if (!rows.empty() && active)
             {
               rhs.add(rows, minus_r);
               residual.add(rows, r);

@@ -1,8 +1,11 @@
 // Issue 6: the contact tangent is the Sacado derivative of the nodal mortar
 // penalty law (weighted gap, pressure, stick and slip) through the pair
-// integrals. Check it against central differences of the same residual, for
-// a slave node shared by two warped slave faces that penetrate two tilted,
-// non-matching master faces after a tangential slip.
+// integrals, plus (issue 14) the pair integrals' derivative at fixed nodal
+// pressure and traction (pair_linearisation()); without the latter the
+// tangent is 2 % off (checked by removing it). Check it against central
+// differences of the same residual, for a slave node shared by two warped slave
+// faces that penetrate two tilted, non-matching master faces after a tangential
+// slip.
 #include <contact/contact_kernel.h>
 #include <gtest/gtest.h>
 
@@ -68,38 +71,85 @@ namespace
         x_old[3 * v] -= 0.004;
         x_old[3 * (6 + v) + 1] += 0.001;
       }
-    std::vector<PairIntegrals<PairAD>> integrals(4);
+    // The node's history traction (the converged step's).
+    const Tensor<1, 3> history({-0.02, 0.01, 0.003});
+    // As MortarContact::assemble(): the pair integrals in plain numbers, the
+    // node's law from them (its pressure and traction), then each pair's
+    // linearisation at that pressure and traction and the node's law with
+    // derivatives.
+    std::vector<PairIntegrals<double>> plain(4);
+    std::vector<PairLinearisation>     linearisation(4);
     std::vector<NodePair>              pairs;
-    unsigned int                       k = 0;
+    std::vector<std::pair<const PairIntegrals<double> *, unsigned int>>
+                                           plain_around;
+    unsigned int                           k = 0;
+    std::array<BilinearFace<PairAD>, 4>    S, M;
+    std::array<std::array<Point<3>, 4>, 4> S_old, M_old;
     for (unsigned int fs = 0; fs < 2; ++fs)
       for (unsigned int fm = 0; fm < 2; ++fm, ++k)
         {
-          BilinearFace<PairAD>    s, m;
-          std::array<Point<3>, 4> s_old, m_old;
-          NodePair                np;
+          BilinearFace<double> s, m;
+          NodePair             np;
           for (unsigned int v = 0; v < 4; ++v)
             for (unsigned int d = 0; d < 3; ++d)
               {
                 const unsigned int is  = 3 * slave_face[fs][v] + d,
                                    im  = 3 * master_face[fm][v] + d;
-                s.x[v][d]              = PairAD(24, 3 * v + d, x[is]);
-                m.x[v][d]              = PairAD(24, 12 + 3 * v + d, x[im]);
-                s_old[v][d]            = x_old[is];
-                m_old[v][d]            = x_old[im];
+                s.x[v][d]              = x[is];
+                m.x[v][d]              = x[im];
+                S[k].x[v][d]           = PairAD(24, 3 * v + d, x[is]);
+                M[k].x[v][d]           = PairAD(24, 12 + 3 * v + d, x[im]);
+                S_old[k][v][d]         = x_old[is];
+                M_old[k][v][d]         = x_old[im];
                 np.var[3 * v + d]      = is;
                 np.var[12 + 3 * v + d] = im;
               }
-          pair_integrals(s, m, s_old, m_old, law.segment_degree, integrals[k]);
-          np.integrals = &integrals[k];
-          np.a         = fs == 0 ? 2 : 0; // global slave vertex 1
-          if (integrals[k].overlap)
-            pairs.push_back(np);
+          pair_integrals(
+            s, m, S_old[k], M_old[k], law.segment_degree, plain[k]);
+          np.linearisation = &linearisation[k];
+          np.values        = &plain[k];
+          np.a             = fs == 0 ? 2 : 0; // global slave vertex 1
+          if (plain[k].overlap)
+            {
+              pairs.push_back(np);
+              plain_around.emplace_back(&plain[k], np.a);
+            }
         }
+    NodeLaw<double> nl;
+    const bool      closed = node_law_values(plain_around, history, law, nl);
+    for (const auto &np : pairs)
+      {
+        const unsigned int          k = np.linearisation - linearisation.data();
+        std::array<double, 4>       p{};
+        std::array<Tensor<1, 3>, 4> t;
+        if (closed)
+          {
+            p[np.a] = nl.pn;
+            t[np.a] = nl.t;
+          }
+        pair_linearisation(S[k],
+                           M[k],
+                           S_old[k],
+                           M_old[k],
+                           law.segment_degree,
+                           p,
+                           t,
+                           linearisation[k]);
+        EXPECT_TRUE(linearisation[k].overlap);
+      }
     Result r;
     r.R.assign(n, 0.);
     r.K.reinit(n, n);
-    r.active = node_contact(
-      pairs, n, Tensor<1, 3>({-0.02, 0.01, 0.003}), law, r.R, &r.K, r.state);
+    r.active = node_contact(pairs, n, history, law, r.R, &r.K, r.state);
+    EXPECT_EQ(r.active, closed);
+    if (closed)
+      {
+        // The law in plain numbers is the law with derivatives.
+        EXPECT_NEAR(r.state.pressure, nl.pn, 1e-12 * std::abs(nl.pn));
+        EXPECT_EQ(r.state.slip, nl.slip);
+      }
+    for (const auto &np : pairs)
+      add_pair_force_derivative(*np.linearisation, np.var, r.K);
     return r;
   }
 
