@@ -203,6 +203,24 @@ namespace evar
       xi_done = xi;
     }
 
+    /** Each release of a constraint set (and the end of its ramp) changes
+     * where the SG moves: the motion of a step does not predict the next
+     * one's across a release (with as many sets as curve points, the
+     * predictor is then used only between releases, in steps finer than the
+     * sets). */
+    std::vector<double>
+    path_kinks() const override
+    {
+      std::vector<double> k;
+      for (unsigned int j = 0; j < n_sets; ++j)
+        {
+          k.push_back(release_xi(j));
+          if (ramp > 0.)
+            k.push_back(release_xi(j) + ramp);
+        }
+      return k;
+    }
+
     void
     end() override
     {

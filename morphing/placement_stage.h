@@ -82,6 +82,13 @@ namespace evar
 
     void
     before_step(const double xi) override;
+    /** The crimp-and-move half ends at xi = 1/2, the re-expansion with
+     * contact begins. */
+    std::vector<double>
+    path_kinks() const override
+    {
+      return {0.5};
+    }
 
     void
     add_constraints(

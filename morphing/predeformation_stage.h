@@ -46,6 +46,13 @@ namespace evar
 
     void
     before_step(const double xi) override;
+    /** before_step() moves the predictor bodies radially by the step's
+     * radius change. */
+    bool
+    has_own_predictor() const override
+    {
+      return true;
+    }
 
     /** D (mm) and D_Pre (mm) of the stage (after start()). */
     double

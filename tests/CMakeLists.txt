@@ -253,6 +253,12 @@ add_test(NAME tangent_check
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tangent_check_test.sh $<TARGET_FILE:evar> ${CMAKE_SOURCE_DIR})
 set_tests_properties(tangent_check PROPERTIES LABELS "regression" TIMEOUT 600)
 
+# 'Nonlinear solver/Predictor = linear': the same equilibrium path as the
+# constant predictor, fewer Newton iterations, and the per-stage override.
+add_test(NAME predictor
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/predictor_test.sh $<TARGET_FILE:evar> ${CMAKE_SOURCE_DIR})
+set_tests_properties(predictor PROPERTIES LABELS "regression" TIMEOUT 600)
+
 # Vessels from surfaces (issue 16): the MULF prestress of the vessel rebuilt
 # from the synthetic model's own files against the synthetic model's
 # (tests/patient/surface_vessel_prestress.cc; coarse, 2 ranks).

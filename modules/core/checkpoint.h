@@ -47,9 +47,10 @@ namespace evar
 
   /** The format of the checkpoint files; a restart refuses any other. */
   constexpr unsigned int checkpoint_format_version =
-    3; // 2: the mortar couplings split (contact history after the interface
+    4; // 2: the mortar couplings split (contact history after the interface
        // state); 3: cell ids of the fully distributed triangulation (the
-       // serial mesh's coarse cells, not p4est's tree order)
+       // serial mesh's coarse cells, not p4est's tree order); 4: the linear
+       // predictor's last motion
 
   /** Exit code of a run stopped by SIGTERM/SIGINT after writing a checkpoint.
    */

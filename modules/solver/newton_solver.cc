@@ -52,6 +52,18 @@ namespace evar
       "passes the increment test, without that solve. false: the increment test on "
       "the computed correction only (one more assembly and solve per step).");
     prm.declare_entry(
+      "Predictor",
+      "linear",
+      Patterns::Selection("constant|linear"),
+      "The initial guess of each step of a stage's step loop. constant: the last "
+      "converged state (prescribed dofs move to their new values in the first "
+      "iteration). linear: that state plus the current configuration's motion over "
+      "the step before, scaled by the ratio of the step lengths (Abaqus' default "
+      "extrapolation): a smooth path, e.g. the continuation's diameter or a "
+      "ramped load, starts each step near its end. Not in a stage's first step, "
+      "its hold, relaxation and closing steps, or a stage with a predictor of its "
+      "own (predeformation). Per stage: 'Stage <name>/Predictor'.");
+    prm.declare_entry(
       "Absolute residual tolerance",
       "1e-12",
       Patterns::Double(0.),
@@ -114,6 +126,7 @@ namespace evar
     residual_growth_limit = prm.get_double("Residual growth limit");
     tangent_check         = prm.get_bool("Tangent check");
     correction_estimate   = prm.get_bool("Correction estimate");
+    predictor             = prm.get("Predictor");
     AssertThrow(
       residual_growth_limit == 0. || residual_growth_limit >= 1.,
       ExcMessage(

@@ -35,6 +35,10 @@ namespace evar
      * estimated from the residual's rate, passes the increment test (see the
      * parameter 'Correction estimate'). */
     bool correction_estimate = true;
+    /** The initial guess of a step: "constant" (the last converged state) or
+     * "linear" (that state plus the last step's motion, scaled to this step's
+     * length); used by the stage loop (see the parameter 'Predictor'). */
+    std::string predictor = "linear";
     /** How often a failed step is halved before the run stops (used by the
      * stage loop). */
     unsigned int max_cutbacks = 5;

@@ -320,6 +320,11 @@ namespace evar
       Patterns::Bool(),
       "'Nonlinear solver/Tangent check' in this stage only (with 'Verbose').");
     prm.declare_entry(
+      "Predictor",
+      "default",
+      Patterns::Selection("default|constant|linear"),
+      "'Nonlinear solver/Predictor' in this stage: 'default' = that one.");
+    prm.declare_entry(
       "Stabilisation factor",
       "0",
       Patterns::Double(0.),
@@ -412,6 +417,7 @@ namespace evar
     stabilisation_relaxation_tolerance =
       prm.get_double("Stabilisation relaxation tolerance");
     tangent_check         = prm.get_bool("Tangent check");
+    predictor             = prm.get("Predictor");
     linear_solver         = prm.get("Linear solver");
     residual_growth_limit = prm.get_double("Residual growth limit");
     AssertThrow(residual_growth_limit == 0. || residual_growth_limit >= 1.,
@@ -869,11 +875,20 @@ namespace evar
     return targets;
   }
 
+  bool
+  Simulation::linear_predictor(const Stage &stage) const
+  {
+    const std::string &p = stage.settings().predictor;
+    return !stage.has_own_predictor() &&
+           (p == "default" ? newton_parameters.predictor : p) == "linear";
+  }
+
   StepRecord
   Simulation::solve(Stage       &stage,
                     const double t,
                     const double xi,
-                    const double dxi)
+                    const double dxi,
+                    const bool   predict)
   {
     NewtonParameters stage_newton = newton_parameters;
     if (stage.settings().residual_growth_limit > 0.)
@@ -944,6 +959,19 @@ namespace evar
         stab.origin.reinit(solid->locally_owned_dofs, mpi_communicator);
         stab.origin          = solid->solution;
         solid->stabilisation = std::move(stab);
+      }
+    // The linear predictor: u += (dxi / dxi_last) * (the current
+    // configuration's motion over the last step), after the stage's
+    // before_step() (a change of reference keeps the current configuration,
+    // so the motion is the same whatever the stage did to the reference) and
+    // after the reactions and the stabilisation's origin (the step start).
+    if (predict && predictor_dxi > 0. && dxi > 0.)
+      {
+        TrilinosWrappers::MPI::Vector u(solid->locally_owned_dofs,
+                                        mpi_communicator);
+        u = solid->solution;
+        u.add(dxi / predictor_dxi, predictor_motion);
+        solid->solution = u;
       }
     StepRecord r;
     try
@@ -1082,6 +1110,7 @@ namespace evar
     scales                    = ConvergenceScales();
     scales.previous_increment = carried_increment;
 
+    predictor_dxi    = 0.;
     progress         = StageProgress();
     progress.t_begin = current_time;
     progress.dt      = (set.end_time - progress.t_begin) / set.n_steps;
@@ -1102,24 +1131,54 @@ namespace evar
     const auto           xi_of      = [&](const double t) {
       return std::min(1., (t - t_begin) / (set.end_time - t_begin));
     };
-    const double eps = 1e-12 * std::max(1., std::abs(set.end_time));
+    const double eps     = 1e-12 * std::max(1., std::abs(set.end_time));
+    const bool   predict = linear_predictor(stage);
+    // The current configuration X_ref + u (owned dofs; X_ref - X_mesh is the
+    // reference shift) at the step start, for the predictor's motion.
+    const auto current_configuration = [&s, this]() {
+      TrilinosWrappers::MPI::Vector x(s.locally_owned_dofs, mpi_communicator),
+        shift(s.locally_owned_dofs, mpi_communicator);
+      x     = s.solution;
+      shift = s.reference_shift;
+      x += shift;
+      return x;
+    };
+    TrilinosWrappers::MPI::Vector x_start;
     while (current_time < set.end_time - eps)
       {
         const double t_new = std::min(current_time + progress.dt, set.end_time);
         const double xi_new = (t_new >= set.end_time - eps) ? 1. : xi_of(t_new);
+        const double dxi    = xi_new - xi_of(current_time);
         const auto   saved  = s.snapshot();
         const auto   mine   = stage.save_state();
+        if (predict)
+          x_start = current_configuration();
         pcout << "  step " << progress.step + 1 << "  t = " << t_new
               << std::endl;
         try
           {
+            // Not across a kink of the stage's path: the motion of the step
+            // before (from xi_a to now) would point the wrong way.
+            bool predict_step = predict;
+            if (predict && predictor_dxi > 0.)
+              {
+                const double xi_a = xi_of(current_time) - predictor_dxi;
+                for (const double k : stage.path_kinks())
+                  if (xi_a < k - 1e-12 && k < xi_new - 1e-12)
+                    predict_step = false;
+              }
             stage.before_step(xi_new);
-            StepRecord r =
-              solve(stage, t_new, xi_new, xi_new - xi_of(current_time));
+            StepRecord r = solve(stage, t_new, xi_new, dxi, predict_step);
             r.stage      = set.name;
             r.step       = ++progress.step;
             r.cutbacks   = progress.cutbacks;
             current_time = t_new;
+            if (predict)
+              {
+                predictor_motion = current_configuration();
+                predictor_motion -= x_start;
+                predictor_dxi = dxi;
+              }
             converged_step(stage, r, xi_new);
             progress.cutbacks = 0;
             progress.dt       = std::min(dt_nominal, 2. * progress.dt);

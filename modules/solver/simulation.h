@@ -235,7 +235,15 @@ namespace evar
      * stabilisation, e.g. a hold step).
      */
     StepRecord
-    solve(Stage &stage, const double t, const double xi, const double dxi = 0.);
+    solve(Stage       &stage,
+          const double t,
+          const double xi,
+          const double dxi     = 0.,
+          const bool   predict = false);
+    /** Whether the stage's steps start from the linear predictor
+     * ('Predictor'). */
+    bool
+    linear_predictor(const Stage &stage) const;
 
     /**
      * One more step of the current stage at the current pseudo-time, recorded
@@ -322,6 +330,12 @@ namespace evar
     unsigned int                              next_stage    = 0;
     std::map<types::global_dof_index, double> held_targets;
     ConvergenceScales                         scales;
+    /** The linear predictor: the motion of the current configuration
+     * (reference shift + u, owned dofs) over the last converged step of the
+     * stage's step loop and that step's increment of xi (0: none yet; reset
+     * at every stage start). */
+    TrilinosWrappers::MPI::Vector predictor_motion;
+    double                        predictor_dxi = 0.;
     /** The stage's stabilisation factor times the lumped volume per dof
      * (run_stage()). */
     TrilinosWrappers::MPI::Vector stabilisation_volume;

@@ -345,6 +345,9 @@ namespace evar
     out.write(scales.residual);
     out.write(scales.increment);
     out.write(scales.previous_increment);
+    out.write(predictor_dxi);
+    if (predictor_dxi > 0.)
+      out.write_vector(predictor_motion);
     out.write(published_results);
     std::vector<std::pair<bool, double>> held;
     for (const auto &v : held_load_values)
@@ -364,6 +367,12 @@ namespace evar
     in.read(scales.residual);
     in.read(scales.increment);
     in.read(scales.previous_increment);
+    in.read(predictor_dxi);
+    if (predictor_dxi > 0.)
+      {
+        predictor_motion.reinit(solid->locally_owned_dofs, mpi_communicator);
+        in.read_vector(predictor_motion);
+      }
     in.read(published_results);
     std::vector<std::pair<bool, double>> held;
     in.read(held);

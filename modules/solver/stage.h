@@ -44,6 +44,9 @@ namespace evar
     /** 'Tangent check' of Newton in this stage
      * (NewtonParameters::tangent_check). */
     bool tangent_check = false;
+    /** 'Nonlinear solver/Predictor' in this stage: "default" (that one),
+     * "constant" or "linear". */
+    std::string predictor = "default";
     /** The linear solver of the stage: "default" ('Linear solver/Type'),
      * "AMG-GMRES" or "direct" (LinearSolver::select()). */
     std::string linear_solver = "default";
@@ -156,6 +159,24 @@ namespace evar
     {
       (void)xi;
       (void)forces;
+    }
+
+    /** True if before_step() moves the current configuration towards the
+     * step's solution itself: the linear predictor is not added to it. */
+    virtual bool
+    has_own_predictor() const
+    {
+      return false;
+    }
+
+    /** Values of xi where what drives the stage changes (e.g. placement's
+     * crimp-and-move ends at xi = 1/2 and the re-expansion into contact
+     * begins): the linear predictor does not carry a step's motion across
+     * one. */
+    virtual std::vector<double>
+    path_kinks() const
+    {
+      return {};
     }
 
     virtual void

@@ -102,7 +102,11 @@ namespace
            "\nend\n"
            "subsection Nonlinear solver\n set Relative residual tolerance = 1e-12\n"
            " set Relative increment tolerance = 1e-12\n set Absolute residual tolerance = 1e-14\n"
-           " set Maximum iterations = 30\nend\n"
+           " set Maximum iterations = 30\n"
+           // The convergence order from the last converged state (the linear
+           // predictor starts nearer the solution: fewer iterations, whose
+           // rate estimate round-off spoils sooner).
+           " set Predictor = constant\nend\n"
            "subsection Stage press\n set End time = 1\n set Number of steps = 2\nend\n"
            "subsection Stage slide\n set End time = 2\n set Number of steps = " +
            std::to_string(n_slide_steps) + "\nend\n";

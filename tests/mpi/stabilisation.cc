@@ -49,7 +49,10 @@ namespace
            " set Unit = MPa/mm\nend\n"
            "subsection Dirichlet boundary conditions\n set Fixed components = 0: x, 2: y\nend\n"
            "subsection Nonlinear solver\n set Relative residual tolerance = 1e-12\n"
-           " set Absolute residual tolerance = 1e-13\nend\n"
+           " set Absolute residual tolerance = 1e-13\n"
+           // The convergence order from the step start (as the damping's
+           // origin).
+           " set Predictor = constant\nend\n"
            "subsection Stage press\n set End time = 1\n set Number of steps = 2\n"
            " set Load values = top: 0.2*xi\n set Stabilisation factor = " +
            std::to_string(factor) + "\nend\n";
