@@ -202,6 +202,8 @@ namespace evar
         Tensor<1, 3, Number>  n, du;
         Number                g;
 
+        PointGeometry() = default;
+
         PointGeometry(const MortarPoint<Number>     &q,
                       const BilinearFace<Number>    &s,
                       const BilinearFace<Number>    &m,
@@ -238,6 +240,181 @@ namespace evar
           g = (xm - xs) * n;
         }
       };
+
+      /**
+       * PointGeometry<PairAD> with the derivatives written out, for a pair
+       * whose 24 coordinates are the AD variables (slave x[v][d] variable
+       * 3v + d, master 12 + 3v + d; @p xs, @p xm their values, @p e the
+       * slave's edge vectors from them): everything at a mortar point is a
+       * function of the point's xi on both faces (whose derivatives the
+       * clipping and the projection give) and, explicitly and sparsely, of
+       * the coordinates. Sacado's forward mode carried all 24 derivatives
+       * through every product of that; here each output's derivative is the
+       * chain rule through the 4 xi plus the few explicit entries.
+       * tests/unit/contact_point_geometry.cc checks it against
+       * PointGeometry<PairAD>.
+       */
+      inline PointGeometry<PairAD>
+      pair_point_geometry(const MortarPoint<PairAD>         &q,
+                          const std::array<Tensor<1, 3>, 4> &xs,
+                          const std::array<Tensor<1, 3>, 4> &xm,
+                          const std::array<Point<3>, 4>     &s_old,
+                          const std::array<Point<3>, 4>     &m_old,
+                          const SlaveEdges<double>          &e)
+      {
+        constexpr unsigned int n_x = 24;
+        // The xi of the point on both faces and their derivatives.
+        double     ds[2][n_x], dm[2][n_x];
+        const auto derivatives = [](const PairAD &a, double *out) {
+          for (unsigned int k = 0; k < n_x; ++k)
+            out[k] = a.size() > 0 ? a.fastAccessDx(k) : 0.;
+        };
+        for (unsigned int i = 0; i < 2; ++i)
+          {
+            derivatives(q.slave_xi[i], ds[i]);
+            derivatives(q.master_xi[i], dm[i]);
+          }
+        // Shape values (as BilinearFace::shape_values()) and their
+        // derivatives by xi_0 (u) and xi_1 (v).
+        const auto shape = [](const double u,
+                              const double v,
+                              double      *N,
+                              double      *dNu,
+                              double      *dNv) {
+          const double mu = 1. - u, mv = 1. - v;
+          N[0]   = mu * mv;
+          N[1]   = u * mv;
+          N[2]   = mu * v;
+          N[3]   = u * v;
+          dNu[0] = -mv;
+          dNu[1] = mv;
+          dNu[2] = -v;
+          dNu[3] = v;
+          dNv[0] = -mu;
+          dNv[1] = -u;
+          dNv[2] = mu;
+          dNv[3] = u;
+        };
+        const double us = q.slave_xi[0].val(), vs = q.slave_xi[1].val();
+        double       Ns[4], dNs[2][4], Nm[4], dNm[2][4];
+        shape(us, vs, Ns, dNs[0], dNs[1]);
+        shape(q.master_xi[0].val(), q.master_xi[1].val(), Nm, dNm[0], dNm[1]);
+
+        PointGeometry<PairAD> pg;
+        for (unsigned int a = 0; a < 4; ++a)
+          {
+            pg.Ns[a] = PairAD(n_x, Ns[a]);
+            pg.Nm[a] = PairAD(n_x, Nm[a]);
+            for (unsigned int k = 0; k < n_x; ++k)
+              {
+                pg.Ns[a].fastAccessDx(k) =
+                  dNs[0][a] * ds[0][k] + dNs[1][a] * ds[1][k];
+                pg.Nm[a].fastAccessDx(k) =
+                  dNm[0][a] * dm[0][k] + dNm[1][a] * dm[1][k];
+              }
+          }
+
+        // Values as PointGeometry<double> computes them: positions, the
+        // relative increment, the normal from the edge vectors, the gap.
+        Tensor<1, 3> x_s, x_m, du;
+        for (unsigned int a = 0; a < 4; ++a)
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              x_s[d] += Ns[a] * xs[a][d];
+              x_m[d] += Nm[a] * xm[a][d];
+            }
+        for (unsigned int b = 0; b < 4; ++b)
+          for (unsigned int d = 0; d < 3; ++d)
+            du[d] += Ns[b] * (xs[b][d] - s_old[b][d]) -
+                     Nm[b] * (xm[b][d] - m_old[b][d]);
+        Tensor<1, 3> t0, t1;
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            t0[d] = e.a0[d] + vs * e.b0[d];
+            t1[d] = e.a1[d] + us * e.b1[d];
+          }
+        const Tensor<1, 3> c          = cross(t0, t1);
+        const double       cn         = std::sqrt(c * c);
+        const Tensor<1, 3> n          = c / cn;
+        const Tensor<1, 3> gap_vector = x_m - x_s;
+        const double       g          = gap_vector * n;
+
+        // The surfaces' tangents at the point (dx/dxi) and those of the
+        // increments, for the chain rule through xi.
+        Tensor<1, 3> Ts[2], Tm[2], Ds[2], Dm[2];
+        for (unsigned int i = 0; i < 2; ++i)
+          for (unsigned int a = 0; a < 4; ++a)
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                Ts[i][d] += dNs[i][a] * xs[a][d];
+                Tm[i][d] += dNm[i][a] * xm[a][d];
+                Ds[i][d] += dNs[i][a] * (xs[a][d] - s_old[a][d]);
+                Dm[i][d] += dNm[i][a] * (xm[a][d] - m_old[a][d]);
+              }
+        // c = t0 x t1, t0 = a0 + v b0, t1 = a1 + u b1: through xi,
+        // dc = (b0 x t1) dv + (t0 x b1) du; explicitly, slave vertex a's
+        // coordinate d moves t0 by dN_a/du e_d and t1 by dN_a/dv e_d, so
+        // dc = e_d x w_a with w_a = dN_a/du t1 - dN_a/dv t0.
+        const Tensor<1, 3> c_v = cross(e.b0, t1), c_u = cross(t0, e.b1);
+        Tensor<1, 3>       w[4];
+        for (unsigned int a = 0; a < 4; ++a)
+          w[a] = dNs[0][a] * t1 - dNs[1][a] * t0;
+
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            pg.n[d]  = PairAD(n_x, n[d]);
+            pg.du[d] = PairAD(n_x, du[d]);
+          }
+        pg.g = PairAD(n_x, g);
+        // d(x_m - x_s) . n through xi, per xi component.
+        const double n_Tm0 = Tm[0] * n, n_Tm1 = Tm[1] * n, n_Ts0 = Ts[0] * n,
+                     n_Ts1 = Ts[1] * n, inv_cn = 1. / cn;
+        double *dn_k[3], *du_k[3];
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            dn_k[d] = &pg.n[d].fastAccessDx(0);
+            du_k[d] = &pg.du[d].fastAccessDx(0);
+          }
+        double *dg_k = &pg.g.fastAccessDx(0);
+        for (unsigned int k = 0; k < n_x; ++k)
+          {
+            const double ds0 = ds[0][k], ds1 = ds[1][k], dm0 = dm[0][k],
+                         dm1 = dm[1][k];
+            double dc[3], ddu[3];
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                dc[d]  = c_v[d] * ds1 + c_u[d] * ds0;
+                ddu[d] = Ds[0][d] * ds0 + Ds[1][d] * ds1 - Dm[0][d] * dm0 -
+                         Dm[1][d] * dm1;
+              }
+            double dg = n_Tm0 * dm0 + n_Tm1 * dm1 - n_Ts0 * ds0 - n_Ts1 * ds1;
+            if (k < 12)
+              {
+                const unsigned int a = k / 3, d = k % 3;
+                // e_d x w_a
+                dc[(d + 1) % 3] -= w[a][(d + 2) % 3];
+                dc[(d + 2) % 3] += w[a][(d + 1) % 3];
+                dg -= Ns[a] * n[d];
+                ddu[d] += Ns[a];
+              }
+            else
+              {
+                const unsigned int a = (k - 12) / 3, d = (k - 12) % 3;
+                dg += Nm[a] * n[d];
+                ddu[d] -= Nm[a];
+              }
+            const double n_dc = n[0] * dc[0] + n[1] * dc[1] + n[2] * dc[2];
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                const double dn = (dc[d] - n_dc * n[d]) * inv_cn;
+                dn_k[d][k]      = dn;
+                du_k[d][k]      = ddu[d];
+                dg += gap_vector[d] * dn;
+              }
+            dg_k[k] = dg;
+          }
+        return pg;
+      }
     } // namespace internal
 
     template <typename Number>
@@ -366,12 +543,28 @@ namespace evar
         f = zero;
       const auto pts = segment_integration_points(s, m, degree);
       out.overlap    = !pts.empty();
-      const internal::SlaveEdges<PairAD> edges(s);
+      // The coordinates' values, for the point geometry with its
+      // derivatives written out (internal::pair_point_geometry()).
+      BilinearFace<double>        sv;
+      std::array<Tensor<1, 3>, 4> xm;
+      for (unsigned int v = 0; v < 4; ++v)
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            Assert(s.x[v][d].size() == 24 &&
+                     s.x[v][d].fastAccessDx(3 * v + d) == 1. &&
+                     m.x[v][d].size() == 24 &&
+                     m.x[v][d].fastAccessDx(12 + 3 * v + d) == 1.,
+                   ExcMessage("pair_linearisation(): the AD variables must be "
+                              "the 24 coordinates, slave then master"));
+            sv.x[v][d] = s.x[v][d].val();
+            xm[v][d]   = m.x[v][d].val();
+          }
+      const internal::SlaveEdges<double> edges(sv);
       std::array<PairAD, 4>              wN;
       for (const auto &q : pts)
         {
-          const internal::PointGeometry<PairAD> pg(
-            q, s, m, s_old, m_old, edges);
+          const auto pg =
+            internal::pair_point_geometry(q, sv.x, xm, s_old, m_old, edges);
           for (unsigned int a = 0; a < 4; ++a)
             {
               wN[a] = q.weight * pg.Ns[a];
@@ -472,7 +665,7 @@ namespace evar
       for (unsigned int d = 0; d < 3; ++d)
         {
           out.n[d] = W[d] / wn;
-          out.t[d] = zero;
+          out.t[d] = Number(0.); // no derivatives unless friction acts
         }
       out.slip = false;
       if (law.mu > 0. && value(out.pn) >= 0.)
@@ -592,10 +785,14 @@ namespace evar
 
       // r = p_j phi[a][b][d] - t_j,d psi[a][b] and its derivative through
       // p_j and t_j: their derivatives by all the node's variables times the
-      // pair integrals' values.
-      const double pv       = pn.val();
-      const bool   p_varies = pn.size() > 0;
-      Tensor<1, 3> tv;
+      // pair integrals' values, summed per variable over the pairs first
+      // (a variable is in up to all the pairs around the node), so that each
+      // row of K gets one pass per factor.
+      const double               pv       = pn.val();
+      const bool                 p_varies = pn.size() > 0;
+      std::vector<double>        phi_sum(n_vars, 0.), psi_sum(n_vars, 0.);
+      std::vector<unsigned char> direction(n_vars, 0);
+      Tensor<1, 3>               tv;
       for (unsigned int d = 0; d < 3; ++d)
         tv[d] = t[d].val();
       for (const auto &p : pairs)
@@ -609,18 +806,30 @@ namespace evar
                   const double       phiv = I.phi[p.a][b][d];
                   const unsigned int row  = p.var[3 * b + d];
                   R[row] += pv * phiv - tv[d] * psiv;
-                  if (!K)
-                    continue;
-                  double *Kr = &(*K)(row, 0);
-                  if (p_varies)
-                    for (unsigned int k = 0; k < n_vars; ++k)
-                      Kr[k] += phiv * pn.fastAccessDx(k);
-                  if (t[d].size() > 0)
-                    for (unsigned int k = 0; k < n_vars; ++k)
-                      Kr[k] -= psiv * t[d].fastAccessDx(k);
+                  phi_sum[row] += phiv;
+                  psi_sum[row] += psiv;
+                  direction[row] = d; // each variable is one coordinate
                 }
             }
         }
+      if (K)
+        for (unsigned int row = 0; row < n_vars; ++row)
+          {
+            double *Kr = &(*K)(row, 0);
+            if (p_varies && phi_sum[row] != 0.)
+              {
+                const double c = phi_sum[row];
+                for (unsigned int k = 0; k < n_vars; ++k)
+                  Kr[k] += c * pn.fastAccessDx(k);
+              }
+            const NodeAD &td = t[direction[row]];
+            if (td.size() > 0 && psi_sum[row] != 0.)
+              {
+                const double c = psi_sum[row];
+                for (unsigned int k = 0; k < n_vars; ++k)
+                  Kr[k] -= c * td.fastAccessDx(k);
+              }
+          }
 
       state.weight   = A.val();
       state.gap      = nl.g.val();
