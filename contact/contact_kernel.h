@@ -1,10 +1,11 @@
 #pragma once
 // Mortar penalty contact at slave nodes (METHOD (E4), (E5)): the mortar
-// integrals of one slave/master face pair, differentiated with Sacado with
-// respect to the pair's 24 nodal coordinates, and the nodal contact law that
-// combines the pairs around a slave node into its weighted gap, pressure and
-// friction traction, differentiated with respect to every coordinate those
-// pairs touch.
+// integrals of one slave/master face pair (pair_integrals(), in plain
+// numbers), the nodal contact law that combines the pairs around a slave node
+// into its weighted gap, pressure and friction traction (node_law()), and the
+// tangent in two parts: node_contact() differentiates the law through the
+// pairs' nodal integrals, pair_linearisation() the pair's force at fixed nodal
+// pressures and tractions, both by the pair's 24 nodal coordinates.
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/types.h>
