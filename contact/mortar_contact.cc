@@ -370,7 +370,6 @@ namespace evar
       std::vector<double>                             R_local;
       FullMatrix<double>                              K_local;
       std::vector<NodePair>                           around;
-      std::vector<const NodePair *>                   blocks;
       std::map<types::global_dof_index, unsigned int> position;
       for (const auto &node : node_pairs)
         {
