@@ -103,6 +103,20 @@ namespace evar
         out += sign * (a * b);
       }
 
+      /** out += c a for a constant c. */
+      inline void
+      add_scaled(PairAD &out, const PairAD &a, const double c)
+      {
+        double *o = &out.fastAccessDx(0);
+        if (a.size() > 0)
+          {
+            const double *ad = &a.fastAccessDx(0);
+            for (unsigned int i = 0; i < 24; ++i)
+              o[i] += c * ad[i];
+          }
+        out.val() += c * a.val();
+      }
+
       /**
        * out += sign a b for the pair's AD numbers as one fixed-length loop
        * over the 24 derivatives (Sacado's expression loops run to the
@@ -117,26 +131,18 @@ namespace evar
                   const double  sign)
       {
         const double av = sign * a.val(), bv = sign * b.val();
-        double      *o = &out.fastAccessDx(0);
         if (a.size() > 0 && b.size() > 0)
           {
+            double       *o  = &out.fastAccessDx(0);
             const double *ad = &a.fastAccessDx(0), *bd = &b.fastAccessDx(0);
             for (unsigned int i = 0; i < 24; ++i)
               o[i] += av * bd[i] + bv * ad[i];
+            out.val() += av * b.val();
           }
         else if (b.size() > 0)
-          {
-            const double *bd = &b.fastAccessDx(0);
-            for (unsigned int i = 0; i < 24; ++i)
-              o[i] += av * bd[i];
-          }
-        else if (a.size() > 0)
-          {
-            const double *ad = &a.fastAccessDx(0);
-            for (unsigned int i = 0; i < 24; ++i)
-              o[i] += bv * ad[i];
-          }
-        out.val() += av * b.val();
+          add_scaled(out, b, av);
+        else
+          add_scaled(out, a, bv);
       }
 
       /** A zero with room for the derivatives that add_product() writes. */
@@ -152,23 +158,6 @@ namespace evar
       zero_like<PairAD>()
       {
         return PairAD(24, 0.);
-      }
-    } // namespace internal
-
-    namespace internal
-    {
-      /** out += c a for a constant c. */
-      inline void
-      add_scaled(PairAD &out, const PairAD &a, const double c)
-      {
-        double *o = &out.fastAccessDx(0);
-        if (a.size() > 0)
-          {
-            const double *ad = &a.fastAccessDx(0);
-            for (unsigned int i = 0; i < 24; ++i)
-              o[i] += c * ad[i];
-          }
-        out.val() += c * a.val();
       }
 
       /** The edge vectors of a bilinear slave face: its tangents are
@@ -191,6 +180,24 @@ namespace evar
             }
         }
       };
+
+      /** gap, area, normal and slip of every vertex of @p out (PairIntegrals
+       * or PairLinearisation) set to @p zero. */
+      template <typename Integrals, typename Number>
+      inline void
+      zero_nodal_integrals(Integrals &out, const Number &zero)
+      {
+        for (unsigned int a = 0; a < 4; ++a)
+          {
+            out.gap[a]  = zero;
+            out.area[a] = zero;
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                out.normal[a][d] = zero;
+                out.slip[a][d]   = zero;
+              }
+          }
+      }
 
       /** What the integrands need at one mortar point: the shape values on
        * both faces, the slave's outward unit normal n, the gap
@@ -429,22 +436,14 @@ namespace evar
     {
       using internal::add_product;
       const Number zero = internal::zero_like<Number>();
+      internal::zero_nodal_integrals(out, zero);
       for (unsigned int a = 0; a < 4; ++a)
-        {
-          out.gap[a]  = zero;
-          out.area[a] = zero;
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              out.normal[a][d] = zero;
-              out.slip[a][d]   = zero;
-            }
-          for (unsigned int b = 0; b < 8; ++b)
-            {
-              for (unsigned int d = 0; d < 3; ++d)
-                out.phi[a][b][d] = zero;
-              out.psi[a][b] = zero;
-            }
-        }
+        for (unsigned int b = 0; b < 8; ++b)
+          {
+            for (unsigned int d = 0; d < 3; ++d)
+              out.phi[a][b][d] = zero;
+            out.psi[a][b] = zero;
+          }
       const auto pts = segment_integration_points(s, m, degree);
       out.overlap    = !pts.empty();
       const internal::SlaveEdges<Number> edges(s);
@@ -527,16 +526,7 @@ namespace evar
       using internal::add_product;
       using internal::add_scaled;
       const PairAD zero = internal::zero_like<PairAD>();
-      for (unsigned int a = 0; a < 4; ++a)
-        {
-          out.gap[a]  = zero;
-          out.area[a] = zero;
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              out.normal[a][d] = zero;
-              out.slip[a][d]   = zero;
-            }
-        }
+      internal::zero_nodal_integrals(out, zero);
       out.loaded = false;
       for (unsigned int a = 0; a < 4; ++a)
         out.loaded = out.loaded || p[a] != 0. || t[a].norm_square() != 0.;
