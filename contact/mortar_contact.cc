@@ -249,7 +249,16 @@ namespace evar
       // closed or within a margin of it: its pressure and traction, which
       // the pairs' linearisation below needs (pair_linearisation()).
       std::vector<bool> needed(pair_list.size(), false);
-      std::map<types::global_dof_index, NodeLaw<double>> closed_nodes;
+      // Per closed node: its law (penalties, tolerance), friction history
+      // and the law's plain-number values; the pass with derivatives below
+      // uses the same law and history.
+      struct ClosedNode
+      {
+        PairLaw         law;
+        Tensor<1, 3>    history;
+        NodeLaw<double> values;
+      };
+      std::map<types::global_dof_index, ClosedNode> closed_nodes;
       std::vector<std::pair<const PairIntegrals<double> *, unsigned int>>
         plain_around;
       for (const auto &node : node_pairs)
@@ -267,12 +276,13 @@ namespace evar
           // node_contact()'s test is g <= 1e-10 size; the margin is 1e-6 size.
           if (A > 0. && G / A <= 1e-6 * size)
             {
-              NodeLaw<double> nl;
-              nl.pn = 0.;
-              const auto &s =
+              ClosedNode       c;
+              NodeLaw<double> &nl  = c.values;
+              PairLaw         &law = c.law;
+              const auto      &s =
                 slave_faces[pair_list[node.second[0].first].first];
-              PairLaw law;
-              law.eps_n = std::numeric_limits<double>::max();
+              law.eps_n          = std::numeric_limits<double>::max();
+              law.segment_degree = segment_degree;
               for (const auto &pa : node.second)
                 if (plain[pa.first].overlap)
                   {
@@ -285,16 +295,15 @@ namespace evar
                   }
               law.eps_t = tangential_ratio * law.eps_n;
               law.mu    = friction_coefficient;
-              Tensor<1, 3> h;
               if (history.size() > 0)
                 for (unsigned int d = 0; d < 3; ++d)
-                  h[d] = history[s.dofs[3 * node.second[0].second + d]];
-              if (!node_law_values(plain_around, h, law, nl))
+                  c.history[d] = history[s.dofs[3 * node.second[0].second + d]];
+              if (!node_law_values(plain_around, c.history, law, nl))
                 {
                   nl.pn = 0.;
                   nl.t  = Tensor<1, 3>();
                 }
-              closed_nodes.emplace(node.first, nl);
+              closed_nodes.emplace(node.first, c);
               for (const auto &pa : node.second)
                 needed[pa.first] = plain[pa.first].overlap;
             }
@@ -339,8 +348,8 @@ namespace evar
                 const auto it = closed_nodes.find(s.dofs[3 * v]);
                 if (it != closed_nodes.end())
                   {
-                    p[v] = it->second.pn;
-                    t[v] = it->second.t;
+                    p[v] = it->second.values.pn;
+                    t[v] = it->second.values.t;
                     if (p[v] != 0. || t[v].norm_square() != 0.)
                       block_node[slot[k]] =
                         std::min(block_node[slot[k]] ==
@@ -373,7 +382,8 @@ namespace evar
       std::map<types::global_dof_index, unsigned int> position;
       for (const auto &node : node_pairs)
         {
-          if (closed_nodes.count(node.first) == 0)
+          const auto closed = closed_nodes.find(node.first);
+          if (closed == closed_nodes.end())
             continue; // open: nothing to add (node_contact() would return
                       // false)
           const auto V = node_variables(node.second);
@@ -382,10 +392,6 @@ namespace evar
             position[V[k]] = k;
           std::vector<bool> is_constrained(V.size(), false);
           around.clear();
-          PairLaw law;
-          law.eps_n          = std::numeric_limits<double>::max();
-          law.mu             = friction_coefficient;
-          law.segment_degree = segment_degree;
           ContactPoint cp;
           for (const auto &pa : node.second)
             {
@@ -406,8 +412,6 @@ namespace evar
                   is_constrained[np.var[12 + i]] = m.constrained[i];
                 }
               around.push_back(np);
-              law.eps_n            = std::min(law.eps_n, pair_penalty(s, m));
-              law.active_tolerance = 1e-10 * s.size;
               if (cp.areas.empty())
                 {
                   cp.boundary = s.boundary;
@@ -422,16 +426,16 @@ namespace evar
             }
           if (around.empty())
             continue;
-          law.eps_t = tangential_ratio * law.eps_n;
-          Tensor<1, 3> h;
-          if (history.size() > 0)
-            for (unsigned int d = 0; d < 3; ++d)
-              h[d] = history[cp.dofs[d]];
           R_local.assign(V.size(), 0.);
           if (matrix)
             K_local.reinit(V.size(), V.size());
-          const bool active = node_contact(
-            around, V.size(), h, law, R_local, matrix ? &K_local : nullptr, cp);
+          const bool active = node_contact(around,
+                                           V.size(),
+                                           closed->second.history,
+                                           closed->second.law,
+                                           R_local,
+                                           matrix ? &K_local : nullptr,
+                                           cp);
           if (active)
             contact_points.push_back(cp);
           // The derivative of the pair integrals at fixed nodal pressures and
