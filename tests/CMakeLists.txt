@@ -259,6 +259,13 @@ add_test(NAME predictor
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/predictor_test.sh $<TARGET_FILE:evar> ${CMAKE_SOURCE_DIR})
 set_tests_properties(predictor PROPERTIES LABELS "regression" TIMEOUT 600)
 
+# Adaptive steps ('Stage <name>/Step growth limit'): growth after two quick
+# steps by 1.5 up to the limit, cutbacks from the stage's own 'Maximum Newton
+# iterations', no growth right after a cutback, the same final state.
+add_test(NAME adaptive_steps
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_steps_test.sh $<TARGET_FILE:evar> ${CMAKE_SOURCE_DIR})
+set_tests_properties(adaptive_steps PROPERTIES LABELS "regression" TIMEOUT 600)
+
 # Vessels from surfaces (issue 16): the MULF prestress of the vessel rebuilt
 # from the synthetic model's own files against the synthetic model's
 # (tests/patient/surface_vessel_prestress.cc; coarse, 2 ranks).

@@ -275,7 +275,33 @@ namespace evar
       "Number of steps",
       "1",
       Patterns::Integer(1, 100000),
-      "Equal pseudo-time steps of the stage (before cutbacks). Range: 1..100000.");
+      "Equal pseudo-time steps of the stage (before cutbacks), or with a 'Step "
+      "growth limit' above 1 the size of its first step. Range: 1..100000.");
+    prm.declare_entry(
+      "Step growth limit",
+      "1",
+      Patterns::Double(1., 1000.),
+      "Adaptive steps: the largest step of the stage as a multiple of the nominal "
+      "one, (End time - start) / 'Number of steps'. After two consecutive steps "
+      "that converged without a cutback in at most 'Step growth iterations' Newton "
+      "iterations the next one is 1.5 times larger, up to this limit (Abaqus' "
+      "default increment control); a failed step is halved as always, and a step "
+      "below the nominal one doubles back towards it after each converged step. "
+      "With a limit above 1 the last step also takes up a rest of the stage of at "
+      "most a quarter of the step. 1: every step is the nominal one (or a cutback of "
+      "it). For a smooth path such as the continuation of the oversizing "
+      "(doc/method.md 1.5, Cutback and adaptive steps). Dimensionless. Range: 1..1000.");
+    prm.declare_entry("Step growth iterations",
+                      "4",
+                      Patterns::Integer(1, 1000),
+                      "See 'Step growth limit'. Range: 1..1000.");
+    prm.declare_entry(
+      "Maximum Newton iterations",
+      "0",
+      Patterns::Integer(0, 1000),
+      "The stage's own 'Nonlinear solver/Maximum iterations'; 0: that one. With "
+      "adaptive steps a small value (10) gives up on a step that is too large "
+      "early, before it has cost many factorisations. Range: 0..1000.");
     prm.declare_entry(
       "Active couplings",
       "all",
@@ -416,10 +442,13 @@ namespace evar
       prm.get_integer("Stabilisation relaxation steps");
     stabilisation_relaxation_tolerance =
       prm.get_double("Stabilisation relaxation tolerance");
-    tangent_check         = prm.get_bool("Tangent check");
-    predictor             = prm.get("Predictor");
-    linear_solver         = prm.get("Linear solver");
-    residual_growth_limit = prm.get_double("Residual growth limit");
+    tangent_check          = prm.get_bool("Tangent check");
+    predictor              = prm.get("Predictor");
+    linear_solver          = prm.get("Linear solver");
+    residual_growth_limit  = prm.get_double("Residual growth limit");
+    max_newton_iterations  = prm.get_integer("Maximum Newton iterations");
+    step_growth_limit      = prm.get_double("Step growth limit");
+    step_growth_iterations = prm.get_integer("Step growth iterations");
     AssertThrow(residual_growth_limit == 0. || residual_growth_limit >= 1.,
                 ExcMessage("Stage " + stage_name +
                            "/Residual growth limit: 0 or at least 1, got " +
@@ -894,6 +923,8 @@ namespace evar
     if (stage.settings().residual_growth_limit > 0.)
       stage_newton.residual_growth_limit =
         stage.settings().residual_growth_limit;
+    if (stage.settings().max_newton_iterations > 0)
+      stage_newton.max_iterations = stage.settings().max_newton_iterations;
     stage_newton.tangent_check =
       stage_newton.tangent_check || stage.settings().tangent_check;
     linear_solver.select(stage.settings().linear_solver);
@@ -1146,7 +1177,11 @@ namespace evar
     TrilinosWrappers::MPI::Vector x_start;
     while (current_time < set.end_time - eps)
       {
-        const double t_new = std::min(current_time + progress.dt, set.end_time);
+        double t_new = std::min(current_time + progress.dt, set.end_time);
+        // Adaptive steps: no sliver of a step at the stage end.
+        if (set.step_growth_limit > 1. &&
+            set.end_time - t_new <= 0.25 * progress.dt * (1. + 1e-9))
+          t_new = set.end_time;
         const double xi_new = (t_new >= set.end_time - eps) ? 1. : xi_of(t_new);
         const double dxi    = xi_new - xi_of(current_time);
         const auto   saved  = s.snapshot();
@@ -1180,8 +1215,23 @@ namespace evar
                 predictor_dxi = dxi;
               }
             converged_step(stage, r, xi_new);
+            // The next step: one below the nominal step (cut back) doubles
+            // back towards it; with adaptive steps, after two consecutive
+            // steps that converged without a cutback in at most 'Step growth
+            // iterations' Newton iterations, it grows by 1.5 up to the
+            // stage's limit (Abaqus' default increment control, I_G = 4).
+            const auto quick = [&](const StepRecord &q) {
+              return q.stage == set.name && q.cutbacks == 0 &&
+                     q.newton_iterations <= set.step_growth_iterations;
+            };
+            if (progress.dt < dt_nominal * (1. - 1e-9))
+              progress.dt = std::min(dt_nominal, 2. * progress.dt);
+            else if (set.step_growth_limit > 1. && records.size() >= 2 &&
+                     quick(records.back()) &&
+                     quick(records[records.size() - 2]))
+              progress.dt =
+                std::min(set.step_growth_limit * dt_nominal, 1.5 * progress.dt);
             progress.cutbacks = 0;
-            progress.dt       = std::min(dt_nominal, 2. * progress.dt);
           }
         catch (const NewtonFailure &failure)
           {

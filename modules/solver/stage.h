@@ -41,6 +41,16 @@ namespace evar
     /** The Newton step-length control of this stage; 0: 'Nonlinear
      * solver/Residual growth limit'. */
     double residual_growth_limit = 0.;
+    /** 'Maximum iterations' of Newton in this stage; 0: 'Nonlinear
+     * solver/Maximum iterations'. */
+    unsigned int max_newton_iterations = 0;
+    /** Adaptive steps: the largest step as a multiple of the nominal one
+     * ((end time - start) / steps); 1: never above the nominal step. After
+     * two consecutive steps that converged without a cutback in at most
+     * step_growth_iterations Newton iterations the next one is 1.5 times
+     * larger, up to this limit. */
+    double       step_growth_limit      = 1.;
+    unsigned int step_growth_iterations = 4;
     /** 'Tangent check' of Newton in this stage
      * (NewtonParameters::tangent_check). */
     bool tangent_check = false;
