@@ -446,6 +446,7 @@ namespace evar
           accepted_kernel_states = s.kernel_states();
         residual_ref = std::max(residual_ref, res);
         r.residual_history.push_back(res);
+        r.increment_history.push_back(last_increment);
         r.residual = res;
 
         // Round-off floor: near-incompressible bodies carry internal forces of

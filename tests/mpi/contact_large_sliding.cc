@@ -112,6 +112,20 @@ namespace
            std::to_string(n_slide_steps) + "\nend\n";
   }
 
+  // Newton's order from the increments: |du_k+1| estimates the error of
+  // iterate k. The first two entries are skipped: iterate 0 has none, and
+  // the first increment carries the prescribed motion of the step.
+  double
+  increment_order(const StepRecord &r)
+  {
+    if (r.increment_history.size() < 3)
+      return 0.;
+    return test_tools::best_newton_order(
+      std::vector<double>(r.increment_history.begin() + 2,
+                          r.increment_history.end()),
+      1e-9);
+  }
+
   void
   print_sequence(const StepRecord &r)
   {
@@ -120,6 +134,11 @@ namespace
       std::cout << ' ' << std::setprecision(3) << v;
     std::cout << std::setprecision(6) << "  order "
               << test_tools::best_newton_order(r.residual_history) << '\n';
+    std::cout << "               |du| =";
+    for (const double v : r.increment_history)
+      std::cout << ' ' << std::setprecision(3) << v;
+    std::cout << std::setprecision(6) << "  order " << increment_order(r)
+              << '\n';
   }
 } // namespace
 
@@ -181,16 +200,22 @@ namespace
       {
         if (root())
           print_sequence(h[k]);
-        // Superlinear, close to quadratic: the coupling's tangent is the exact
-        // AD derivative and the contact set does not change while sliding.
-        // The sliding steps give |R| = 1.7e-2, 5.6e-6, 2.8e-11, 2e-14: the
-        // triple estimator says 1.52 (e2 = 0.9 e1^2, e1 = 0.02 e0^2: the
-        // constant changes between the first and the second iteration), and
-        // the last fall lands on round-off. A linear (inexact) tangent gives
-        // about 1. A relative tangent error of ~5e-6 (a linear term of that
-        // rate) would look the same and is not excluded by this test.
+        // Quadratic: the coupling's tangent is the exact derivative of the
+        // discrete residual and the contact set does not change while
+        // sliding. The sliding steps give |R| = 1.7e-2, 5.6e-6, 2.8e-11,
+        // 2e-14, whose triple estimator says only 1.5: the first residual
+        // sits in a stiff mode (|du| / |R| = 0.083 mm/N), the second in a soft
+        // one (|du| / |R| = 1.05 mm/N), so |R_k+1| / |R_k|^2 is not constant
+        // although Newton is quadratic. 'Tangent check' on this case shows
+        // it: the linearisation's defect falls as a (1.7e-4, 1.7e-6 at a =
+        // 1e-2, 1e-4), and |R_k+1| equals the Newton remainder R''(du, du) / 2
+        // (5.63e-6 against 5.629e-6). The increments (the error) converge at
+        // order 2.4: 1.43e-3, 5.92e-6, 1.04e-11 mm. A relative tangent error
+        // of 1e-3 would make the last fall linear, 5.92e-9.
         EXPECT_GT(test_tools::best_newton_order(h[k].residual_history), 1.45)
           << "t = " << h[k].time;
+        if (k > 2) // the sliding steps (the press ends in a new contact set)
+          EXPECT_GT(increment_order(h[k]), 1.8) << "t = " << h[k].time;
       }
     // Smooth normal force. Physically constant; the faceted surfaces (master
     // chord sag R (1 - cos 2 deg) = 6e-3 mm against the 0.03 mm press) make it
