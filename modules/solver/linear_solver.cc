@@ -196,10 +196,16 @@ namespace evar
                       "1e-4",
                       Patterns::Double(0., 1.),
                       "ML aggregation drop tolerance. Range: [0, 1).");
-    prm.declare_entry("AMG smoother sweeps",
-                      "2",
-                      Patterns::Integer(1),
-                      "Chebyshev smoother sweeps. Range: >= 1.");
+    prm.declare_entry(
+      "AMG smoother sweeps",
+      "4",
+      Patterns::Integer(1),
+      "The degree of ML's Chebyshev smoother (before and after each coarse "
+      "correction). 4 rather than 2: on prm/vessel_prestress.prm 5,831 instead of "
+      "9,327 GMRES iterations and 72 instead of 92 s, the same MULF hold sequence "
+      "(a GMRES iteration's cost is mostly the orthogonalisation against up to "
+      "'GMRES restart' basis vectors, which the smoother does not add to). "
+      "Range: >= 1.");
     prm.declare_entry(
       "Use rigid body modes",
       "true",

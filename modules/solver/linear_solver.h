@@ -186,7 +186,7 @@ namespace evar
     unsigned int max_iterations        = 1000;
     unsigned int restart               = 200;
     double       aggregation_threshold = 1e-4;
-    unsigned int smoother_sweeps       = 2;
+    unsigned int smoother_sweeps       = 4;
     bool         use_rigid_body_modes  = true;
     /** ICNTL(14) of the next analysis: 'Direct solver work space margin',
      * doubled after a factorisation runs out of work space (and kept for
