@@ -43,4 +43,4 @@ print(f"{np},{dofs},{dofs // np},{S('newton_iterations'):.0f},{S('linear_iterati
       f"{M('peak_memory_max_mb'):.0f},{M('peak_memory_sum_mb') / np:.0f},{elapsed:.1f}")
 PY
 done
-{ echo "# $(uname -m), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(date -u +%F)"; cat "$out"; } | column -t -s,
+{ echo "# $(uname -m), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(date -u +%F)"; cat "$out"; } | { column -t -s, 2>/dev/null || cat; }

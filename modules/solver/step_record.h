@@ -39,7 +39,7 @@ namespace evar
     std::map<unsigned int, unsigned int> constrained_dofs;
     /** |R| of every Newton iteration. */
     std::vector<double> residual_history;
-    /** |du| (all dofs, N: mm) of the increment that led to each Newton
+    /** |du| (all dofs, mm) of the increment that led to each Newton
      * iterate (0 for iterate 0; the first increment carries the prescribed
      * motion): |du_k+1| estimates the error of iterate k, so these measure
      * Newton's order where the residual norm cannot (a residual that turns
