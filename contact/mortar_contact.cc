@@ -29,6 +29,19 @@ namespace evar
        */
       constexpr double pair_growth     = 1.5;
       constexpr double pair_gap_margin = 0.5;
+      /**
+       * The wider test of the pairs that enter the sparsity pattern when it
+       * is rebuilt (growth, opening in slave face sizes, and the growth of
+       * the slave faces' search boxes, in face diameters): the hysteresis
+       * of the pattern. A pair moves into the candidates above from within
+       * these in the Newton iterations and steps that follow, and the pattern
+       * (and with it the direct solver's analysis and factors) stays; it is
+       * rebuilt, from the current state, only when a candidate falls outside
+       * it.
+       */
+      constexpr double pattern_growth        = 2.;
+      constexpr double pattern_gap_margin    = 1.;
+      constexpr double pattern_search_growth = 1.;
 
       /**
        * Whether a slave face fs (its grown copy fg, outward unit normal ns at
@@ -48,7 +61,8 @@ namespace evar
                      const BilinearFace<double> &fg,
                      const Tensor<1, 3>         &ns,
                      const BilinearFace<double> &fm,
-                     const double                h)
+                     const double                h,
+                     const double                gap_margin = pair_gap_margin)
       {
         const Tensor<1, 2> mid({0.5, 0.5});
         if (ns * fm.unit_normal(mid) >= 0.)
@@ -57,7 +71,7 @@ namespace evar
         double             front = std::numeric_limits<double>::max();
         for (const auto &x : fm.x)
           front = std::min(front, (x - c) * ns);
-        if (front > pair_gap_margin * h)
+        if (front > gap_margin * h)
           return false;
         try
           {
@@ -87,6 +101,16 @@ namespace evar
         "eps_t / eps_n of the tangential (stick) penalty. Stiffer sticking (ratio 1) "
         "made Newton cycle between stick and slip in tests/mpi/mortar_contact_patch.cc; "
         "0.1 converges quadratically there and gives the sliding force mu N within 1 %.");
+      prm.declare_entry(
+        "Pattern margin",
+        "true",
+        Patterns::Bool(),
+        "Whether the sparsity pattern also holds the pairs of a wider search than the "
+        "contact candidates (slave faces grown to twice their size, openings up to "
+        "one face size): a pattern is rebuilt, and the direct solver analyses it "
+        "anew, only when a candidate falls outside it, not whenever a pair slides "
+        "or closes into the candidates. false: the pattern holds the candidates of "
+        "its last rebuild only.");
     }
 
     void
@@ -95,6 +119,9 @@ namespace evar
       MortarInterface::parse_parameters(prm);
       friction_coefficient = prm.get_double("Friction coefficient");
       tangential_ratio     = prm.get_double("Tangential penalty ratio");
+      pattern_margin       = prm.get_bool("Pattern margin");
+      // The master faces of the pattern's wider search (update_pairs()).
+      exchange_growth = pattern_margin ? pattern_search_growth : 0.5;
     }
 
     bool
@@ -105,43 +132,59 @@ namespace evar
       for (unsigned int i = 0; i < master_faces.size(); ++i)
         leaves.emplace_back(master_faces[i].search_box(), i);
       const auto tree = pack_rtree(leaves);
-      pairs.clear();
-      for (unsigned int s = 0; s < slave_faces.size(); ++s)
-        {
-          std::vector<std::pair<BoundingBox<3>, unsigned int>> hits;
-          tree.query(boost::geometry::index::intersects(
-                       slave_faces[s].search_box()),
-                     std::back_inserter(hits));
-          bool has_owned_node = false;
-          for (unsigned int v = 0; v < 4; ++v)
-            has_owned_node |=
-              system.locally_owned_dofs.is_element(slave_faces[s].dofs[3 * v]);
-          if (!has_owned_node)
-            continue;
-          const auto fs = bilinear<double>(slave_faces[s].x);
-          // The slave face grown by pair_growth about its centre: the same
-          // auxiliary plane (centre and normal unchanged), its projection
-          // scaled about the projected centre, so its overlap with a master
-          // contains the slave face's own.
-          std::array<Point<3>, 4> grown = slave_faces[s].x;
-          Point<3>                centre;
-          for (const auto &p : grown)
-            centre += 0.25 * p;
-          for (auto &p : grown)
-            p = centre + pair_growth * (p - centre);
-          const auto         fg = bilinear<double>(grown);
-          const Tensor<1, 2> mid({0.5, 0.5});
-          const auto         ns = fs.unit_normal(mid);
-          for (const auto &h : hits)
+      // The pairs of the slave faces with an owned node that pass
+      // candidate_pair() with the slave face grown by @p growth and the
+      // opening @p gap_margin, among the masters in its search box grown by
+      // @p search_growth.
+      const auto collect =
+        [&](const double search_growth,
+            const double growth,
+            const double gap_margin,
+            std::set<std::pair<unsigned int,
+                               std::array<types::global_dof_index, 4>>> &out) {
+          for (unsigned int s = 0; s < slave_faces.size(); ++s)
             {
-              const SurfaceFace &m = master_faces[h.second];
-              if (m.body == slave_faces[s].body)
+              bool has_owned_node = false;
+              for (unsigned int v = 0; v < 4; ++v)
+                has_owned_node |= system.locally_owned_dofs.is_element(
+                  slave_faces[s].dofs[3 * v]);
+              if (!has_owned_node)
                 continue;
-              if (candidate_pair(
-                    fs, fg, ns, bilinear<double>(m.x), slave_faces[s].size))
-                pairs.emplace(s, m.key());
+              std::vector<std::pair<BoundingBox<3>, unsigned int>> hits;
+              tree.query(boost::geometry::index::intersects(
+                           slave_faces[s].search_box(search_growth)),
+                         std::back_inserter(hits));
+              const auto fs = bilinear<double>(slave_faces[s].x);
+              // The slave face grown about its centre: the same auxiliary
+              // plane (centre and normal unchanged), its projection scaled
+              // about the projected centre, so its overlap with a master
+              // contains the slave face's own.
+              std::array<Point<3>, 4> grown = slave_faces[s].x;
+              Point<3>                centre;
+              for (const auto &p : grown)
+                centre += 0.25 * p;
+              for (auto &p : grown)
+                p = centre + growth * (p - centre);
+              const auto         fg = bilinear<double>(grown);
+              const Tensor<1, 2> mid({0.5, 0.5});
+              const auto         ns = fs.unit_normal(mid);
+              for (const auto &h : hits)
+                {
+                  const SurfaceFace &m = master_faces[h.second];
+                  if (m.body == slave_faces[s].body)
+                    continue;
+                  if (candidate_pair(fs,
+                                     fg,
+                                     ns,
+                                     bilinear<double>(m.x),
+                                     slave_faces[s].size,
+                                     gap_margin))
+                    out.emplace(s, m.key());
+                }
             }
-        }
+        };
+      pairs.clear();
+      collect(0.5, pair_growth, pair_gap_margin, pairs);
       pair_list.assign(pairs.begin(), pairs.end());
       node_pairs.clear();
       for (unsigned int k = 0; k < pair_list.size(); ++k)
@@ -151,7 +194,8 @@ namespace evar
             if (system.locally_owned_dofs.is_element(f.dofs[3 * v]))
               node_pairs[f.dofs[3 * v]].emplace_back(k, v);
         }
-      // Keep the pattern as long as it covers the current pairs.
+      // Keep the pattern as long as it covers the current pairs; a new one
+      // holds the wider pairs as well.
       bool changed = false;
       for (const auto &p : pairs)
         if (previous_pairs.count(p) == 0)
@@ -160,7 +204,14 @@ namespace evar
             break;
           }
       if (changed)
-        previous_pairs = pairs;
+        {
+          previous_pairs = pairs;
+          if (pattern_margin)
+            collect(pattern_search_growth,
+                    pattern_growth,
+                    pattern_gap_margin,
+                    previous_pairs);
+        }
       return changed;
     }
 
@@ -184,14 +235,32 @@ namespace evar
 
     void
     MortarContact::add_sparsity_entries(
-      const SolidSystem<3> &,
+      const SolidSystem<3>              &system,
       TrilinosWrappers::SparsityPattern &sp) const
     {
       // A node's pressure and friction traction couple every coordinate of
-      // the pairs around it.
-      for (const auto &node : node_pairs)
+      // the pairs around it: of the pattern's pairs (previous_pairs, a
+      // superset of the current ones; add_coupled_dofs() has kept those
+      // whose master face is known).
+      std::map<types::global_dof_index, std::vector<types::global_dof_index>>
+        around;
+      for (const auto &p : previous_pairs)
         {
-          const auto d = node_variables(node.second);
+          const SurfaceFace &f = slave_faces[p.first];
+          const SurfaceFace &m = master_faces[master_index.at(p.second)];
+          for (unsigned int v = 0; v < 4; ++v)
+            if (system.locally_owned_dofs.is_element(f.dofs[3 * v]))
+              {
+                auto &d = around[f.dofs[3 * v]];
+                d.insert(d.end(), f.dofs.begin(), f.dofs.end());
+                d.insert(d.end(), m.dofs.begin(), m.dofs.end());
+              }
+        }
+      for (auto &node : around)
+        {
+          auto &d = node.second;
+          std::sort(d.begin(), d.end());
+          d.erase(std::unique(d.begin(), d.end()), d.end());
           for (const auto row : d)
             sp.add_entries(row, d.begin(), d.end(), true);
         }

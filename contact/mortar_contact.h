@@ -131,6 +131,9 @@ namespace evar
 
       double friction_coefficient = 0.;
       double tangential_ratio     = 0.1;
+      /** 'Pattern margin': the sparsity pattern holds the pairs of a wider
+       * search than the current candidates (update_pairs()). */
+      bool pattern_margin = true;
 
     protected:
       double

@@ -114,7 +114,7 @@ namespace evar
     }
 
     BoundingBox<3>
-    SurfaceFace::search_box() const
+    SurfaceFace::search_box(const double growth) const
     {
       Point<3> lo = x[0], hi = x[0];
       for (const auto &p : x)
@@ -129,8 +129,8 @@ namespace evar
           diameter = std::max(diameter, x[a].distance(x[b]));
       for (unsigned int d = 0; d < 3; ++d)
         {
-          lo[d] -= 0.5 * diameter;
-          hi[d] += 0.5 * diameter;
+          lo[d] -= growth * diameter;
+          hi[d] += growth * diameter;
         }
       return BoundingBox<3>(std::make_pair(lo, hi));
     }
@@ -283,7 +283,8 @@ namespace evar
       std::array<double, 7> box{{0., 0., 0., 0., 0., 0., 0.}};
       for (unsigned int i = 0; i < slave_faces.size(); ++i)
         {
-          const auto b = slave_faces[i].search_box().get_boundary_points();
+          const auto b =
+            slave_faces[i].search_box(exchange_growth).get_boundary_points();
           for (unsigned int d = 0; d < 3; ++d)
             {
               box[1 + d] =
@@ -400,10 +401,17 @@ namespace evar
     MortarInterface::add_coupled_dofs(const SolidSystem<3> &,
                                       IndexSet &dofs) const
     {
-      // The pattern is rebuilt from the current pairs.
-      previous_pairs = pairs;
+      // The pattern is rebuilt from the current pairs and the coupling's
+      // margin (previous_pairs, set by update_pairs()), of those the master
+      // faces of which this rank knows now.
+      previous_pairs.insert(pairs.begin(), pairs.end());
+      for (auto p = previous_pairs.begin(); p != previous_pairs.end();)
+        if (master_index.count(p->second) == 0)
+          p = previous_pairs.erase(p);
+        else
+          ++p;
       std::vector<types::global_dof_index> d;
-      for (const auto &p : pairs)
+      for (const auto &p : previous_pairs)
         {
           const auto &m = master_faces[master_index.at(p.second)];
           d.insert(d.end(), m.dofs.begin(), m.dofs.end());

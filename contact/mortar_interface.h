@@ -44,9 +44,10 @@ namespace evar
       /** Identity of the face within a run (its four vertices' first dofs). */
       std::array<types::global_dof_index, 4>
       key() const;
-      /** Current bounding box, grown by half the face size on every side. */
+      /** Current bounding box, grown by @p growth times the face size (its
+       * largest vertex distance) on every side. */
       BoundingBox<3>
-      search_box() const;
+      search_box(const double growth = 0.5) const;
 
       static constexpr unsigned int n_doubles = 12 * 5 + 4;
       void
@@ -198,9 +199,16 @@ namespace evar
         master_index;
       std::set<std::pair<unsigned int, std::array<types::global_dof_index, 4>>>
         pairs;
+      /** The pairs in the sparsity pattern: the current pairs when it was
+       * built, and those a coupling adds as a margin (contact, whose pairs
+       * change with the motion); add_coupled_dofs() keeps those whose master
+       * face is known. */
       mutable std::set<
         std::pair<unsigned int, std::array<types::global_dof_index, 4>>>
-        previous_pairs; // in the pattern
+        previous_pairs;
+      /** The growth of the slave faces' search boxes (search_box()) for the
+       * exchange of master faces: the coupling's widest search. */
+      double exchange_growth = 0.5;
       /** Candidate pairs whose mortar points did not project: of the last
        * assembly (contact, counted as not touching) or of the set-up (tying,
        * not tied). */

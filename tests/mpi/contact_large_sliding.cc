@@ -9,7 +9,10 @@
 // for the continuum the state is invariant under the rotation, so the force
 // is constant; on the faceted Q1 surfaces it ripples with the master
 // element period, but a master element boundary must not make it jump.
-// 1 and 2 ranks give the same displacement.
+// 1 and 2 ranks give the same displacement. The sparsity pattern's margin
+// (the coupling's 'Pattern margin') keeps the pattern over many sliding
+// steps, where without it each pair sliding into the candidates rebuilds it,
+// and gives the same displacement.
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/numbers.h>
 
@@ -18,6 +21,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 
 #include "../contact_test_tools.h"
 #include "../test_utilities.h"
@@ -75,7 +79,9 @@ namespace
   // 'press'. Stage slide (t in [1, 2]): it turns about the y axis by
   // 'turn', u = R(phi) (1 - d / r) X - X.
   std::string
-  case_text(const std::string &solver, const double friction)
+  case_text(const std::string &solver,
+            const double       friction,
+            const bool         pattern_margin = true)
   {
     const std::string d   = "(" + std::to_string(press) + "*min(t, 1))";
     const std::string phi = "(" + std::to_string(turn) + "*max(t - 1, 0))";
@@ -90,6 +96,7 @@ namespace
            "subsection Coupling contact\n set Type = mortar contact\n set Slave surface = 3\n"
            " set Master surface = 2\n set Friction coefficient = " +
            std::to_string(friction) +
+           "\n set Pattern margin = " + (pattern_margin ? "true" : "false") +
            "\nend\n"
            "subsection Dirichlet boundary conditions\n set Fixed components = 1: xyz, 5: y\n"
            " set Prescribed boundary ids = 4\n set Prescribed components = xz\n"
@@ -269,5 +276,42 @@ TEST(ContactLargeSliding, SameResultOnOneAndTwoRanks)
   if (root())
     std::cout << "ranks " << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
               << ": max |u_N - u_1| / max |u_1| = " << diff << '\n';
+  EXPECT_LT(diff, 1e-8);
+}
+
+TEST(ContactLargeSliding, PatternMarginKeepsThePatternWhileSliding)
+{
+  unsigned int                rebuilds[2] = {0, 0}, newton[2] = {0, 0};
+  std::unique_ptr<Simulation> sims[2];
+  for (const bool margin : {false, true})
+    {
+      auto &sim         = sims[margin];
+      sim               = std::make_unique<Simulation>(MPI_COMM_WORLD,
+                                         case_text("direct", 0., margin),
+                                         true);
+      sim->mesh_builder = cylinder_and_block;
+      sim->run();
+      rebuilds[margin] = sim->system().assembly_times.pattern_rebuilds;
+      for (const auto &r : sim->history())
+        newton[margin] += r.newton_iterations;
+      if (root())
+        std::cout << "Pattern margin = " << margin << ": " << rebuilds[margin]
+                  << " pattern rebuilds in " << sim->history().size()
+                  << " steps, " << newton[margin] << " Newton iterations\n";
+    }
+  // The block slides over 6 master elements (10 of its own faces) in 48
+  // steps, a fifth of a slave face per step: without the margin a pair
+  // enters the candidates in most steps (30 rebuilds when this was
+  // written); the margin (half a slave face beyond the candidates' quarter)
+  // covers the next step or two (18).
+  EXPECT_GE(rebuilds[false], 10u);
+  EXPECT_LE(3 * rebuilds[true], 2 * rebuilds[false]);
+  // The pattern holds zeros only: the same solution, the same iterations.
+  EXPECT_EQ(newton[true], newton[false]);
+  const double diff = test_tools::relative_difference(sims[1]->system(),
+                                                      sims[0]->system(),
+                                                      MPI_COMM_WORLD);
+  if (root())
+    std::cout << "max |u_margin - u_none| / max |u_none| = " << diff << '\n';
   EXPECT_LT(diff, 1e-8);
 }
