@@ -14,6 +14,8 @@
 #include <modules/core/solid_system.h>
 #include <modules/solver/linear_solver.h>
 
+#include <cmath>
+
 namespace evar
 {
   namespace
@@ -149,6 +151,61 @@ namespace evar
     }
   } // namespace
 
+  namespace
+  {
+    /**
+     * GMRES with old factors: stops as failed as soon as the mean rate of
+     * the residual so far would need more than the iteration limit (after
+     * two iterations), so a reuse that will not converge costs few solves.
+     */
+    class ReuseControl : public SolverControl
+    {
+    public:
+      ReuseControl(const unsigned int n, const double tol)
+        : SolverControl(n, tol, false, false)
+      {}
+
+      State
+      check(const unsigned int step, const double value) override
+      {
+        if (step == 0)
+          first = value;
+        const State state = SolverControl::check(step, value);
+        if (state != iterate || step < 2 || !(first > 0.) || !(value > 0.))
+          return state;
+        const double rate = std::pow(value / first, 1. / step);
+        if (rate >= 1. ||
+            step + std::log(tolerance() / value) / std::log(rate) > max_steps())
+          return failure;
+        return state;
+      }
+
+    private:
+      double first = 0.;
+    };
+  } // namespace
+
+  /** The factors of a direct solver as a preconditioner: vmult() is one
+   * MUMPS solve (forward and backward substitution) of the factorised
+   * matrix. */
+  struct LinearSolver::FactorsPreconditioner
+  {
+    DirectState *state;
+
+    void
+    vmult(TrilinosWrappers::MPI::Vector       &dst,
+          const TrilinosWrappers::MPI::Vector &src) const
+    {
+      state->problem->SetLHS(&dst.trilinos_vector());
+      state->problem->SetRHS(
+        const_cast<Epetra_MultiVector *>(&src.trilinos_vector()));
+      const int err = state->solver->Solve();
+      AssertThrow(err == 0,
+                  ExcMessage(
+                    "Linear solver/Type = direct: the MUMPS solve failed."));
+    }
+  };
+
   void
   LinearSolver::declare_parameters(ParameterHandler &prm)
   {
@@ -254,6 +311,24 @@ namespace evar
       "or coupling changes it), and refactorise only numerically in each Newton "
       "iteration; a numerical factorisation that fails on the old analysis is "
       "repeated with a new one.");
+    prm.declare_entry(
+      "Reuse direct solver factorisation",
+      "true",
+      Patterns::Bool(),
+      "Type = direct: solve with GMRES preconditioned by the factors of the last "
+      "factorisation (of an earlier Newton iteration or step, the same sparsity "
+      "pattern) to 'Relative tolerance', and factorise the new matrix only when "
+      "that takes more than 'Reused factorisation iterations'. A factorisation "
+      "costs many triangular solves, and the tangent changes little between "
+      "Newton iterations; Newton's rate is kept, as each solve is with the current "
+      "tangent.");
+    prm.declare_entry(
+      "Reused factorisation iterations",
+      "10",
+      Patterns::Integer(1, 1000),
+      "Type = direct with 'Reuse direct solver factorisation': the most GMRES "
+      "iterations with the old factors before the matrix is factorised anew. "
+      "Dimensionless. Range: 1 to 1000.");
     prm.leave_subsection();
   }
 
@@ -281,8 +356,10 @@ namespace evar
                             o == "QAMD"   ? 6 :
                                             7;
     }
-    reuse_analysis     = prm.get_bool("Reuse direct solver analysis");
-    low_rank_tolerance = prm.get_double("Direct solver low-rank tolerance");
+    reuse_analysis      = prm.get_bool("Reuse direct solver analysis");
+    reuse_factorization = prm.get_bool("Reuse direct solver factorisation");
+    reuse_iterations    = prm.get_integer("Reused factorisation iterations");
+    low_rank_tolerance  = prm.get_double("Direct solver low-rank tolerance");
     prm.leave_subsection();
   }
 
@@ -428,8 +505,12 @@ namespace evar
         // The analysis is kept for the system's matrix while its pattern
         // stays (the pattern generation counts the rebuilds).
         const bool is_system_matrix = &matrix == &system.system_matrix;
-        info                        = solve_direct(
-          matrix, du, rhs, is_system_matrix, system.pattern_generation);
+        info                        = solve_direct(matrix,
+                            du,
+                            rhs,
+                            is_system_matrix,
+                            system.pattern_generation,
+                            tolerance);
         return info;
       }
 
@@ -475,7 +556,8 @@ namespace evar
                              TrilinosWrappers::MPI::Vector        &du,
                              const TrilinosWrappers::MPI::Vector  &rhs,
                              const bool                            may_reuse,
-                             const unsigned int                    generation)
+                             const unsigned int                    generation,
+                             const double                          tolerance)
   {
     // Amesos_Mumps directly (deal.II 9.4's SolverDirect takes no solver
     // parameters). The analysis (ordering, symbolic factorisation) depends on
@@ -505,6 +587,49 @@ namespace evar
       MPI_Bcast(v.data(), static_cast<int>(v.size()), MPI_INT, 0, comm);
       return v;
     };
+    if (reuse_factorization && same_pattern && direct->factorized)
+      {
+        // GMRES on this matrix, preconditioned by the old factors (one MUMPS
+        // solve per iteration). Every rank sees the same GMRES residuals, so
+        // all take the same branch.
+        const FactorsPreconditioner   factors{direct.get()};
+        TrilinosWrappers::MPI::Vector x(du);
+        x = 0.;
+        ReuseControl                               control(reuse_iterations,
+                             (tolerance > 0. ? tolerance : relative_tolerance) *
+                               rhs.l2_norm());
+        SolverGMRES<TrilinosWrappers::MPI::Vector> gmres(
+          control,
+          SolverGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(
+            reuse_iterations + 1, true));
+        bool converged = true;
+        try
+          {
+            gmres.solve(matrix, x, rhs, factors);
+          }
+        catch (const SolverControl::NoConvergence &)
+          {
+            converged = false;
+          }
+        direct->problem->SetLHS(&du.trilinos_vector());
+        direct->problem->SetRHS(
+          const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
+        if (converged)
+          {
+            // The statistics of the factors used.
+            du                                = x;
+            info.iterations                   = control.last_step();
+            info.direct                       = direct->factors;
+            info.direct.analysed              = false;
+            info.direct.retries               = 0;
+            info.direct.reused_factors        = true;
+            info.direct.analysis_seconds      = 0.;
+            info.direct.factorization_seconds = 0.;
+            info.solve_seconds                = timer.wall_time();
+            return info;
+          }
+        info.direct.failed_reuse_iterations = control.last_step();
+      }
     for (;;)
       {
         bool analysed = false;
@@ -562,6 +687,7 @@ namespace evar
         if (err == 0)
           {
             info.direct.analysed = info.direct.analysed || analysed;
+            direct->factorized   = true;
             break;
           }
         const int code = infog({1})[0];
@@ -593,6 +719,7 @@ namespace evar
     info.direct.compressed_entries = low_rank_tolerance > 0. ?
                                        (g[4] >= 0 ? g[4] : -1e6 * g[4]) :
                                        info.direct.factor_entries;
+    direct->factors                = info.direct;
     info.setup_seconds             = timer.wall_time();
     timer.restart();
     const int err = direct->solver->Solve();

@@ -38,6 +38,13 @@ namespace evar
        * work space before the one that passed (each raised the margin). */
       bool         analysed = false;
       unsigned int retries  = 0;
+      /** Whether this solve reused the factors of an earlier matrix as
+       * GMRES' preconditioner ('Reuse direct solver factorisation'; then
+       * iterations counts GMRES' iterations and nothing was factorised),
+       * and the GMRES iterations of a reuse that did not converge in
+       * 'Reused factorisation iterations' before the refactorisation. */
+      bool         reused_factors          = false;
+      unsigned int failed_reuse_iterations = 0;
       /** ICNTL(14) of the factorisation, percent. */
       int margin = 0;
       /** INFOG(7): the ordering the analysis used (MUMPS' code). */
@@ -93,7 +100,11 @@ namespace evar
      * Solve @p matrix du = @p rhs with MUMPS (Type = direct): a new
      * analysis unless @p may_reuse, 'Reuse direct solver analysis' and the
      * last analysis was of this matrix at pattern generation @p generation.
-     * Throws an ExcMessage if MUMPS fails (also after the retries with a
+     * With 'Reuse direct solver factorisation' (and the same analysis), the
+     * factors of the last factorisation first precondition GMRES on
+     * @p matrix, to |r| <= tol |rhs| (tol = @p tolerance if positive, else
+     * 'Relative tolerance') in at most 'Reused factorisation iterations';
+     * only if that fails is @p matrix factorised. Throws an ExcMessage if MUMPS fails (also after the retries with a
      * larger work space). Collective.
      */
     LinearSolveInfo
@@ -101,7 +112,8 @@ namespace evar
                  TrilinosWrappers::MPI::Vector        &du,
                  const TrilinosWrappers::MPI::Vector  &rhs,
                  const bool                            may_reuse,
-                 const unsigned int                    generation);
+                 const unsigned int                    generation,
+                 const double                          tolerance = 0.);
 
     /**
      * The relative tolerance of the linear solve of Newton iteration @p it
@@ -144,6 +156,10 @@ namespace evar
     /** Whether the direct solver reuses MUMPS' analysis (ordering and
      * symbolic factorisation) while the sparsity pattern does not change. */
     bool reuse_analysis = true;
+    /** Whether the direct solver first tries the factors of an earlier
+     * matrix as GMRES' preconditioner, and in how many iterations at most. */
+    bool         reuse_factorization = true;
+    unsigned int reuse_iterations    = 10;
 
   private:
     /** The direct solver of the last solve and what it factorised: the
@@ -162,12 +178,18 @@ namespace evar
       std::unique_ptr<Epetra_CrsMatrix>     placeholder;
       const Epetra_CrsMatrix               *matrix     = nullptr;
       unsigned int                          generation = 0;
+      /** Whether the solver holds factors (of an earlier matrix of this
+       * pattern once the values changed). */
+      bool factorized = false;
+      /** The statistics of the factorisation it holds. */
+      LinearSolveInfo::Direct factors;
       /** ICNTL(14) of the analysis; INFOG(7) and INFOG(16) after it. */
       int margin = 0, ordering = 0, estimated_mb = 0;
       /** 'Direct solver ordering = METIS': MUMPS' PERM_IN (on the host). */
       std::vector<int> perm_in;
     };
     std::shared_ptr<DirectState> direct;
+    struct FactorsPreconditioner;
 
     LinearSolveInfo
     solve_once(const SolidSystem<3>                 &system,

@@ -531,6 +531,15 @@ namespace evar
                                       0.,
                                     target));
             r.linear_iterations.push_back(info.iterations);
+            if (verbose && info.direct.reused_factors)
+              pcout << "    MUMPS: the last factors precondition GMRES, "
+                    << info.iterations << " iterations" << std::endl;
+            if (verbose && info.direct.failed_reuse_iterations > 0)
+              pcout
+                << "    MUMPS: GMRES with the last factors did not converge "
+                   "in "
+                << info.direct.failed_reuse_iterations
+                << " iterations: factorised anew" << std::endl;
             if (verbose && (info.direct.analysed || info.direct.retries > 0))
               {
                 // Its own stream: 3 digits without changing pcout's format.

@@ -15,6 +15,12 @@
 //    the full-rank ones, the more the looser the threshold, and the
 //    solution is as accurate as the threshold (times a modest condition
 //    number); without it the factors are full;
+//  - 'Reuse direct solver factorisation': the factors of a matrix
+//    precondition GMRES on a nearby matrix of the same pattern, which then
+//    is solved to 'Relative tolerance' in a few iterations without a
+//    factorisation; a matrix too far from the factors' is factorised
+//    after a few iterations, and its factors are used from then on; an
+//    independent reference (the plain direct solve) agrees;
 //  - the statistics are MUMPS' own: the factors hold at least A's entries,
 //    the memory estimate, allocation and use are positive and the use does
 //    not exceed the allocation, the margin is 'Direct solver work space
@@ -231,4 +237,78 @@ TEST(DirectSolver, LowRankToleranceCompressesTheFactors)
   EXPECT_FALSE(again.direct.analysed);
   EXPECT_EQ(again.direct.compressed_entries, approx.direct.compressed_entries);
   EXPECT_LT(relative_error(pr, x), 1e-6);
+}
+
+namespace
+{
+  /** A's diagonal set to @p diagonal, b = A x* (the pattern and the matrix
+   * object stay). */
+  void
+  set_diagonal(Problem &pr, const double diagonal)
+  {
+    for (const auto g : pr.owned)
+      pr.A.set(g, g, diagonal);
+    pr.A.compress(VectorOperation::insert);
+    pr.A.vmult(pr.b, pr.x_exact);
+  }
+} // namespace
+
+TEST(DirectSolver, ReusedFactorsPreconditionGmresOnANearbyMatrix)
+{
+  Problem      pr    = make_problem(14);
+  LinearSolver s     = solver("set Relative tolerance = 1e-10");
+  LinearSolver plain = solver("set Reuse direct solver factorisation = false");
+  TrilinosWrappers::MPI::Vector x(pr.owned, MPI_COMM_WORLD),
+    reference(pr.owned, MPI_COMM_WORLD);
+
+  const LinearSolveInfo first = s.solve_direct(pr.A, x, pr.b, true, 3);
+  EXPECT_FALSE(first.direct.reused_factors);
+  EXPECT_GT(first.direct.factorization_seconds, 0.);
+
+  // 0.1 % on the diagonal: the old factors are a close preconditioner.
+  set_diagonal(pr, 6.006);
+  x                          = 0.;
+  const LinearSolveInfo near = s.solve_direct(pr.A, x, pr.b, true, 3);
+  EXPECT_TRUE(near.direct.reused_factors);
+  EXPECT_FALSE(near.direct.analysed);
+  EXPECT_EQ(near.direct.factorization_seconds, 0.);
+  EXPECT_GE(near.iterations, 1u);
+  EXPECT_LE(near.iterations, 10u);
+  // The statistics are those of the factors used.
+  EXPECT_EQ(near.direct.factor_entries, first.direct.factor_entries);
+  // |A x - b| <= 1e-10 |b|; A is well conditioned here.
+  EXPECT_LT(relative_error(pr, x), 1e-8);
+  plain.solve_direct(pr.A, reference, pr.b, true, 3);
+  TrilinosWrappers::MPI::Vector d = x;
+  d -= reference;
+  EXPECT_LT(d.l2_norm(), 1e-8 * reference.l2_norm());
+
+  // 1.5 times the diagonal: GMRES with the old factors gives up early (its rate
+  // would need more than 'Reused factorisation iterations'), the matrix is
+  // factorised anew and solved to round-off.
+  set_diagonal(pr, 9.);
+  x                         = 0.;
+  const LinearSolveInfo far = s.solve_direct(pr.A, x, pr.b, true, 3);
+  EXPECT_FALSE(far.direct.reused_factors);
+  EXPECT_GT(far.direct.failed_reuse_iterations, 0u);
+  EXPECT_LT(far.direct.failed_reuse_iterations, 10u);
+  EXPECT_FALSE(far.direct.analysed);
+  EXPECT_GT(far.direct.factorization_seconds, 0.);
+  EXPECT_LT(relative_error(pr, x), 1e-12);
+  // ... and these factors serve the next solve of that matrix in one
+  // iteration.
+  x                           = 0.;
+  const LinearSolveInfo again = s.solve_direct(pr.A, x, pr.b, true, 3);
+  EXPECT_TRUE(again.direct.reused_factors);
+  EXPECT_EQ(again.iterations, 1u);
+  EXPECT_LT(relative_error(pr, x), 1e-12);
+
+  // A new pattern generation: a new analysis, never the old factors.
+  const LinearSolveInfo other = s.solve_direct(pr.A, x, pr.b, true, 4);
+  EXPECT_TRUE(other.direct.analysed);
+  EXPECT_FALSE(other.direct.reused_factors);
+  // Without the reuse: a factorisation every time.
+  set_diagonal(pr, 9.09);
+  EXPECT_FALSE(
+    plain.solve_direct(pr.A, x, pr.b, true, 3).direct.reused_factors);
 }

@@ -179,9 +179,11 @@ TEST(LinearSolverControl, EachStageSolvesWithItsOwnChoice)
   const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
   const bool root       = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   const std::string out = "linear_solver_stages." + std::to_string(n_ranks);
+  // Without the reuse of old factors (whose GMRES iterations would count
+  // as linear iterations), a MUMPS solve counts one.
   run_pulled_block(
     out,
-    "set Type = AMG-GMRES",
+    "set Type = AMG-GMRES\nset Reuse direct solver factorisation = false",
     "first, second, third",
     "subsection Stage first\n set End time = 1\n set Number of steps = 1\n"
     " set Linear solver = direct\n"
