@@ -18,7 +18,10 @@ split (each the largest over the ranks, s): assembly_s (of it cells_s, the
 element kernels and loads of all bodies, coupling_<name>_prepare_s, the
 contact search and the exchange of surfaces, and coupling_<name>_s, the
 evaluation of tying and contact), pattern_s, linear_setup_s (AMG hierarchy or
-factorisation), linear_solve_s, output_s, other_s; peak memory per rank
+factorisation), linear_solve_s, output_s, other_s; counts: pattern_rebuilds
+(sparsity pattern), direct_analyses, direct_factorisations and
+direct_reused_factors (MUMPS solves that reused old factors as GMRES'
+preconditioner; 0 where timing.csv predates these columns); peak memory per rank
 (VmHWM, MB: the largest rank) and summed over the ranks; work_balance: the
 largest rank's cells and coupling evaluation over the ranks' mean (1:
 balanced). Benchmarks measure:
@@ -33,6 +36,8 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+# Count columns of timing.csv (not seconds), summed per stage.
+COUNTS = ("pattern_rebuilds", "direct_analyses", "direct_factorisations", "direct_reused_factors")
 ROOT = os.path.dirname(HERE)
 
 
@@ -108,7 +113,11 @@ def stage_rows(timing_csv):
                                 wall=0., assembly=0., cells=0., pattern=0., setup=0., solve=0.,
                                 output=0., other=0., peak=0., peak_sum=0., work=0., mean=0.,
                                 couplings={c: 0. for c in couplings})
+            stages[name].update({k: 0 for k in COUNTS})
         s = stages[name]
+        for k in COUNTS:
+            if r.get(k):
+                s[k] += int(round(float(r[k])))
         f = lambda k: float(r[k])
         if name != "setup":
             s["steps"] += 1
@@ -135,6 +144,7 @@ def write_stages(order, stages, couplings, path):
     total = dict(steps=0, cutbacks=0, newton=0, linear=0, max_linear=0, wall=0., assembly=0., cells=0.,
                  pattern=0., setup=0., solve=0., output=0., other=0., peak=0., peak_sum=0., work=0., mean=0.,
                  couplings={c: 0. for c in couplings})
+    total.update({k: 0 for k in COUNTS})
     for name in order:
         s = stages[name]
         for k in total:
@@ -149,8 +159,8 @@ def write_stages(order, stages, couplings, path):
               "linear_per_newton", "max_linear_per_newton", "wall_s", "assembly_s", "work_balance",
               "cells_s"] + \
              [c + "_s" for c in couplings] + \
-             ["pattern_s", "linear_setup_s", "linear_solve_s", "output_s", "other_s",
-              "peak_memory_rank_mb", "peak_memory_sum_mb"]
+             ["pattern_s", "linear_setup_s", "linear_solve_s", "output_s", "other_s"] + list(COUNTS) + \
+             ["peak_memory_rank_mb", "peak_memory_sum_mb"]
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)
@@ -163,6 +173,7 @@ def write_stages(order, stages, couplings, path):
                        ["%.2f" % (s["work"] / s["mean"]) if s["mean"] > 0 else "", "%.2f" % s["cells"]] +
                        ["%.2f" % s["couplings"][c] for c in couplings] +
                        ["%.2f" % s[k] for k in ("pattern", "setup", "solve", "output", "other")] +
+                       [s[k] for k in COUNTS] +
                        ["%.0f" % s["peak"], "%.0f" % s["peak_sum"]])
     return total
 

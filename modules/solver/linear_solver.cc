@@ -601,7 +601,7 @@ namespace evar
         SolverGMRES<TrilinosWrappers::MPI::Vector> gmres(
           control,
           SolverGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(
-            reuse_iterations + 1, true));
+            reuse_iterations + 2, true)); // no restart
         bool converged = true;
         try
           {
@@ -611,17 +611,23 @@ namespace evar
           {
             converged = false;
           }
+        catch (const dealii::ExceptionBase &)
+          {
+            converged = false; // a failed MUMPS solve: factorise anew
+          }
         direct->problem->SetLHS(&du.trilinos_vector());
         direct->problem->SetRHS(
           const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
         if (converged)
           {
             // The statistics of the factors used.
-            du                                = x;
-            info.iterations                   = control.last_step();
-            info.direct                       = direct->factors;
-            info.direct.analysed              = false;
-            info.direct.retries               = 0;
+            du                                  = x;
+            info.iterations                     = control.last_step();
+            info.direct                         = direct->factors;
+            info.direct.analysed                = false;
+            info.direct.retries                 = 0;
+            info.direct.failed_reuse_iterations = 0;
+            ++reused_factor_solves;
             info.direct.reused_factors        = true;
             info.direct.analysis_seconds      = 0.;
             info.direct.factorization_seconds = 0.;
@@ -662,7 +668,8 @@ namespace evar
             direct->matrix     = A;
             direct->generation = generation;
             direct->margin     = work_space_margin;
-            const int err      = direct->solver->SymbolicFactorization();
+            ++analyses;
+            const int err = direct->solver->SymbolicFactorization();
             if (err != 0)
               direct.reset();
             AssertThrow(err == 0,
@@ -681,7 +688,8 @@ namespace evar
         direct->problem->SetLHS(&du.trilinos_vector());
         direct->problem->SetRHS(
           const_cast<Epetra_MultiVector *>(&rhs.trilinos_vector()));
-        Timer     factorization_timer;
+        Timer factorization_timer;
+        ++factorizations;
         const int err = direct->solver->NumericFactorization();
         info.direct.factorization_seconds += factorization_timer.wall_time();
         if (err == 0)

@@ -152,6 +152,10 @@ namespace evar
     /** This rank's totals over all solves so far (failed ones included):
      * iterations, preconditioner or factorisation set-up and solve seconds. */
     LinearSolveInfo totals;
+    /** This rank's counts over all solves so far (Type = direct): MUMPS
+     * analyses and numerical factorisations (retries included), and the
+     * solves that reused old factors ('Reuse direct solver factorisation'). */
+    unsigned int analyses = 0, factorizations = 0, reused_factor_solves = 0;
 
     /** Whether the direct solver reuses MUMPS' analysis (ordering and
      * symbolic factorisation) while the sparsity pattern does not change. */

@@ -776,8 +776,14 @@ namespace evar
           parts.push_back("coupling " + c->name + " prepare");
           parts.push_back("coupling " + c->name);
         }
-      for (const std::string p :
-           {"pattern", "linear setup", "linear solve", "output"})
+      for (const std::string p : {"pattern",
+                                  "linear setup",
+                                  "linear solve",
+                                  "output",
+                                  "pattern rebuilds",
+                                  "direct analyses",
+                                  "direct factorisations",
+                                  "direct reused factors"})
         parts.push_back(p);
       step_timing =
         std::make_unique<StepTiming>(mpi_communicator,
@@ -816,6 +822,11 @@ namespace evar
     c.parts["linear setup"] = linear_solver.totals.setup_seconds;
     c.parts["linear solve"] = linear_solver.totals.solve_seconds;
     c.parts["output"]       = output_seconds;
+    // Counts, not seconds: differenced per row like the times.
+    c.parts["pattern rebuilds"]      = a.pattern_rebuilds;
+    c.parts["direct analyses"]       = linear_solver.analyses;
+    c.parts["direct factorisations"] = linear_solver.factorizations;
+    c.parts["direct reused factors"] = linear_solver.reused_factor_solves;
     return c;
   }
 

@@ -152,8 +152,16 @@ namespace evar
           parts[i] == "linear setup" || parts[i] == "linear solve" ||
           parts[i] == "output")
         line << ' ' << parts[i] << ' ' << t.seconds[1 + i];
-    line << ", other " << t.seconds.back() << "; peak memory "
-         << std::setprecision(0) << t.peak_mb << " MB per rank";
+    line << ", other " << t.seconds.back();
+    // The counts among the parts (not seconds).
+    for (unsigned int i = 0; i < parts.size(); ++i)
+      if ((parts[i] == "pattern rebuilds" ||
+           parts[i].rfind("direct ", 0) == 0) &&
+          t.seconds[1 + i] > 0.)
+        line << ", " << std::setprecision(0) << t.seconds[1 + i] << ' '
+             << parts[i] << std::setprecision(1);
+    line << "; peak memory " << std::setprecision(0) << t.peak_mb
+         << " MB per rank";
     out << line.str() << std::endl;
   }
 } // namespace evar

@@ -22,7 +22,9 @@ namespace evar
    * body (cells: element kernels and boundary loads) and by coupling (tying,
    * contact: search and evaluation), sparsity rebuilds, the linear solver's
    * set-up (AMG hierarchy or factorisation) and solve, the step observers'
-   * output, and the rest. Each part is the largest over the ranks (the rank
+   * output, and the rest; counts, differenced the same way: sparsity pattern
+   * rebuilds, MUMPS analyses and factorisations, and solves that reused
+   * old factors. Each part is the largest over the ranks (the rank
    * the others wait for). The work (cells and the couplings' assembly, no
    * communication inside) is also written as the largest rank's and the
    * ranks' mean: their ratio is the load balance. The peak memory (VmHWM)
